@@ -1,0 +1,1 @@
+# svr-client and svr-loadtest (a later issue)

@@ -1,0 +1,100 @@
+// The split voxel: two constant values separated by a feature plane. This header defines its
+// 8-byte encoding, used on disk (inside LZO payloads) and in the GPU brick pool alike.
+//
+//   byte   0    1    2    3    4    5    6    7
+//        +---------+---------+-------------------+
+//        |  front  |  back   |   plane (uint32)  |     all little-endian
+//        +---------+---------+-------------------+
+//   plane bits  31........21  20........10  9.........0
+//               oct u (11)    oct v (11)    offset (10)
+//
+// front (F) and back (B) are stored values (volume_info.h). A voxel with F == B is uniform and
+// its plane is 0. For a split voxel the plane is { p : dot(n, p - c) = d } in the voxel's own
+// units (side 1, centre c, index space of its level); n is a unit normal pointing from the B
+// side to the F side, encoded octahedrally (u, v in [-1, 1], 11 bits each); d is in
+// [-sqrt(3)/2, sqrt(3)/2], 10 bits. The precision is set by measured error: 11-bit octahedral
+// normals are within 0.15 degree, the 10-bit offset within 0.0009 voxel (split_voxel_test.cpp).
+#pragma once
+
+#include <cstdint>
+
+#include "core/hostdev.h"
+#include "core/vec.h"
+
+namespace svr {
+
+constexpr float kSplitOffsetRange = 0.8660254037844386f; // sqrt(3) / 2
+constexpr int kOctBits = 11;
+constexpr int kOffsetBits = 10;
+
+struct SplitVoxel {
+    std::uint16_t front = 0;
+    std::uint16_t back = 0;
+    std::uint32_t plane = 0;
+
+    SVR_HOSTDEV bool uniform() const { return front == back; }
+};
+static_assert(sizeof(SplitVoxel) == 8, "SplitVoxel must stay 8 bytes");
+
+SVR_HOSTDEV inline float signNotZero(float v) { return v >= 0.f ? 1.f : -1.f; }
+
+SVR_HOSTDEV inline std::uint32_t quantizeSigned(float v, int bits) {
+    const float top = float((1u << bits) - 1);
+    float q = (clampf(v, -1.f, 1.f) * 0.5f + 0.5f) * top + 0.5f;
+    return std::uint32_t(q);
+}
+
+SVR_HOSTDEV inline float dequantizeSigned(std::uint32_t q, int bits) {
+    const float top = float((1u << bits) - 1);
+    return float(q) / top * 2.f - 1.f;
+}
+
+// Packs a unit normal and an offset into the 32-bit plane word.
+SVR_HOSTDEV inline std::uint32_t encodePlane(Vec3 n, float d) {
+    float l1 = fabsf(n.x) + fabsf(n.y) + fabsf(n.z);
+    if (l1 <= 0.f) return 0;
+    float u = n.x / l1, v = n.y / l1;
+    if (n.z < 0.f) {
+        float ou = (1.f - fabsf(v)) * signNotZero(u);
+        float ov = (1.f - fabsf(u)) * signNotZero(v);
+        u = ou;
+        v = ov;
+    }
+    std::uint32_t qu = quantizeSigned(u, kOctBits);
+    std::uint32_t qv = quantizeSigned(v, kOctBits);
+    std::uint32_t qd = quantizeSigned(d / kSplitOffsetRange, kOffsetBits);
+    return (qu << (kOctBits + kOffsetBits)) | (qv << kOffsetBits) | qd;
+}
+
+SVR_HOSTDEV inline Vec3 decodePlaneNormal(std::uint32_t plane) {
+    float u = dequantizeSigned((plane >> (kOctBits + kOffsetBits)) & ((1u << kOctBits) - 1), kOctBits);
+    float v = dequantizeSigned((plane >> kOffsetBits) & ((1u << kOctBits) - 1), kOctBits);
+    Vec3 n(u, v, 1.f - fabsf(u) - fabsf(v));
+    if (n.z < 0.f) {
+        float ox = (1.f - fabsf(n.y)) * signNotZero(n.x);
+        float oy = (1.f - fabsf(n.x)) * signNotZero(n.y);
+        n.x = ox;
+        n.y = oy;
+    }
+    return normalize(n);
+}
+
+SVR_HOSTDEV inline float decodePlaneOffset(std::uint32_t plane) {
+    return dequantizeSigned(plane & ((1u << kOffsetBits) - 1), kOffsetBits) * kSplitOffsetRange;
+}
+
+SVR_HOSTDEV inline SplitVoxel makeUniformVoxel(std::uint16_t value) {
+    SplitVoxel v;
+    v.front = v.back = value;
+    return v;
+}
+
+SVR_HOSTDEV inline SplitVoxel makeSplitVoxel(std::uint16_t front, std::uint16_t back, Vec3 n, float d) {
+    SplitVoxel v;
+    v.front = front;
+    v.back = back;
+    v.plane = front == back ? 0u : encodePlane(n, d);
+    return v;
+}
+
+} // namespace svr

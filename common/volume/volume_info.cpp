@@ -1,0 +1,73 @@
+#include "volume/volume_info.h"
+
+#include <algorithm>
+#include <cctype>
+#include <cmath>
+
+#include "core/error.h"
+
+namespace svr {
+
+const char* toString(VoxelType type) {
+    switch (type) {
+    case VoxelType::UInt8: return "uint8";
+    case VoxelType::Int8: return "int8";
+    case VoxelType::UInt16: return "uint16";
+    case VoxelType::Int16: return "int16";
+    case VoxelType::Float32: return "float32";
+    }
+    return "?";
+}
+
+const char* toString(ByteOrder order) { return order == ByteOrder::Little ? "little" : "big"; }
+
+const char* toString(VolumeKind kind) { return kind == VolumeKind::Scalar ? "scalar" : "label"; }
+
+int bytesPerVoxel(VoxelType type) {
+    switch (type) {
+    case VoxelType::UInt8:
+    case VoxelType::Int8: return 1;
+    case VoxelType::UInt16:
+    case VoxelType::Int16: return 2;
+    case VoxelType::Float32: return 4;
+    }
+    return 0;
+}
+
+VoxelType parseVoxelType(const std::string& text) {
+    std::string t = text;
+    std::transform(t.begin(), t.end(), t.begin(), [](unsigned char c) { return char(std::tolower(c)); });
+    if (t == "uint8" || t == "u8" || t == "uchar" || t == "unsigned char" || t == "uint8_t") return VoxelType::UInt8;
+    if (t == "int8" || t == "i8" || t == "char" || t == "signed char" || t == "int8_t") return VoxelType::Int8;
+    if (t == "uint16" || t == "u16" || t == "ushort" || t == "unsigned short" || t == "uint16_t") return VoxelType::UInt16;
+    if (t == "int16" || t == "i16" || t == "short" || t == "signed short" || t == "int16_t") return VoxelType::Int16;
+    if (t == "float32" || t == "f32" || t == "float") return VoxelType::Float32;
+    throw Error("unknown voxel type '" + text + "' (use uint8, int8, uint16, int16 or float32)");
+}
+
+VolumeKind parseVolumeKind(const std::string& text) {
+    if (text == "scalar") return VolumeKind::Scalar;
+    if (text == "label" || text == "labels") return VolumeKind::Label;
+    throw Error("unknown volume kind '" + text + "' (use scalar or label)");
+}
+
+void validate(const VolumeInfo& info, const std::string& what) {
+    for (int a = 0; a < 3; ++a) {
+        if (info.dims[a] < 1 || info.dims[a] > 65536)
+            throw fileError(what, "dimension " + std::to_string(a) + " is " +
+                                      std::to_string(info.dims[a]) + " (must be 1..65536)");
+        if (!std::isfinite(info.spacing[a]) || info.spacing[a] <= 0)
+            throw fileError(what, "spacing along axis " + std::to_string(a) +
+                                      " must be a positive finite number");
+    }
+    if (info.voxelCount() > (std::int64_t(1) << 40))
+        throw fileError(what, "volume of " + std::to_string(info.voxelCount()) +
+                                  " voxels is larger than svr supports (2^40)");
+    if (info.storedBits != 8 && info.storedBits != 16)
+        throw fileError(what, "stored bits must be 8 or 16");
+    if (!std::isfinite(info.mapping.slope) || info.mapping.slope == 0 ||
+        !std::isfinite(info.mapping.intercept))
+        throw fileError(what, "value mapping (rescale slope/intercept) must be finite, slope non-zero");
+}
+
+} // namespace svr

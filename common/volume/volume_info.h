@@ -1,0 +1,72 @@
+// What a volume is: its grid, its voxels' type on disk, whether it holds scalars or labels, and
+// how its stored values map back to real units. Every reader produces one; the database keeps it.
+//
+// Stored values. Inside svr every voxel is a uint16 "stored value" (8-bit data uses 0..255):
+//   uint8  -> v            int8  -> v + 128        (storedBits 8)
+//   uint16 -> v            int16 -> v + 32768      (storedBits 16)
+//   float  -> round((v - min) / (max - min) * 65535)  (storedBits 16, min/max from a pre-pass)
+// and `mapping` turns a stored value back into real units: real = slope * stored + intercept
+// (the file's rescale slope/intercept folded in). Labels are stored as their integer value.
+//
+// Coordinates: x is fastest in memory, then y, then z; voxel (i,j,k) has its centre at
+// ((i+0.5)*sx, (j+0.5)*sy, (k+0.5)*sz) in millimetres in the volume's own frame, so the volume
+// spans [0, dims*spacing]. Orientation in the scanner frame (space directions) is kept for
+// display but rendering happens in this frame.
+#pragma once
+
+#include <array>
+#include <cstdint>
+#include <string>
+#include <vector>
+
+namespace svr {
+
+enum class VoxelType { UInt8, Int8, UInt16, Int16, Float32 };
+enum class ByteOrder { Little, Big };
+enum class VolumeKind { Scalar, Label };
+
+const char* toString(VoxelType type);
+const char* toString(ByteOrder order);
+const char* toString(VolumeKind kind);
+int bytesPerVoxel(VoxelType type);
+// Parses "uint8", "int16", ... (also "u8", "short", "float"); throws svr::Error otherwise.
+VoxelType parseVoxelType(const std::string& text);
+VolumeKind parseVolumeKind(const std::string& text);
+
+struct ValueMapping {
+    double slope = 1.0;
+    double intercept = 0.0;
+    std::string unit; // "HU", "" when unknown
+    double toReal(double stored) const { return slope * stored + intercept; }
+    double toStored(double real) const { return (real - intercept) / slope; }
+};
+
+struct LabelInfo {
+    std::uint16_t value = 0;
+    std::string name;
+    std::array<std::uint8_t, 4> rgba{{255, 255, 255, 255}};
+};
+
+struct VolumeInfo {
+    std::array<std::int64_t, 3> dims{{0, 0, 0}};
+    std::array<double, 3> spacing{{1.0, 1.0, 1.0}};          // mm per voxel along x, y, z
+    std::array<double, 3> origin{{0.0, 0.0, 0.0}};           // scanner-frame position of voxel 0
+    std::array<std::array<double, 3>, 3> directions{{{{1, 0, 0}}, {{0, 1, 0}}, {{0, 0, 1}}}};
+    VoxelType sourceType = VoxelType::UInt8; // type in the file
+    ByteOrder sourceOrder = ByteOrder::Little;
+    VolumeKind kind = VolumeKind::Scalar;
+    int storedBits = 8; // 8 or 16
+    ValueMapping mapping;
+    std::vector<LabelInfo> labels; // label volumes: names and colours when known
+    std::string name;              // a short name for listings ("Cranium")
+
+    std::int64_t voxelCount() const { return dims[0] * dims[1] * dims[2]; }
+    std::int64_t sliceVoxels() const { return dims[0] * dims[1]; }
+    std::uint32_t maxStored() const { return storedBits == 8 ? 255u : 65535u; }
+};
+
+// Checks dims and spacing are sane (each dim in [1, 65536], total below 2^40 voxels, spacing
+// finite and positive); throws svr::Error naming `what` otherwise.
+void validate(const VolumeInfo& info, const std::string& what);
+
+} // namespace svr

@@ -1,0 +1,32 @@
+// A volume read as a stream of z-slices, so volumes far larger than memory can be processed.
+// Readers (raw, NRRD, NIfTI) and the phantom generator implement it; the octree builder, the
+// statistics pass and the NRRD writer consume it.
+#pragma once
+
+#include <cstdint>
+#include <memory>
+
+#include "volume/volume_info.h"
+
+namespace svr {
+
+class VolumeSource {
+public:
+    virtual ~VolumeSource() = default;
+
+    virtual const VolumeInfo& info() const = 0;
+
+    // Fills `out` with stored values (see volume_info.h) of slices [z0, z0 + count), x fastest.
+    // Calls must come in increasing, non-overlapping z order (a gzip stream cannot seek back);
+    // rewind() starts again at z = 0. Throws svr::Error on a read failure (truncated file ...).
+    virtual void readSlices(std::int64_t z0, std::int64_t count, std::uint16_t* out) = 0;
+
+    virtual void rewind() = 0;
+
+    // Bytes the source occupies in its original form (for MB/s and ratios).
+    virtual std::uint64_t sourceBytes() const = 0;
+};
+
+using VolumeSourcePtr = std::unique_ptr<VolumeSource>;
+
+} // namespace svr

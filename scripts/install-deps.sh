@@ -1,0 +1,32 @@
+#!/usr/bin/env bash
+# Installs the Debian 12 packages svr needs that are missing (nothing else is touched).
+# Usage: scripts/install-deps.sh [build|test]   (test adds what only the tests need)
+set -euo pipefail
+
+what=${1:-build}
+packages=(
+    build-essential cmake pkg-config ca-certificates
+    libboost-dev liblzo2-dev libdb5.3++-dev libturbojpeg0-dev libpng-dev zlib1g-dev
+    nlohmann-json3-dev libgtest-dev
+    dpkg-dev          # dpkg-deb, to unpack the sample-data packages without installing them
+)
+if [ "$what" = test ]; then
+    packages+=()
+fi
+
+missing=()
+for p in "${packages[@]}"; do
+    if ! dpkg-query -W -f='${Status}' "$p" 2>/dev/null | grep -q "install ok installed"; then
+        missing+=("$p")
+    fi
+done
+[ ${#missing[@]} -eq 0 ] && exit 0
+
+sudo=""
+if [ "$(id -u)" -ne 0 ]; then
+    command -v sudo >/dev/null || { echo "install-deps: need root (or sudo) to install: ${missing[*]}" >&2; exit 1; }
+    sudo=sudo
+fi
+echo "install-deps: installing ${missing[*]}" >&2
+$sudo apt-get update -qq
+DEBIAN_FRONTEND=noninteractive $sudo apt-get install -y -qq --no-install-recommends "${missing[@]}" >&2

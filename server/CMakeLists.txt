@@ -1,0 +1,1 @@
+# svr-server (a later issue)

@@ -1,0 +1,18 @@
+# Unit and integration tests (ctest + GoogleTest), one executable per module, and benchmarks.
+find_package(GTest REQUIRED)
+include(GoogleTest)
+
+# svr_test(NAME SOURCES... LIBS ...): one gtest executable per module, tests discovered by ctest.
+function(svr_test name)
+    cmake_parse_arguments(ARG "" "" "SOURCES;LIBS" ${ARGN})
+    add_executable(${name} ${ARG_SOURCES})
+    target_link_libraries(${name} PRIVATE ${ARG_LIBS} GTest::gtest GTest::gtest_main svr::warnings)
+    target_compile_definitions(${name} PRIVATE SVR_SOURCE_DIR="${PROJECT_SOURCE_DIR}"
+                                               SVR_BINARY_DIR="${PROJECT_BINARY_DIR}")
+    gtest_discover_tests(${name} DISCOVERY_TIMEOUT 60 PROPERTIES ENVIRONMENT "SVR_PROGRESS=0")
+endfunction()
+
+add_subdirectory(unit)
+if(SVR_BUILD_BENCH)
+    add_subdirectory(bench)
+endif()

@@ -1,0 +1,1 @@
+# Benchmarks: programs that print a table (tests/bench/README.md).

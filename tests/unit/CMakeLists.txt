@@ -1,0 +1,5 @@
+add_subdirectory(core)
+add_subdirectory(octree)
+if(SVR_ENABLE_CUDA)
+    add_subdirectory(cuda)
+endif()
