@@ -1,0 +1,79 @@
+// The split-voxel octree database on Berkeley DB 5.3: a writer that builds a dataset atomically
+// and a read-only store that serves decoded bricks to the renderer and the server.
+// Byte-level format: docs/FORMAT.md.
+#pragma once
+
+#include <cstdint>
+#include <memory>
+#include <string>
+
+#include "octree/brick_provider.h"
+#include "store/dataset_metadata.h"
+
+namespace svr {
+
+// Corruption, a wrong format version, a missing dataset: always this, never a crash.
+class StoreError : public Error {
+public:
+    using Error::Error;
+};
+
+// Builds a dataset in `<dir>.tmp-<pid>`; commit() verifies it, fsyncs and renames it to `dir`.
+// Destroyed without commit() (an exception, a failed build) it removes the temporary directory,
+// so a failed build leaves no dataset; kill -9 leaves only a *.tmp-* folder that the next build
+// of the same `dir` removes. An existing `dir` is replaced only with overwrite, and only at the
+// rename, so an interrupted rebuild keeps the previous dataset.
+class DatasetWriter {
+public:
+    DatasetWriter(const std::string& dir, bool overwrite);
+    ~DatasetWriter();
+    DatasetWriter(const DatasetWriter&) = delete;
+    DatasetWriter& operator=(const DatasetWriter&) = delete;
+
+    // Thread-safe. Encodes, LZO-compresses and checksums the brick; a uniform brick is stored as
+    // its value only. Also records the brick's NodeInfo for the node index.
+    void putBrick(const Brick& brick);
+
+    // Writes metadata, node index, verifies every record, fsyncs and renames into place.
+    // `metadata.levels[*].storedBytes` and brick counts are filled in from what was written.
+    void commit(DatasetMetadata metadata);
+
+    std::uint64_t bytesWritten() const; // compressed payload bytes so far
+
+private:
+    struct Impl;
+    std::unique_ptr<Impl> mImpl;
+};
+
+struct StoreOptions {
+    std::uint64_t cacheBytes = 512ull << 20; // decoded bricks kept (LRU)
+    int readTimeoutMs = 5000;                // watchdog on one Berkeley DB read
+};
+
+struct StoreStats {
+    std::uint64_t cacheHits = 0, cacheMisses = 0;
+    std::uint64_t bytesRead = 0;    // compressed bytes read from the database
+    std::uint64_t bytesCached = 0;  // decoded bytes in the cache now
+    std::uint64_t reopens = 0;      // environment reopened after DB_RUNRECOVERY
+};
+
+class BrickStore : public BrickProvider {
+public:
+    // Opens a dataset read-only; checks the format version and the metadata checksum.
+    static std::shared_ptr<BrickStore> open(const std::string& dir, StoreOptions options = {});
+    ~BrickStore() override;
+
+    const DatasetMetadata& metadata() const;
+    const VolumeInfo& volume() const override;
+    const LevelGeometry& geometry() const override;
+    NodeInfo node(const BrickKey& key) const override;
+    BrickPtr brick(const BrickKey& key) override;
+    StoreStats stats() const;
+
+private:
+    BrickStore();
+    struct Impl;
+    std::unique_ptr<Impl> mImpl;
+};
+
+} // namespace svr
