@@ -1,4 +1,6 @@
-# (replaced by the builder work)
-add_library(svr_builder INTERFACE)
+# The octree builder: split-voxel fitting, baseline downsampling, the streaming level pipeline.
+add_library(svr_builder STATIC
+    split_fit.cpp)
 add_library(svr::builder ALIAS svr_builder)
-target_link_libraries(svr_builder INTERFACE svr::volume svr::octree)
+target_include_directories(svr_builder PUBLIC ${PROJECT_SOURCE_DIR}/preprocess)
+target_link_libraries(svr_builder PUBLIC svr::volume svr::octree PRIVATE svr::warnings)

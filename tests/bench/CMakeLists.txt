@@ -1,1 +1,6 @@
-# Benchmarks: programs that print a table (tests/bench/README.md).
+# Benchmarks: programs that print a table. Each has a fragment <name>.cmake beside it.
+foreach(bench reader_bench split_fit_bench store_bench build_bench render_bench dense_baseline_bench svr_bench)
+    if(EXISTS ${CMAKE_CURRENT_SOURCE_DIR}/${bench}.cmake)
+        include(${CMAKE_CURRENT_SOURCE_DIR}/${bench}.cmake)
+    endif()
+endforeach()

@@ -1,5 +1,11 @@
+# One folder (and one gtest executable) per module.
 add_subdirectory(core)
 add_subdirectory(octree)
+foreach(module readers phantoms builder store render image server)
+    if(EXISTS ${CMAKE_CURRENT_SOURCE_DIR}/${module}/CMakeLists.txt)
+        add_subdirectory(${module})
+    endif()
+endforeach()
 if(SVR_ENABLE_CUDA)
     add_subdirectory(cuda)
 endif()
