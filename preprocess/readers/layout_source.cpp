@@ -1,0 +1,392 @@
+#include "readers/layout_source.h"
+
+#include <fcntl.h>
+#include <unistd.h>
+#include <zlib.h>
+
+#include <algorithm>
+#include <cerrno>
+#include <cmath>
+#include <cstring>
+#include <limits>
+#include <type_traits>
+#include <vector>
+
+#include "core/error.h"
+#include "readers/file_io.h"
+
+namespace svr {
+
+const char* toString(FileType type) {
+    switch (type) {
+    case FileType::UInt8: return "uint8";
+    case FileType::Int8: return "int8";
+    case FileType::UInt16: return "uint16";
+    case FileType::Int16: return "int16";
+    case FileType::UInt32: return "uint32";
+    case FileType::Int32: return "int32";
+    case FileType::Float32: return "float32";
+    }
+    return "?";
+}
+
+const char* toString(Encoding encoding) { return encoding == Encoding::Raw ? "raw" : "gzip"; }
+
+int bytesPerVoxel(FileType type) {
+    switch (type) {
+    case FileType::UInt8:
+    case FileType::Int8: return 1;
+    case FileType::UInt16:
+    case FileType::Int16: return 2;
+    case FileType::UInt32:
+    case FileType::Int32:
+    case FileType::Float32: return 4;
+    }
+    return 1;
+}
+
+namespace {
+
+constexpr bool kHostLittle = __BYTE_ORDER__ == __ORDER_LITTLE_ENDIAN__;
+constexpr std::size_t kChunkVoxels = std::size_t(1) << 20; // bounds the reader's own buffer
+// Deflate never compresses better than about 1032:1, so a gzip stream of N bytes cannot hold more.
+constexpr std::uint64_t kMaxDeflateRatio = 1032;
+
+// Random access to the voxel bytes of a layout: pread for raw files, a forward-only zlib stream
+// (reopened to go back) for gzip. Positions count from the first voxel.
+class VoxelStream {
+public:
+    explicit VoxelStream(const VoxelLayout& layout) : mLayout(layout) { open(); }
+    ~VoxelStream() { close(); }
+    VoxelStream(const VoxelStream&) = delete;
+    VoxelStream& operator=(const VoxelStream&) = delete;
+
+    void read(std::uint64_t pos, unsigned char* dst, std::size_t size) {
+        if (mLayout.encoding == Encoding::Raw) return readRaw(pos, dst, size);
+        if (pos < mPos) {
+            close();
+            open();
+        }
+        while (mPos < pos) {
+            std::size_t step = std::size_t(std::min<std::uint64_t>(pos - mPos, sizeof mScratch));
+            gzipRead(mScratch, step);
+        }
+        gzipRead(dst, size);
+    }
+
+private:
+    void open() {
+        mFd = ::open(mLayout.dataPath.c_str(), O_RDONLY | O_CLOEXEC);
+        if (mFd < 0) throw fileError(mLayout.dataPath, "cannot open: " + errnoText());
+        if (mLayout.encoding == Encoding::Raw) return;
+        if (::lseek(mFd, off_t(mLayout.dataOffset), SEEK_SET) < 0)
+            throw fileError(mLayout.dataPath, "cannot seek: " + errnoText());
+        mGz = gzdopen(mFd, "rb");
+        if (!mGz) throw fileError(mLayout.dataPath, "cannot start reading the gzip stream");
+        mFd = -1;
+        gzbuffer(mGz, 1 << 18);
+        // The header bytes inside the stream (NIfTI's vox_offset) are not voxels.
+        mPos = 0;
+        std::uint64_t skip = mLayout.streamSkip;
+        while (skip > 0) {
+            std::size_t step = std::size_t(std::min<std::uint64_t>(skip, sizeof mScratch));
+            gzipRead(mScratch, step, true);
+            skip -= step;
+        }
+        mPos = 0;
+    }
+
+    void close() {
+        if (mGz) gzclose(mGz);
+        if (mFd >= 0) ::close(mFd);
+        mGz = nullptr;
+        mFd = -1;
+    }
+
+    void readRaw(std::uint64_t pos, unsigned char* dst, std::size_t size) {
+        std::uint64_t at = mLayout.dataOffset + pos;
+        while (size > 0) {
+            ssize_t n = ::pread(mFd, dst, size, off_t(at));
+            if (n < 0 && errno == EINTR) continue;
+            if (n < 0) throw fileError(mLayout.dataPath, "cannot read: " + errnoText());
+            if (n == 0)
+                throw fileError(mLayout.dataPath, "file ends early (at byte " + std::to_string(at) +
+                                                      ", inside the voxel data)");
+            dst += n;
+            at += std::uint64_t(n);
+            size -= std::size_t(n);
+        }
+    }
+
+    void gzipRead(unsigned char* dst, std::size_t size, bool inSkip = false) {
+        while (size > 0) {
+            unsigned step = unsigned(std::min<std::size_t>(size, 1u << 30));
+            int n = gzread(mGz, dst, step);
+            if (n < 0) {
+                int code = Z_OK;
+                throw fileError(mLayout.dataPath, std::string("gzip data is corrupt (") + gzerror(mGz, &code) + ")");
+            }
+            if (n == 0) {
+                int code = Z_OK;
+                const char* message = gzerror(mGz, &code);
+                if (code != Z_OK && code != Z_BUF_ERROR)
+                    throw fileError(mLayout.dataPath, std::string("gzip data is corrupt (") + message + ")");
+                throw fileError(mLayout.dataPath,
+                                inSkip ? std::string("gzip stream ends before the voxel data")
+                                       : "gzip stream ends early (after " + std::to_string(mPos) + " of " +
+                                             std::to_string(mLayout.dataBytes()) + " bytes of voxel data)");
+            }
+            dst += n;
+            mPos += std::uint64_t(n);
+            size -= std::size_t(n);
+        }
+    }
+
+    const VoxelLayout& mLayout;
+    int mFd = -1;
+    gzFile mGz = nullptr;
+    std::uint64_t mPos = 0;
+    unsigned char mScratch[1 << 16];
+};
+
+template <typename T>
+inline T load(const unsigned char* p, bool swap) {
+    T v;
+    if constexpr (sizeof(T) == 1) {
+        std::memcpy(&v, p, 1);
+    } else if constexpr (sizeof(T) == 2) {
+        std::uint16_t u;
+        std::memcpy(&u, p, 2);
+        if (swap) u = __builtin_bswap16(u);
+        std::memcpy(&v, &u, 2);
+    } else {
+        std::uint32_t u;
+        std::memcpy(&u, p, 4);
+        if (swap) u = __builtin_bswap32(u);
+        std::memcpy(&v, &u, 4);
+    }
+    return v;
+}
+
+class LayoutSource final : public VolumeSource {
+public:
+    explicit LayoutSource(const VoxelLayout& layout) : mLayout(layout) {
+        checkLayout();
+        mInfo = buildInfo();
+        mStream = std::make_unique<VoxelStream>(mLayout);
+        if (mLayout.type == FileType::Float32) floatPrePass();
+        mInfo.mapping = buildMapping();
+        validate(mInfo, mLayout.path);
+    }
+
+    const VolumeInfo& info() const override { return mInfo; }
+
+    void readSlices(std::int64_t z0, std::int64_t count, std::uint16_t* out) override {
+        if (z0 < 0 || count < 0 || z0 + count > mInfo.dims[2])
+            throw fileError(mLayout.path, "slices " + std::to_string(z0) + ".." + std::to_string(z0 + count) +
+                                              " are outside the volume (depth " +
+                                              std::to_string(mInfo.dims[2]) + ")");
+        std::uint64_t first = std::uint64_t(z0 * mInfo.sliceVoxels());
+        std::uint64_t total = std::uint64_t(count * mInfo.sliceVoxels());
+        forEachChunk(first, total, [&](const unsigned char* bytes, std::uint64_t index, std::size_t n) {
+            convert(bytes, index, n, out + (index - first));
+        });
+    }
+
+    void rewind() override {} // positions are explicit: the stream reopens itself to go back
+
+    std::uint64_t sourceBytes() const override { return mSourceBytes; }
+
+private:
+    // Everything a header may lie about is checked here, before the caller allocates slabs.
+    void checkLayout() {
+        VolumeInfo probe = mLayout.info;
+        probe.storedBits = 16;
+        probe.mapping = ValueMapping{};
+        validate(probe, mLayout.path);
+        if (!std::isfinite(mLayout.fileSlope) || !std::isfinite(mLayout.fileIntercept) || mLayout.fileSlope == 0)
+            throw fileError(mLayout.path, "rescale slope/intercept must be finite with a non-zero slope");
+        const bool label = mLayout.info.kind == VolumeKind::Label;
+        if (!label && (mLayout.type == FileType::UInt32 || mLayout.type == FileType::Int32))
+            throw fileError(mLayout.path, std::string(toString(mLayout.type)) +
+                                              " voxels are supported for label volumes only (try --kind label)");
+        const std::uint64_t fileSize = regularFileSize(mLayout.dataPath);
+        const std::uint64_t need = mLayout.dataBytes();
+        if (mLayout.dataOffset > fileSize)
+            throw fileError(mLayout.path, "voxel data offset " + std::to_string(mLayout.dataOffset) +
+                                              " is past the end of the file (" + std::to_string(fileSize) +
+                                              " bytes)");
+        if (mLayout.encoding == Encoding::Raw) {
+            if (need > fileSize - mLayout.dataOffset)
+                throw fileError(mLayout.dataPath,
+                                "header says " + std::to_string(need) + " bytes of voxel data from offset " +
+                                    std::to_string(mLayout.dataOffset) + " but the file has only " +
+                                    std::to_string(fileSize) + " bytes (truncated file or wrong header)");
+            mSourceBytes = need;
+            return;
+        }
+        if (!hasGzipMagic(mLayout.dataPath, mLayout.dataOffset))
+            throw fileError(mLayout.dataPath, "encoding is gzip but the data is not a gzip stream");
+        const std::uint64_t compressed = fileSize - mLayout.dataOffset;
+        if (need + mLayout.streamSkip > compressed * kMaxDeflateRatio + 1024)
+            throw fileError(mLayout.dataPath,
+                            "header says " + std::to_string(need) + " bytes of voxel data but a gzip stream of " +
+                                std::to_string(compressed) + " bytes cannot hold that many (wrong header?)");
+        mSourceBytes = compressed;
+    }
+
+    VolumeInfo buildInfo() const {
+        VolumeInfo info = mLayout.info;
+        const bool label = info.kind == VolumeKind::Label;
+        switch (mLayout.type) {
+        case FileType::UInt8: info.sourceType = VoxelType::UInt8; break;
+        case FileType::Int8: info.sourceType = VoxelType::Int8; break;
+        case FileType::UInt16: info.sourceType = VoxelType::UInt16; break;
+        case FileType::Int16: info.sourceType = VoxelType::Int16; break;
+        case FileType::Float32: info.sourceType = VoxelType::Float32; break;
+        // VoxelType has no 32-bit integers; such label volumes hold uint16 labels once read.
+        case FileType::UInt32:
+        case FileType::Int32: info.sourceType = VoxelType::UInt16; break;
+        }
+        info.sourceOrder = mLayout.order;
+        info.storedBits = bytesPerVoxel(mLayout.type) == 1 ? 8 : 16;
+        if (label) info.mapping.unit.clear();
+        return info;
+    }
+
+    ValueMapping buildMapping() const {
+        ValueMapping m;
+        m.unit = mInfo.mapping.unit;
+        if (mInfo.kind == VolumeKind::Label) return m;
+        const double s = mLayout.fileSlope, i = mLayout.fileIntercept;
+        m.slope = s;
+        m.intercept = i;
+        switch (mLayout.type) {
+        case FileType::Int8: m.intercept = i - 128.0 * s; break;
+        case FileType::Int16: m.intercept = i - 32768.0 * s; break;
+        case FileType::Float32:
+            m.intercept = s * double(mMin) + i;
+            if (mMax > mMin) m.slope = s * (double(mMax) - double(mMin)) / 65535.0;
+            break;
+        default: break;
+        }
+        return m;
+    }
+
+    // Float data needs its range before the first stored value can be computed; float labels must
+    // be integers, which this pass checks too.
+    void floatPrePass() {
+        bool any = false;
+        float lo = 0, hi = 0;
+        const bool label = mInfo.kind == VolumeKind::Label;
+        const bool swap = (mLayout.order == ByteOrder::Little) != kHostLittle;
+        forEachChunk(0, std::uint64_t(mInfo.voxelCount()),
+                     [&](const unsigned char* bytes, std::uint64_t index, std::size_t n) {
+                         for (std::size_t k = 0; k < n; ++k) {
+                             float v = load<float>(bytes + 4 * k, swap);
+                             if (label) {
+                                 if (!(v >= 0 && v <= 65535 && v == std::floor(v))) badLabel(v, index + k);
+                                 continue;
+                             }
+                             if (!std::isfinite(v)) continue;
+                             if (!any) lo = hi = v;
+                             any = true;
+                             lo = std::min(lo, v);
+                             hi = std::max(hi, v);
+                         }
+                     });
+        mMin = lo;
+        mMax = hi;
+        mFloatScale = hi > lo ? 65535.0 / (double(hi) - double(lo)) : 0.0;
+    }
+
+    template <typename Fn>
+    void forEachChunk(std::uint64_t firstVoxel, std::uint64_t voxels, Fn&& fn) {
+        const std::size_t bpv = std::size_t(bytesPerVoxel(mLayout.type));
+        for (std::uint64_t done = 0; done < voxels;) {
+            std::size_t n = std::size_t(std::min<std::uint64_t>(kChunkVoxels, voxels - done));
+            mChunk.resize(n * bpv);
+            mStream->read((firstVoxel + done) * bpv, mChunk.data(), n * bpv);
+            fn(mChunk.data(), firstVoxel + done, n);
+            done += n;
+        }
+    }
+
+    [[noreturn]] void badLabel(double value, std::uint64_t index) const {
+        const std::uint64_t sx = std::uint64_t(mInfo.dims[0]), sxy = std::uint64_t(mInfo.sliceVoxels());
+        char text[64];
+        std::snprintf(text, sizeof text, "%.9g", value);
+        throw fileError(mLayout.path, std::string("label value ") + text + " at voxel (" +
+                                          std::to_string(index % sx) + "," + std::to_string(index % sxy / sx) +
+                                          "," + std::to_string(index / sxy) +
+                                          ") is not an integer in 0..65535");
+    }
+
+    template <typename T, typename Map>
+    void convertAs(const unsigned char* bytes, std::uint64_t index, std::size_t n, std::uint16_t* out, Map map) {
+        const bool swap = (mLayout.order == ByteOrder::Little) != kHostLittle;
+        for (std::size_t k = 0; k < n; ++k) out[k] = map(load<T>(bytes + sizeof(T) * k, swap), index + k);
+    }
+
+    void convert(const unsigned char* bytes, std::uint64_t index, std::size_t n, std::uint16_t* out) {
+        const bool label = mInfo.kind == VolumeKind::Label;
+        auto checked = [this](auto v, std::uint64_t at) -> std::uint16_t {
+            if constexpr (std::is_signed_v<decltype(v)>) {
+                if (v < 0) badLabel(double(v), at);
+            }
+            if constexpr (sizeof(v) > 2) {
+                if (v > 65535) badLabel(double(v), at);
+            }
+            return std::uint16_t(v);
+        };
+        switch (mLayout.type) {
+        case FileType::UInt8:
+            convertAs<std::uint8_t>(bytes, index, n, out, [](std::uint8_t v, std::uint64_t) { return v; });
+            break;
+        case FileType::UInt16:
+            convertAs<std::uint16_t>(bytes, index, n, out, [](std::uint16_t v, std::uint64_t) { return v; });
+            break;
+        case FileType::Int8:
+            if (label) convertAs<std::int8_t>(bytes, index, n, out, checked);
+            else convertAs<std::int8_t>(bytes, index, n, out,
+                                        [](std::int8_t v, std::uint64_t) { return std::uint16_t(v + 128); });
+            break;
+        case FileType::Int16:
+            if (label) convertAs<std::int16_t>(bytes, index, n, out, checked);
+            else convertAs<std::int16_t>(bytes, index, n, out,
+                                         [](std::int16_t v, std::uint64_t) { return std::uint16_t(v + 32768); });
+            break;
+        case FileType::UInt32: convertAs<std::uint32_t>(bytes, index, n, out, checked); break;
+        case FileType::Int32: convertAs<std::int32_t>(bytes, index, n, out, checked); break;
+        case FileType::Float32:
+            if (label) {
+                convertAs<float>(bytes, index, n, out, [this](float v, std::uint64_t at) {
+                    if (!(v >= 0 && v <= 65535 && v == std::floor(v))) badLabel(double(v), at);
+                    return std::uint16_t(v);
+                });
+            } else {
+                const double lo = mMin, scale = mFloatScale;
+                convertAs<float>(bytes, index, n, out, [lo, scale](float v, std::uint64_t) {
+                    double s = std::round((double(v) - lo) * scale);
+                    if (!(s > 0)) return std::uint16_t(0); // NaN and -inf too
+                    return s >= 65535.0 ? std::uint16_t(65535) : std::uint16_t(s);
+                });
+            }
+            break;
+        }
+    }
+
+    VoxelLayout mLayout;
+    VolumeInfo mInfo;
+    std::unique_ptr<VoxelStream> mStream;
+    std::vector<unsigned char> mChunk;
+    std::uint64_t mSourceBytes = 0;
+    float mMin = 0, mMax = 0;
+    double mFloatScale = 0;
+};
+
+} // namespace
+
+VolumeSourcePtr openLayout(const VoxelLayout& layout) { return std::make_unique<LayoutSource>(layout); }
+
+} // namespace svr

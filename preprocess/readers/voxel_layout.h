@@ -1,0 +1,48 @@
+// What every header parser produces: where a volume's voxels are and how they are encoded. One
+// VolumeSource (readers/layout_source.h) streams any layout, so raw, NRRD and NIfTI share a
+// single data path.
+//
+//   file  [ ... dataOffset bytes ... | voxel stream .................................. ]
+//                                    raw: the voxels start here
+//                                    gzip: a gzip stream starts here; its decompressed bytes
+//                                    hold `streamSkip` bytes to ignore, then the voxels
+#pragma once
+
+#include <cstdint>
+#include <string>
+
+#include "volume/volume_info.h"
+
+namespace svr {
+
+// Types a file may hold. 32-bit integers are accepted for label volumes only.
+enum class FileType { UInt8, Int8, UInt16, Int16, UInt32, Int32, Float32 };
+enum class Encoding { Raw, Gzip };
+
+const char* toString(FileType type);
+const char* toString(Encoding encoding);
+int bytesPerVoxel(FileType type);
+
+struct VoxelLayout {
+    std::string path;         // the file the user named (errors name it)
+    std::string format;       // "raw", "nrrd", "nifti-1"
+    std::string dataPath;     // the file holding the voxels (== path unless detached)
+    std::uint64_t dataOffset = 0;
+    std::uint64_t streamSkip = 0; // gzip only: decompressed bytes before the voxels
+    Encoding encoding = Encoding::Raw;
+    FileType type = FileType::UInt8;
+    ByteOrder order = ByteOrder::Little;
+    // real = fileSlope * fileValue + fileIntercept (NRRD svr_rescale_*, NIfTI scl_slope/inter).
+    // An NRRD written by svr holds stored values, so its slope/intercept are already folded.
+    double fileSlope = 1.0;
+    double fileIntercept = 0.0;
+    // dims, spacing, origin, directions, kind, labels, name and unit; the source fills in
+    // sourceType, sourceOrder, storedBits and the folded mapping.
+    VolumeInfo info;
+
+    std::uint64_t dataBytes() const {
+        return std::uint64_t(info.voxelCount()) * std::uint64_t(bytesPerVoxel(type));
+    }
+};
+
+} // namespace svr
