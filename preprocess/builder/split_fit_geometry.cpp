@@ -1,0 +1,118 @@
+// The cube-plane formulas: with a = |n| (all components >= 0 after mirroring the axes) and
+// q = mirrored p + 1/2 in [0, 1]^3, the region { a.q <= t } of the unit cube has, by
+// inclusion-exclusion over the 8 vertices v (signs s_v = (-1)^|v|, Pi = a0 a1 a2),
+//   volume        V   = 1 / (6 Pi)      sum s_v (t - a.v)+^3
+//   moment        M_k = 1 / (24 Pi a_k) sum s_v (t - a.v)+^4 + 1 / (6 Pi) sum s_v v_k (t - a.v)+^3
+//   section area  A   = 1 / (2 Pi)      sum s_v (t - a.v)+^2      (= dV / dt)
+// (M_k follows from dV/da_k = -dM_k/dt). The sums cancel strongly when a component is small,
+// so they run in double, always on the smaller side of the cut, with components clamped to
+// kMinComponent; the clamp tilts the plane by at most 5e-5 rad, far below the codec's 0.15 deg.
+#include "builder/split_fit_geometry.h"
+
+#include <cmath>
+
+namespace svr {
+namespace {
+
+constexpr double kMinComponent = 5e-5;
+
+struct Mirrored {
+    double a[3];
+    double sign[3];
+    double sum;
+    double product;
+};
+
+Mirrored mirror(Vec3 n) {
+    const double len = std::sqrt(double(n.x) * n.x + double(n.y) * n.y + double(n.z) * n.z);
+    Mirrored m{};
+    m.sum = 0.0;
+    m.product = 1.0;
+    for (int k = 0; k < 3; ++k) {
+        const double c = double(n[k]) / len;
+        m.sign[k] = c >= 0.0 ? 1.0 : -1.0;
+        m.a[k] = std::fmax(std::fabs(c), kMinComponent);
+        m.sum += m.a[k];
+        m.product *= m.a[k];
+    }
+    return m;
+}
+
+inline double cube(double x) { return x * x * x; }
+
+// Volume and moments (in q) of { a.q <= t } for 0 <= t <= sum / 2.
+void lowerRegion(const Mirrored& m, double t, double& volume, double moment[3]) {
+    double v3 = 0.0, v4 = 0.0, vk[3] = {0.0, 0.0, 0.0};
+    for (int corner = 0; corner < 8; ++corner) {
+        const int b0 = corner & 1, b1 = (corner >> 1) & 1, b2 = (corner >> 2) & 1;
+        const double r = t - (b0 * m.a[0] + b1 * m.a[1] + b2 * m.a[2]);
+        if (r <= 0.0) continue;
+        const double sign = ((b0 + b1 + b2) & 1) ? -1.0 : 1.0;
+        const double r3 = sign * cube(r);
+        v3 += r3;
+        v4 += r3 * r;
+        if (b0) vk[0] += r3;
+        if (b1) vk[1] += r3;
+        if (b2) vk[2] += r3;
+    }
+    volume = v3 / (6.0 * m.product);
+    for (int k = 0; k < 3; ++k)
+        moment[k] = v4 / (24.0 * m.product * m.a[k]) + vk[k] / (6.0 * m.product);
+}
+
+} // namespace
+
+CubeCut cutUnitCube(Vec3 n, float d) {
+    CubeCut cut;
+    if (!(dot(n, n) > 0.f)) return cut;
+    const Mirrored m = mirror(n);
+    const double len = std::sqrt(double(dot(n, n)));
+    const double t = double(d) / len + 0.5 * m.sum; // front side: a.q > t
+    if (t <= 0.0) return cut;
+    if (t >= m.sum) {
+        cut.frontVolume = 0.0;
+        return cut;
+    }
+    double small = 0.0, moment[3];
+    double frontMoment[3], backMoment[3];
+    if (t <= 0.5 * m.sum) {
+        lowerRegion(m, t, small, moment); // the back side, directly
+        cut.frontVolume = 1.0 - small;
+        for (int k = 0; k < 3; ++k) {
+            backMoment[k] = moment[k];
+            frontMoment[k] = 0.5 - moment[k];
+        }
+    } else {
+        lowerRegion(m, m.sum - t, small, moment); // the front side, in q' = 1 - q
+        cut.frontVolume = small;
+        for (int k = 0; k < 3; ++k) {
+            frontMoment[k] = small - moment[k];
+            backMoment[k] = 0.5 - frontMoment[k];
+        }
+    }
+    const double frontVolume = cut.frontVolume, backVolume = 1.0 - frontVolume;
+    for (int k = 0; k < 3; ++k) {
+        // Centroids in p; a vanishing part keeps a finite centroid clamped into the cube.
+        const double cf = frontVolume > 1e-12 ? frontMoment[k] / frontVolume : 0.5;
+        const double cb = backVolume > 1e-12 ? backMoment[k] / backVolume : 0.5;
+        cut.frontCentroid[k] = float(m.sign[k] * (std::fmin(std::fmax(cf, 0.0), 1.0) - 0.5));
+        cut.backCentroid[k] = float(m.sign[k] * (std::fmin(std::fmax(cb, 0.0), 1.0) - 0.5));
+    }
+    return cut;
+}
+
+float centralSectionArea(Vec3 n) {
+    if (!(dot(n, n) > 0.f)) return 1.f;
+    const Mirrored m = mirror(n);
+    const double t = 0.5 * m.sum;
+    double sum = 0.0;
+    for (int corner = 0; corner < 8; ++corner) {
+        const int b0 = corner & 1, b1 = (corner >> 1) & 1, b2 = (corner >> 2) & 1;
+        const double r = t - (b0 * m.a[0] + b1 * m.a[1] + b2 * m.a[2]);
+        if (r <= 0.0) continue;
+        sum += (((b0 + b1 + b2) & 1) ? -1.0 : 1.0) * r * r;
+    }
+    return float(sum / (2.0 * m.product));
+}
+
+} // namespace svr
