@@ -235,6 +235,8 @@ VoxelLayout niftiLayout(const std::string& path, bool noLabels) {
     const std::uint64_t fileSize = regularFileSize(path);
     const bool gz = hasGzipMagic(path);
     const std::string head = gz ? readGzipPrefix(path, 0, kNiftiHeaderBytes) : readFileBytes(path, 0, kNiftiHeaderBytes);
+    if (gz && head.size() < kNiftiHeaderBytes)
+        throw fileError(path, "gzip stream ends inside the NIfTI header (truncated file?)");
     const NiftiHeader h = parseNiftiHeader(head, path);
 
     VoxelLayout layout;

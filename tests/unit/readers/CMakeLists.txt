@@ -1,0 +1,3 @@
+svr_test(readers_test
+    SOURCES test_files.cpp raw_reader_test.cpp nrrd_reader_test.cpp nifti_reader_test.cpp bad_input_test.cpp nrrd_writer_test.cpp
+    LIBS svr::readers svr::dep_zlib)

@@ -1,0 +1,141 @@
+// Raw input: every voxel type, both byte orders, plain and gzip files, offsets, slab sizes.
+#include <gtest/gtest.h>
+
+#include <cmath>
+
+#include "core/error.h"
+#include "readers/open_volume.h"
+#include "test_files.h"
+
+namespace svr {
+namespace {
+
+using test::encode;
+using test::readAll;
+
+constexpr std::int64_t W = 7, H = 5, D = 6, N = W * H * D;
+
+// Deterministic values spread over the type's range (including its extremes).
+template <typename T>
+std::vector<T> sampleValues(double lo, double hi) {
+    std::vector<T> v(N);
+    for (std::int64_t i = 0; i < N; ++i) v[std::size_t(i)] = T(lo + (hi - lo) * double((i * 37) % N) / double(N - 1));
+    return v;
+}
+
+OpenOptions rawOptions(VoxelType type, ByteOrder order) {
+    OpenOptions o;
+    o.rawDims = {{W, H, D}};
+    o.rawType = type;
+    o.rawOrder = order;
+    o.rawSpacing = {{0.5, 0.75, 2.0}};
+    return o;
+}
+
+template <typename T>
+void checkType(VoxelType type, const std::vector<T>& values, const std::vector<std::uint16_t>& expected,
+               int storedBits) {
+    test::TempFolder dir;
+    for (bool big : {false, true}) {
+        for (bool gz : {false, true}) {
+            SCOPED_TRACE(std::string(toString(type)) + (big ? " big" : " little") + (gz ? " gzip" : " raw"));
+            const std::string path = dir.file(std::string("v") + (big ? "b" : "l") + (gz ? ".raw.gz" : ".raw"));
+            std::string bytes = encode(values, big);
+            test::writeFile(path, gz ? test::gzip(bytes) : bytes);
+            auto source = openVolume(path, rawOptions(type, big ? ByteOrder::Big : ByteOrder::Little));
+            const VolumeInfo& info = source->info();
+            EXPECT_EQ(info.dims, (std::array<std::int64_t, 3>{{W, H, D}}));
+            EXPECT_EQ(info.spacing, (std::array<double, 3>{{0.5, 0.75, 2.0}}));
+            EXPECT_EQ(info.sourceType, type);
+            EXPECT_EQ(info.storedBits, storedBits);
+            EXPECT_EQ(readAll(*source), expected);
+        }
+    }
+}
+
+TEST(RawReader, UInt8IsStoredAsIs) {
+    auto v = sampleValues<std::uint8_t>(0, 255);
+    checkType(VoxelType::UInt8, v, std::vector<std::uint16_t>(v.begin(), v.end()), 8);
+}
+
+TEST(RawReader, Int8IsShiftedBy128AndMappedBack) {
+    auto v = sampleValues<std::int8_t>(-128, 127);
+    std::vector<std::uint16_t> expected;
+    for (auto x : v) expected.push_back(std::uint16_t(x + 128));
+    checkType(VoxelType::Int8, v, expected, 8);
+    test::TempFolder dir;
+    test::writeFile(dir.file("a.raw"), encode(v, false));
+    auto source = openVolume(dir.file("a.raw"), rawOptions(VoxelType::Int8, ByteOrder::Little));
+    EXPECT_DOUBLE_EQ(source->info().mapping.toReal(0), -128.0);
+    EXPECT_DOUBLE_EQ(source->info().mapping.toReal(255), 127.0);
+}
+
+TEST(RawReader, UInt16IsStoredAsIs) {
+    auto v = sampleValues<std::uint16_t>(0, 65535);
+    checkType(VoxelType::UInt16, v, v, 16);
+}
+
+TEST(RawReader, Int16IsShiftedBy32768AndMappedBack) {
+    auto v = sampleValues<std::int16_t>(-32768, 32767);
+    std::vector<std::uint16_t> expected;
+    for (auto x : v) expected.push_back(std::uint16_t(x + 32768));
+    checkType(VoxelType::Int16, v, expected, 16);
+    test::TempFolder dir;
+    test::writeFile(dir.file("a.raw"), encode(v, false));
+    auto source = openVolume(dir.file("a.raw"), rawOptions(VoxelType::Int16, ByteOrder::Little));
+    EXPECT_DOUBLE_EQ(source->info().mapping.toReal(expected[3]), double(v[3]));
+}
+
+TEST(RawReader, Float32UsesMinMaxOfAPrePass) {
+    auto v = sampleValues<float>(-3.5, 1000.25);
+    const double lo = -3.5, hi = 1000.25;
+    std::vector<std::uint16_t> expected;
+    for (float x : v) expected.push_back(std::uint16_t(std::lround((double(x) - lo) / (hi - lo) * 65535.0)));
+    checkType(VoxelType::Float32, v, expected, 16);
+    test::TempFolder dir;
+    test::writeFile(dir.file("f.raw"), encode(v, true));
+    auto source = openVolume(dir.file("f.raw"), rawOptions(VoxelType::Float32, ByteOrder::Big));
+    EXPECT_NEAR(source->info().mapping.toReal(0), lo, 1e-9);
+    EXPECT_NEAR(source->info().mapping.toReal(65535), hi, 1e-6);
+}
+
+TEST(RawReader, OffsetSkipsAHeaderAndSlabSizesAgree) {
+    test::TempFolder dir;
+    auto v = sampleValues<std::uint16_t>(0, 60000);
+    test::writeFile(dir.file("h.raw"), std::string(100, 'x') + encode(v, false));
+    OpenOptions o = rawOptions(VoxelType::UInt16, ByteOrder::Little);
+    o.rawOffset = 100;
+    auto source = openVolume(dir.file("h.raw"), o);
+    for (std::int64_t slab : {1, 2, 4, 6}) {
+        SCOPED_TRACE(slab);
+        EXPECT_EQ(readAll(*source, slab), v);
+    }
+}
+
+TEST(RawReader, LabelKindKeepsIntegerLabels) {
+    test::TempFolder dir;
+    std::vector<std::int16_t> v(N);
+    for (std::int64_t i = 0; i < N; ++i) v[std::size_t(i)] = std::int16_t(i % 9 * 1000);
+    test::writeFile(dir.file("l.raw"), encode(v, false));
+    OpenOptions o = rawOptions(VoxelType::Int16, ByteOrder::Little);
+    o.kind = VolumeKind::Label;
+    auto source = openVolume(dir.file("l.raw"), o);
+    EXPECT_EQ(source->info().kind, VolumeKind::Label);
+    auto got = readAll(*source);
+    for (std::int64_t i = 0; i < N; ++i) EXPECT_EQ(got[std::size_t(i)], std::uint16_t(v[std::size_t(i)]));
+}
+
+TEST(RawReader, MissingDimsForHeaderlessFileIsAnError) {
+    test::TempFolder dir;
+    test::writeFile(dir.file("noheader.dat"), std::string(4096, '\x01'));
+    try {
+        openVolume(dir.file("noheader.dat"));
+        FAIL() << "expected svr::Error";
+    } catch (const Error& e) {
+        EXPECT_NE(std::string(e.what()).find("noheader.dat"), std::string::npos);
+        EXPECT_NE(std::string(e.what()).find("--raw-dims"), std::string::npos);
+    }
+}
+
+} // namespace
+} // namespace svr
