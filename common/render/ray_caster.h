@@ -1,0 +1,337 @@
+// The per-pixel ray caster shared by the CPU backend and the CUDA kernels: one trivially
+// copyable RenderFrame of plain pointers and sizes, and a functor that renders pixel i.
+//
+// Traversal: the flat cut (cut.h) front to back with a fixed-size stack (children pushed in the
+// order of the ray direction's sign octant); in each leaf an Amanatides-Woo DDA over the voxels
+// of the leaf's data grid (its own brick or an ancestor's), clipped to the leaf box. Methods:
+//   split    uniform voxel: ambient colour over [t_in, t_out]; split voxel: the plane cuts the
+//            segment at t_plane, the material the ray starts in comes first (n.d <= 0: F first),
+//            both shaded with the plane normal turned to the viewer; t_plane outside -> one.
+//   nearest  piecewise constant voxels, gradient shading from central differences.
+//   linear   trilinear samples at half-voxel steps of the data level, each integrated over its
+//            exact share of the segment (opacity correction), gradient of the trilinear cell.
+// Constant segments are integrated exactly (shading.h); rays stop at alpha >= 0.99.
+//
+// Output: rgba8 gets the colour composited over the background with straight alpha; rgbaF
+// (optional) gets the premultiplied accumulation before the background, for evaluation.
+#pragma once
+
+#include <cstdint>
+
+#include "core/hostdev.h"
+#include "core/vec.h"
+#include "octree/brick_key.h"
+#include "octree/split_voxel.h"
+#include "render/camera.h"
+#include "render/cut_node.h"
+#include "render/geometry.h"
+#include "render/shading.h"
+#include "render/transfer_function.h"
+
+namespace svr {
+
+constexpr int kTraversalStack = 8 * 20; // 7 siblings per level of kMaxLevels, plus the root
+constexpr float kTerminateAlpha = 0.99f;
+
+struct RenderFrame {
+    Camera camera;
+    TransferFunctionView tf;
+    Lighting lighting;
+    Method method = Method::Split;
+    const CutNode* nodes = nullptr;
+    int nodeCount = 0;
+    // Brick slot -> payload (cut.h slots). Split bricks for Method::Split, value bricks
+    // (with `apron` voxels on each side) for Nearest and Linear.
+    const SplitVoxel* const* splitBricks = nullptr;
+    const std::uint16_t* const* valueBricks = nullptr;
+    int brickEdge = 32;
+    int apron = 0;
+    Vec3 invSpacing{1.f, 1.f, 1.f};
+    float minSpacing = 1.f;
+    Rgba background;
+    float terminateAlpha = kTerminateAlpha;
+    std::uint8_t* rgba8 = nullptr; // width * height * 4, may be null
+    float* rgbaF = nullptr;        // width * height * 4, may be null
+};
+
+// A voxel walk over one leaf: yields (cell, t_in, t_out) in order, forward only.
+struct VoxelDda {
+    int cell[3];
+    int step[3];
+    int lo[3], hi[3]; // cell range of the leaf box in the data grid, hi exclusive
+    float t, tEnd;
+    Vec3 origin;      // data grid origin, level-0 index space
+    float size;       // data voxel side, level-0 voxels
+    bool done;
+
+    SVR_HOSTDEV void init(const IndexRay& ray, const CutNode& n, int edge, float t0, float t1) {
+        origin = n.gridOrigin;
+        size = n.cellSize;
+        t = t0;
+        tEnd = t1;
+        done = false;
+        float inv = 1.f / size;
+        Vec3 p = ray.at(t0);
+        for (int a = 0; a < 3; ++a) {
+            int l = int(floorf((n.lo[a] - origin[a]) * inv));
+            int h = int(ceilf((n.hi[a] - origin[a]) * inv));
+            lo[a] = l < 0 ? 0 : l;
+            hi[a] = h > edge ? edge : h;
+            float pa = ray.zeroAxis(a) ? ray.o[a] : p[a];
+            int c = int(floorf((pa - origin[a]) * inv));
+            cell[a] = c < lo[a] ? lo[a] : (c >= hi[a] ? hi[a] - 1 : c);
+            step[a] = ray.zeroAxis(a) ? 0 : ((ray.signMask >> a) & 1 ? -1 : 1);
+        }
+        if (lo[0] >= hi[0] || lo[1] >= hi[1] || lo[2] >= hi[2]) done = true;
+    }
+
+    // Next voxel with a non-empty segment; false when the leaf is finished.
+    SVR_HOSTDEV bool next(const IndexRay& ray, int* outCell, float& ta, float& tb) {
+        while (!done) {
+            float tn = tEnd;
+            int axis = -1;
+            for (int a = 0; a < 3; ++a) {
+                if (step[a] == 0) continue;
+                float face = origin[a] + float(cell[a] + (step[a] > 0 ? 1 : 0)) * size;
+                float tc = crossing(ray, a, face);
+                if (tc < tn) {
+                    tn = tc;
+                    axis = a;
+                }
+            }
+            ta = t;
+            tb = tn > t ? tn : t;
+            outCell[0] = cell[0];
+            outCell[1] = cell[1];
+            outCell[2] = cell[2];
+            t = tb;
+            if (axis < 0) {
+                done = true;
+            } else {
+                cell[axis] += step[axis];
+                if (cell[axis] < lo[axis] || cell[axis] >= hi[axis]) done = true;
+            }
+            if (tb > ta) return true;
+        }
+        return false;
+    }
+};
+
+struct RayCaster {
+    RenderFrame f;
+
+    SVR_HOSTDEV void operator()(int pixel) const {
+        int x = pixel % f.camera.width, y = pixel / f.camera.width;
+        Vec3 o, d;
+        f.camera.ray(x, y, o, d);
+        Rgba c = trace(o, d);
+        write(pixel, c);
+    }
+
+    SVR_HOSTDEV void write(int pixel, Rgba c) const {
+        if (f.rgbaF) {
+            float* p = f.rgbaF + 4 * std::int64_t(pixel);
+            p[0] = c.r;
+            p[1] = c.g;
+            p[2] = c.b;
+            p[3] = c.a;
+        }
+        if (f.rgba8) {
+            float rest = (1.f - c.a) * f.background.a;
+            float a = c.a + rest;
+            float r = c.r + rest * f.background.r, g = c.g + rest * f.background.g,
+                  b = c.b + rest * f.background.b;
+            float inv = a > 0.f ? 1.f / a : 0.f;
+            std::uint8_t* p = f.rgba8 + 4 * std::int64_t(pixel);
+            p[0] = toByte(r * inv);
+            p[1] = toByte(g * inv);
+            p[2] = toByte(b * inv);
+            p[3] = toByte(a);
+        }
+    }
+
+    SVR_HOSTDEV static std::uint8_t toByte(float v) {
+        return std::uint8_t(clampf(v, 0.f, 1.f) * 255.f + 0.5f);
+    }
+
+    // The premultiplied colour along one world ray (unit dir), before the background.
+    SVR_HOSTDEV Rgba trace(Vec3 worldOrigin, Vec3 worldDir) const {
+        Accumulator acc;
+        if (f.nodeCount <= 0) return acc.c;
+        IndexRay ray = IndexRay::make(worldOrigin, worldDir, f.invSpacing);
+        int stack[kTraversalStack];
+        int sp = 0;
+        stack[sp++] = 0;
+        while (sp > 0) {
+            const CutNode& n = f.nodes[stack[--sp]];
+            float t0 = 0.f, t1 = kInfinity;
+            if (!clipToBox(ray, Box{n.lo, n.hi}, t0, t1)) continue;
+            if (n.leaf) {
+                leaf(n, ray, worldDir, t0, t1, acc);
+                if (acc.c.a >= f.terminateAlpha) break;
+                continue;
+            }
+            for (int order = 7; order >= 0; --order) {
+                int c = n.child[order ^ ray.signMask];
+                if (c >= 0 && sp < kTraversalStack) stack[sp++] = c;
+            }
+        }
+        return acc.c;
+    }
+
+    SVR_HOSTDEV void leaf(const CutNode& n, const IndexRay& ray, Vec3 dir, float t0, float t1,
+                          Accumulator& acc) const {
+        if (n.slot < 0) {
+            const TfEntry& e = f.tf.lookup(float(n.uniformValue));
+            acc.add(ambientOnly(e, f.lighting), e.sigma, t1 - t0);
+            return;
+        }
+        if (f.method == Method::Split)
+            splitLeaf(n, ray, dir, t0, t1, acc);
+        else if (f.method == Method::Nearest)
+            nearestLeaf(n, ray, dir, t0, t1, acc);
+        else
+            linearLeaf(n, ray, dir, t0, t1, acc);
+    }
+
+    SVR_HOSTDEV int voxelIndex(int i, int j, int k) const {
+        int s = f.brickEdge + 2 * f.apron;
+        return ((k + f.apron) * s + (j + f.apron)) * s + (i + f.apron);
+    }
+
+    SVR_HOSTDEV void splitLeaf(const CutNode& n, const IndexRay& ray, Vec3 dir, float t0,
+                               float t1, Accumulator& acc) const {
+        const SplitVoxel* voxels = f.splitBricks[n.slot];
+        VoxelDda dda;
+        dda.init(ray, n, f.brickEdge, t0, t1);
+        int cell[3];
+        float ta, tb;
+        while (dda.next(ray, cell, ta, tb)) {
+            const SplitVoxel v = voxels[voxelIndex(cell[0], cell[1], cell[2])];
+            if (v.uniform()) {
+                const TfEntry& e = f.tf.lookup(float(v.front));
+                acc.add(ambientOnly(e, f.lighting), e.sigma, tb - ta);
+            } else {
+                splitVoxel(v, n, cell, ray, dir, ta, tb, acc);
+            }
+            if (acc.c.a >= f.terminateAlpha) return;
+        }
+    }
+
+    // One split voxel over [ta, tb]. The plane { p : dot(nv, p - c) = d } lives in the voxel's
+    // own units (side 1, index space of its level), nv pointing from B to F.
+    SVR_HOSTDEV void splitVoxel(const SplitVoxel& v, const CutNode& n, const int* cell,
+                                const IndexRay& ray, Vec3 dir, float ta, float tb,
+                                Accumulator& acc) const {
+        Vec3 nv = decodePlaneNormal(v.plane);
+        float offset = decodePlaneOffset(v.plane);
+        float inv = 1.f / n.cellSize;
+        Vec3 centre = n.gridOrigin +
+                      Vec3(float(cell[0]) + 0.5f, float(cell[1]) + 0.5f, float(cell[2]) + 0.5f) *
+                          n.cellSize;
+        float nd = dot(nv, ray.d) * inv;                       // per mm
+        float side0 = dot(nv, ray.at(ta) - centre) * inv - offset; // > 0: on the F side
+        Vec3 normal = faceViewer(normalize(nv * f.invSpacing), dir);
+        const TfEntry& ef = f.tf.lookup(float(v.front));
+        const TfEntry& eb = f.tf.lookup(float(v.back));
+        Vec3 cf = shade(ef, normal, dir, f.lighting), cb = shade(eb, normal, dir, f.lighting);
+        if (fabsf(nd) < 1e-12f) { // parallel to the plane: the side of the segment's middle
+            float mid = dot(nv, ray.at(0.5f * (ta + tb)) - centre) * inv - offset;
+            if (mid >= 0.f)
+                acc.add(cf, ef.sigma, tb - ta);
+            else
+                acc.add(cb, eb.sigma, tb - ta);
+            return;
+        }
+        bool frontFirst = nd <= 0.f;
+        float tPlane = ta - side0 / nd;
+        Vec3 c1 = frontFirst ? cf : cb, c2 = frontFirst ? cb : cf;
+        float s1 = frontFirst ? ef.sigma : eb.sigma, s2 = frontFirst ? eb.sigma : ef.sigma;
+        if (!(tPlane > ta)) {
+            acc.add(c2, s2, tb - ta);
+        } else if (!(tPlane < tb)) {
+            acc.add(c1, s1, tb - ta);
+        } else {
+            acc.add(c1, s1, tPlane - ta);
+            acc.add(c2, s2, tb - tPlane);
+        }
+    }
+
+    SVR_HOSTDEV float value(const std::uint16_t* voxels, int i, int j, int k) const {
+        int l = -f.apron, h = f.brickEdge - 1 + f.apron;
+        i = i < l ? l : (i > h ? h : i);
+        j = j < l ? l : (j > h ? h : j);
+        k = k < l ? l : (k > h ? h : k);
+        return float(voxels[voxelIndex(i, j, k)]);
+    }
+
+    // World-space shading normal from an index-space gradient; false when degenerate.
+    SVR_HOSTDEV bool gradientNormal(Vec3 g, Vec3 dir, Vec3& normal) const {
+        Vec3 w = g * f.invSpacing;
+        float l = length(w);
+        if (!(l > 1e-6f)) return false;
+        normal = faceViewer(w / l, dir);
+        return true;
+    }
+
+    SVR_HOSTDEV void nearestLeaf(const CutNode& n, const IndexRay& ray, Vec3 dir, float t0,
+                                 float t1, Accumulator& acc) const {
+        const std::uint16_t* voxels = f.valueBricks[n.slot];
+        VoxelDda dda;
+        dda.init(ray, n, f.brickEdge, t0, t1);
+        int c[3];
+        float ta, tb;
+        while (dda.next(ray, c, ta, tb)) {
+            float v = float(voxels[voxelIndex(c[0], c[1], c[2])]);
+            const TfEntry& e = f.tf.lookup(v);
+            if (!(e.sigma > 0.f)) continue;
+            Vec3 g(value(voxels, c[0] + 1, c[1], c[2]) - value(voxels, c[0] - 1, c[1], c[2]),
+                   value(voxels, c[0], c[1] + 1, c[2]) - value(voxels, c[0], c[1] - 1, c[2]),
+                   value(voxels, c[0], c[1], c[2] + 1) - value(voxels, c[0], c[1], c[2] - 1));
+            Vec3 normal;
+            Vec3 color = gradientNormal(g, dir, normal) ? shade(e, normal, dir, f.lighting)
+                                                        : ambientOnly(e, f.lighting);
+            acc.add(color, e.sigma, tb - ta);
+            if (acc.c.a >= f.terminateAlpha) return;
+        }
+    }
+
+    SVR_HOSTDEV void linearLeaf(const CutNode& n, const IndexRay& ray, Vec3 dir, float t0,
+                                float t1, Accumulator& acc) const {
+        const std::uint16_t* voxels = f.valueBricks[n.slot];
+        float step = 0.5f * n.cellSize * f.minSpacing; // half a data voxel, in mm
+        int count = int(ceilf((t1 - t0) / step));
+        if (count < 1) count = 1;
+        float dt = (t1 - t0) / float(count);
+        float inv = 1.f / n.cellSize;
+        for (int s = 0; s < count; ++s) {
+            float t = t0 + (float(s) + 0.5f) * dt;
+            Vec3 q = (ray.at(t) - n.gridOrigin) * inv - Vec3(0.5f); // voxel centres at integers
+            int i0 = int(floorf(q.x)), j0 = int(floorf(q.y)), k0 = int(floorf(q.z));
+            float fx = q.x - float(i0), fy = q.y - float(j0), fz = q.z - float(k0);
+            float c000 = value(voxels, i0, j0, k0), c100 = value(voxels, i0 + 1, j0, k0);
+            float c010 = value(voxels, i0, j0 + 1, k0), c110 = value(voxels, i0 + 1, j0 + 1, k0);
+            float c001 = value(voxels, i0, j0, k0 + 1), c101 = value(voxels, i0 + 1, j0, k0 + 1);
+            float c011 = value(voxels, i0, j0 + 1, k0 + 1);
+            float c111 = value(voxels, i0 + 1, j0 + 1, k0 + 1);
+            float x00 = c000 + (c100 - c000) * fx, x10 = c010 + (c110 - c010) * fx;
+            float x01 = c001 + (c101 - c001) * fx, x11 = c011 + (c111 - c011) * fx;
+            float y0 = x00 + (x10 - x00) * fy, y1 = x01 + (x11 - x01) * fy;
+            float v = y0 + (y1 - y0) * fz;
+            const TfEntry& e = f.tf.lookup(v);
+            if (!(e.sigma > 0.f)) continue;
+            // Gradient of the trilinear cell itself: no extra fetches.
+            float dx0 = (c100 - c000) + ((c110 - c010) - (c100 - c000)) * fy;
+            float dx1 = (c101 - c001) + ((c111 - c011) - (c101 - c001)) * fy;
+            float dy0 = x10 - x00, dy1 = x11 - x01;
+            Vec3 g(dx0 + (dx1 - dx0) * fz, dy0 + (dy1 - dy0) * fz, y1 - y0);
+            Vec3 normal;
+            Vec3 color = gradientNormal(g, dir, normal) ? shade(e, normal, dir, f.lighting)
+                                                        : ambientOnly(e, f.lighting);
+            acc.add(color, e.sigma, dt);
+            if (acc.c.a >= f.terminateAlpha) return;
+        }
+    }
+};
+
+} // namespace svr

@@ -1,0 +1,99 @@
+#include "render/renderer.h"
+
+#include <cmath>
+
+#include <nlohmann/json.hpp>
+
+#include "core/error.h"
+#include "render/cpu_renderer.h"
+#include "render/presets.h"
+
+#if defined(SVR_WITH_CUDA_RENDERER)
+namespace svr::cuda {
+// Defined by the CUDA backend (common/cuda/); linked into svr_render when it exists.
+std::unique_ptr<Renderer> makeCudaRenderer();
+} // namespace svr::cuda
+#endif
+
+namespace svr {
+
+std::unique_ptr<Renderer> makeRenderer(const std::string& backend, unsigned threads) {
+    if (backend == "cpu") return std::make_unique<CpuRenderer>(threads);
+    if (backend == "cuda") {
+        // The single registration point of the CUDA backend.
+#if defined(SVR_WITH_CUDA_RENDERER)
+        return cuda::makeCudaRenderer();
+#else
+        throw Error("backend 'cuda' is not available: this build has no CUDA renderer "
+                    "(configure with -DSVR_ENABLE_CUDA=ON on a machine with nvcc, or use "
+                    "--backend cpu)");
+#endif
+    }
+    throw Error("unknown render backend '" + backend + "' (use cpu or cuda)");
+}
+
+namespace {
+bool finite(float v) { return std::isfinite(v); }
+} // namespace
+
+void validate(const View& v, const char* what) {
+    validate(v.camera, what);
+    if (v.width < 1 || v.height < 1 || v.width > kMaxImageSide || v.height > kMaxImageSide)
+        throw fileError(what, "image size " + std::to_string(v.width) + "x" +
+                                  std::to_string(v.height) + " is outside 1x1..4096x4096");
+    if (!finite(v.tolerance) || v.tolerance < 0.f)
+        throw fileError(what, "tolerance must be a finite number >= 0");
+    const Lighting& l = v.lighting;
+    for (float x : {l.ambient, l.diffuse, l.specular, l.shininess})
+        if (!finite(x) || x < 0.f) throw fileError(what, "lighting terms must be finite and >= 0");
+    for (float x : {v.background.r, v.background.g, v.background.b, v.background.a})
+        if (!finite(x) || x < 0.f || x > 1.f)
+            throw fileError(what, "background components must be in [0, 1]");
+    if (v.clip) {
+        for (int a = 0; a < 3; ++a)
+            if (!finite(v.clipBox.lo[a]) || !finite(v.clipBox.hi[a]) ||
+                !(v.clipBox.lo[a] < v.clipBox.hi[a]))
+                throw fileError(what, "clip box must be finite with min < max on every axis");
+    }
+}
+
+View defaultView(const VolumeInfo& volume) {
+    View view;
+    Vec3 extent;
+    for (int a = 0; a < 3; ++a) extent[a] = float(double(volume.dims[a]) * volume.spacing[a]);
+    Vec3 centre = extent * 0.5f;
+    float radius = 0.5f * length(extent);
+    view.camera.viewAngle = 30.f;
+    float distance = radius / std::sin(15.f * float(M_PI) / 180.f) * 1.02f;
+    Vec3 dir = normalize(Vec3(0.45f, -1.f, 0.35f));
+    view.camera.focalPoint = centre;
+    view.camera.position = centre + dir * distance;
+    view.camera.viewUp = Vec3(0.f, 0.f, 1.f);
+    view.camera.parallelScale = radius;
+    const char* preset = volume.kind == VolumeKind::Label ? "labels"
+                         : volume.mapping.unit == "HU"    ? "ct-bone"
+                                                          : "mri";
+    view.transferFunction = presetTransferFunction(preset);
+    return view;
+}
+
+std::string statsToJson(const RenderStats& s) {
+    nlohmann::json j;
+    j["timeMs"] = s.timeMs;
+    j["cutMs"] = s.cutMs;
+    j["fetchMs"] = s.fetchMs;
+    j["traceMs"] = s.traceMs;
+    j["tolerance"] = s.tolerance;
+    j["levelHistogram"] = s.levelHistogram;
+    j["cutNodes"] = s.cutNodes;
+    j["leaves"] = s.leaves;
+    j["bricksUsed"] = s.bricksUsed;
+    j["bricksMissing"] = s.bricksMissing;
+    j["bricksLoaded"] = s.bricksLoaded;
+    j["cutBytes"] = s.cutBytes;
+    j["bytesResident"] = s.bytesResident;
+    j["final"] = s.final;
+    return j.dump();
+}
+
+} // namespace svr

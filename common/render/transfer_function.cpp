@@ -1,0 +1,117 @@
+#include "render/transfer_function.h"
+
+#include <algorithm>
+#include <cmath>
+
+namespace svr {
+
+float sigmaFromOpacity(float opacity, float unitLengthMm) {
+    float a = std::min(std::max(opacity, 0.f), 1.f - 1e-6f);
+    return float(-std::log1p(-double(a)) / double(unitLengthMm));
+}
+
+namespace {
+
+template <class P, class F>
+auto evalCurve(const std::vector<P>& points, double x, F get) {
+    if (x <= points.front().x) return get(points.front());
+    if (x >= points.back().x) return get(points.back());
+    auto it = std::upper_bound(points.begin(), points.end(), x,
+                               [](double v, const P& p) { return v < p.x; });
+    const P& b = *it;
+    const P& a = *(it - 1);
+    double w = b.x > a.x ? (x - a.x) / (b.x - a.x) : 0.0;
+    auto va = get(a), vb = get(b);
+    return va + (vb - va) * float(w);
+}
+
+struct Rgb {
+    float r, g, b;
+    Rgb operator+(Rgb o) const { return {r + o.r, g + o.g, b + o.b}; }
+    Rgb operator-(Rgb o) const { return {r - o.r, g - o.g, b - o.b}; }
+    Rgb operator*(float s) const { return {r * s, g * s, b * s}; }
+};
+
+// A fixed, well-spread palette for labels without a colour (golden-angle hues).
+Rgb paletteColor(std::uint32_t label) {
+    double h = std::fmod(double(label) * 0.618033988749895, 1.0) * 6.0;
+    double f = h - std::floor(h);
+    float v = 0.9f, s = 0.7f;
+    float p = v * (1 - s), q = float(v * (1 - s * f)), t = float(v * (1 - s * (1 - f)));
+    switch (int(h)) {
+    case 0: return {v, t, p};
+    case 1: return {q, v, p};
+    case 2: return {p, v, t};
+    case 3: return {p, q, v};
+    case 4: return {t, p, v};
+    default: return {v, p, q};
+    }
+}
+
+} // namespace
+
+TransferFunction::TransferFunction(const TransferFunctionSpec& spec, const VolumeInfo& volume,
+                                   std::uint16_t minStored, std::uint16_t maxStored) {
+    double minSpacing = std::min({volume.spacing[0], volume.spacing[1], volume.spacing[2]});
+    float unit = float(minSpacing);
+    if (maxStored < minStored) std::swap(minStored, maxStored);
+
+    if (volume.kind == VolumeKind::Label) {
+        mLo = 0.f;
+        mScale = 1.f;
+        mEntries.resize(std::size_t(maxStored) + 1);
+        std::vector<bool> set(mEntries.size(), false);
+        auto put = [&](std::uint32_t label, Rgb c, float a) {
+            if (label >= mEntries.size() || set[label]) return;
+            mEntries[label] = TfEntry{c.r, c.g, c.b, sigmaFromOpacity(a, unit)};
+            set[label] = true;
+        };
+        for (const LabelColor& l : spec.labels) put(l.value, {l.r, l.g, l.b}, l.a);
+        for (const LabelInfo& l : volume.labels)
+            put(l.value, {l.rgba[0] / 255.f, l.rgba[1] / 255.f, l.rgba[2] / 255.f},
+                l.value == 0 ? 0.f : l.rgba[3] / 255.f * spec.labelOpacity);
+        for (std::uint32_t v = 0; v < mEntries.size(); ++v)
+            put(v, paletteColor(v), v == 0 ? 0.f : spec.labelOpacity);
+    } else {
+        std::size_t maxEntries = volume.storedBits == 8 ? 256 : 4096;
+        std::size_t n = std::min<std::size_t>(maxEntries, std::size_t(maxStored - minStored) + 1);
+        mLo = float(minStored);
+        mScale = n > 1 ? float(double(n - 1) / double(maxStored - minStored)) : 0.f;
+        double realLo = volume.mapping.toReal(minStored), realHi = volume.mapping.toReal(maxStored);
+        std::vector<ColorPoint> colors = spec.colors;
+        std::vector<OpacityPoint> opacities = spec.opacities;
+        auto byX = [](const auto& a, const auto& b) { return a.x < b.x; };
+        std::stable_sort(colors.begin(), colors.end(), byX);
+        std::stable_sort(opacities.begin(), opacities.end(), byX);
+        if (colors.empty()) colors.push_back(ColorPoint{});
+        if (opacities.empty()) {
+            opacities.push_back(OpacityPoint{colors.front().x, 0.f});
+            opacities.push_back(OpacityPoint{colors.back().x, 1.f});
+        }
+        mEntries.resize(n);
+        for (std::size_t i = 0; i < n; ++i) {
+            double stored = n > 1 ? double(minStored) + double(i) / double(mScale) : minStored;
+            double real = volume.mapping.toReal(stored);
+            double x = real;
+            if (spec.relative)
+                x = realHi != realLo ? (real - std::min(realLo, realHi)) / std::fabs(realHi - realLo)
+                                     : 0.0;
+            Rgb c = evalCurve(colors, x, [](const ColorPoint& p) { return Rgb{p.r, p.g, p.b}; });
+            float a = evalCurve(opacities, x, [](const OpacityPoint& p) { return p.a; });
+            mEntries[i] = TfEntry{c.r, c.g, c.b, sigmaFromOpacity(a, unit)};
+        }
+    }
+    mOpaquePrefix.assign(mEntries.size() + 1, 0);
+    for (std::size_t i = 0; i < mEntries.size(); ++i)
+        mOpaquePrefix[i + 1] = mOpaquePrefix[i] + (mEntries[i].sigma > 0.f ? 1u : 0u);
+}
+
+bool TransferFunction::anyOpaque(std::uint16_t minValue, std::uint16_t maxValue) const {
+    if (mEntries.empty()) return false;
+    TransferFunctionView v = view();
+    int a = v.index(float(minValue)), b = v.index(float(maxValue));
+    if (a > b) std::swap(a, b);
+    return mOpaquePrefix[std::size_t(b) + 1] - mOpaquePrefix[std::size_t(a)] > 0;
+}
+
+} // namespace svr

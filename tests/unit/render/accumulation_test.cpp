@@ -1,0 +1,189 @@
+// Analytic images: a uniform block gives alpha = 1 - exp(-sigma L) to float precision; split
+// voxels give the exact colour split, the right material for rays parallel to the plane, and
+// one material when t_plane lies outside the voxel.
+#include <gtest/gtest.h>
+
+#include <cmath>
+
+#include "render/cpu_renderer.h"
+#include "render_test_util.h"
+
+namespace svr {
+namespace {
+
+using test::MemoryProvider;
+using test::MemoryVolume;
+
+RenderResult renderFloat(MemoryProvider& p, const View& v) {
+    CpuRenderer r(2);
+    RenderOptions o;
+    o.floatImage = true;
+    return r.render(p, v, o);
+}
+
+TEST(Accumulation, UniformBlockAlphaIsExact) {
+    Vec3 spacing(2.f, 1.f, 0.5f);
+    for (bool uniformBricks : {true, false}) {
+        MemoryVolume mv;
+        mv.info = test::scalarInfo(8, 4, 4, spacing);
+        mv.brickEdge = 4;
+        mv.value = [uniformBricks](int i, int, int) {
+            return std::uint16_t(uniformBricks ? 100 : 100 + i % 2);
+        };
+        MemoryProvider p(mv);
+        for (Method m : {Method::Split, Method::Nearest, Method::Linear}) {
+            View v = test::orthoView(Vec3(-10.f, 2.f, 1.f), Vec3(0.f, 2.f, 1.f), Vec3(0, 0, 1), 0.5f, 4, 4);
+            v.transferFunction = test::constantOpacity(0.05f);
+            v.method = m;
+            v.tolerance = 0.f;
+            RenderResult r = renderFloat(p, v);
+            float expect = test::expectedAlpha(0.05f, 0.5f, 16.f); // 8 voxels of 2 mm
+            for (int i = 0; i < 16; ++i)
+                EXPECT_NEAR(r.image.rgbaF[std::size_t(4 * i + 3)], expect, 2e-6f) << toString(m);
+            // Along y: 4 voxels of 1 mm.
+            v = test::orthoView(Vec3(8.f, -5.f, 1.f), Vec3(8.f, 0.f, 1.f), Vec3(0, 0, 1), 0.5f, 4, 4);
+            v.transferFunction = test::constantOpacity(0.05f);
+            v.method = m;
+            v.tolerance = 0.f;
+            r = renderFloat(p, v);
+            expect = test::expectedAlpha(0.05f, 0.5f, 4.f);
+            for (int i = 0; i < 16; ++i)
+                EXPECT_NEAR(r.image.rgbaF[std::size_t(4 * i + 3)], expect, 2e-6f);
+        }
+    }
+}
+
+// Two materials: B = 50 (red, opacity 0.05 per voxel), F = 200 (blue, 0.1).
+TransferFunctionSpec twoMaterials() {
+    TransferFunctionSpec s;
+    s.colors = {ColorPoint{50, 1, 0, 0}, ColorPoint{200, 0, 0, 1}};
+    s.opacities = {OpacityPoint{50, 0.05f}, OpacityPoint{200, 0.1f}};
+    return s;
+}
+
+MemoryProvider splitRow(Vec3 normal, float offset) {
+    MemoryVolume mv;
+    mv.info = test::scalarInfo(8, 4, 4);
+    mv.brickEdge = 4;
+    mv.value = [](int, int, int) { return std::uint16_t(50); };
+    mv.splitOverride = [normal, offset](int level, int, int, int, SplitVoxel& out) {
+        if (level != 0) return false;
+        out = makeSplitVoxel(200, 50, normal, offset);
+        return true;
+    };
+    return MemoryProvider(mv);
+}
+
+struct Material {
+    Vec3 color;
+    float sigma;
+};
+
+// The expected premultiplied colour of a sequence of constant segments.
+Rgba compose(const std::vector<std::pair<Material, float>>& segments) {
+    double r = 0, g = 0, b = 0, a = 0;
+    for (const auto& [m, dt] : segments) {
+        double alpha = 1.0 - std::exp(-double(m.sigma) * dt);
+        double w = (1.0 - a) * alpha;
+        r += w * m.color.x;
+        g += w * m.color.y;
+        b += w * m.color.z;
+        a += w;
+    }
+    return Rgba{float(r), float(g), float(b), float(a)};
+}
+
+void expectPixel(const RenderResult& r, int pixel, Rgba e, float tol = 2e-5f) {
+    const float* p = &r.image.rgbaF[std::size_t(4 * pixel)];
+    EXPECT_NEAR(p[0], e.r, tol);
+    EXPECT_NEAR(p[1], e.g, tol);
+    EXPECT_NEAR(p[2], e.b, tol);
+    EXPECT_NEAR(p[3], e.a, tol);
+}
+
+TEST(Accumulation, PlanarInterfaceGivesTheExactColourSplit) {
+    // Plane x = centre + 0.2 in every voxel, F (blue) on the +x side.
+    MemoryProvider p = splitRow(Vec3(1, 0, 0), 0.2f);
+    Lighting l;
+    float k = l.ambient + l.diffuse; // the plane faces the ray: n.l = 1
+    float sigB = sigmaFromOpacity(0.05f, 1.f), sigF = sigmaFromOpacity(0.1f, 1.f);
+    Material red{Vec3(k + l.specular, l.specular, l.specular), sigB};
+    Material blue{Vec3(l.specular, l.specular, k + l.specular), sigF};
+    for (bool forward : {true, false}) {
+        View v = forward ? test::orthoView(Vec3(-5, 2, 2), Vec3(0, 2, 2), Vec3(0, 0, 1), 0.5f, 2, 2)
+                         : test::orthoView(Vec3(20, 2, 2), Vec3(0, 2, 2), Vec3(0, 0, 1), 0.5f, 2, 2);
+        v.transferFunction = twoMaterials();
+        v.tolerance = 0.f;
+        RenderResult r = renderFloat(p, v);
+        // The offset as the 10-bit codec stores it (within 0.0009 voxel of 0.2).
+        float d = decodePlaneOffset(encodePlane(Vec3(1, 0, 0), 0.2f));
+        EXPECT_NEAR(d, 0.2f, 1e-3f);
+        std::vector<std::pair<Material, float>> segs;
+        for (int i = 0; i < 8; ++i) {
+            // n.d > 0 (forward): B first for 0.7, then F for 0.3; backward: F 0.3, then B 0.7.
+            if (forward) {
+                segs.push_back({red, 0.5f + d});
+                segs.push_back({blue, 0.5f - d});
+            } else {
+                segs.push_back({blue, 0.5f - d});
+                segs.push_back({red, 0.5f + d});
+            }
+        }
+        Rgba e = compose(segs);
+        // The 11-bit octahedral normal tilts the plane by up to 5e-4 across a voxel: 2e-4.
+        for (int px = 0; px < 4; ++px) expectPixel(r, px, e, 2e-4f);
+    }
+}
+
+TEST(Accumulation, RayParallelToThePlaneSeesOneMaterial) {
+    // Plane y = centre: rows at y = j + 0.75 are on F, rows at j + 0.25 on B.
+    MemoryProvider p = splitRow(Vec3(0, 1, 0), 0.f);
+    View v = test::orthoView(Vec3(-5, 2, 2), Vec3(0, 2, 2), Vec3(0, 0, 1), 2.f, 1, 8);
+    v.camera.viewUp = Vec3(0, 1, 0); // image rows run along y
+    v.transferFunction = twoMaterials();
+    v.tolerance = 0.f;
+    RenderResult r = renderFloat(p, v);
+    Lighting l; // the normal is perpendicular to the ray: ambient only, no specular
+    Material red{Vec3(l.ambient, 0, 0), sigmaFromOpacity(0.05f, 1.f)};
+    Material blue{Vec3(0, 0, l.ambient), sigmaFromOpacity(0.1f, 1.f)};
+    for (int row = 0; row < 8; ++row) {
+        float y = 4.f - (float(row) + 0.5f) * 0.5f; // top row first
+        bool front = y - std::floor(y) > 0.5f;
+        expectPixel(r, row, compose({{front ? blue : red, 8.f}}));
+    }
+}
+
+TEST(Accumulation, PlaneOutsideTheSegmentGivesOneMaterial) {
+    // The plane cuts only the (+x, +y) corner of each voxel; rays at local y = -0.25 miss it.
+    MemoryProvider p = splitRow(normalize(Vec3(1, 1, 0)), 0.6f);
+    Lighting l;
+    float k = l.ambient + l.diffuse * float(M_SQRT1_2);
+    float spec = l.specular * std::pow(float(M_SQRT1_2), l.shininess);
+    Material red{Vec3(k + spec, spec, spec), sigmaFromOpacity(0.05f, 1.f)};
+    for (bool forward : {true, false}) {
+        Vec3 eye = forward ? Vec3(-5, 1.25f, 2) : Vec3(20, 1.25f, 2);
+        View v = test::orthoView(eye, Vec3(4, 1.25f, 2), Vec3(0, 0, 1), 0.5f, 1, 1);
+        v.transferFunction = twoMaterials();
+        v.tolerance = 0.f;
+        RenderResult r = renderFloat(p, v);
+        expectPixel(r, 0, compose({{red, 8.f}}), 1e-4f);
+    }
+}
+
+TEST(Accumulation, EarlyTerminationStopsAtAlpha099) {
+    MemoryVolume mv;
+    mv.info = test::scalarInfo(16, 4, 4);
+    mv.brickEdge = 4;
+    mv.value = [](int i, int, int) { return std::uint16_t(100 + i % 3); };
+    MemoryProvider p(mv);
+    View v = test::orthoView(Vec3(-5, 2, 2), Vec3(0, 2, 2), Vec3(0, 0, 1), 0.5f, 1, 1);
+    v.transferFunction = test::constantOpacity(0.9f);
+    v.tolerance = 0.f;
+    RenderResult r = renderFloat(p, v);
+    float a = r.image.rgbaF[3];
+    EXPECT_GE(a, 0.99f);
+    EXPECT_LT(a, 0.9991f); // it stopped after the voxel that crossed 0.99 (0.999 after 3)
+}
+
+} // namespace
+} // namespace svr
