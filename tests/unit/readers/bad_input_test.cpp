@@ -270,5 +270,54 @@ TEST(BadInput, ParsersSurviveEveryPrefixOfAHeader) {
     }
 }
 
+TEST(BadInput, MutatedFilesGiveDataOrSvrErrors) {
+    // Deterministic byte flips over valid files: each open and full read either works or throws
+    // svr::Error; anything else (a crash, bad_alloc, another exception) fails the test.
+    test::TempFolder dir;
+    std::vector<std::int16_t> v(120);
+    for (int i = 0; i < 120; ++i) v[std::size_t(i)] = std::int16_t(i * 50 - 3000);
+    test::NiftiSpec s;
+    s.dims[1] = 6, s.dims[2] = 4, s.dims[3] = 5;
+    s.datatype = 4;
+    s.sclSlope = 1;
+    s.sformCode = 1;
+    s.srow[0][0] = s.srow[1][1] = s.srow[2][2] = 1;
+    const std::string nii = test::niftiHeader(s) + encode(v, false);
+    const std::string nrrd = "NRRD0004\ntype: int16\ndimension: 3\nsizes: 6 4 5\nspacings: 1 1 2\n"
+                             "endian: little\nencoding: gzip\nsvr_label_3:=a|1,2,3,4\n\n" +
+                             test::gzip(encode(v, false));
+    struct Sample {
+        std::string name;
+        std::string bytes;
+    };
+    const Sample samples[] = {{"m.nii", nii}, {"m.nii.gz", test::gzip(nii)}, {"m.nrrd", nrrd}};
+    std::uint32_t seed = 12345;
+    auto next = [&seed] { return seed = seed * 1664525u + 1013904223u; };
+    int opened = 0, refused = 0;
+    for (const Sample& sample : samples) {
+        for (int round = 0; round < 150; ++round) {
+            std::string bytes = sample.bytes;
+            const int flips = 1 + int(next() % 4);
+            for (int f = 0; f < flips; ++f) {
+                // Mostly inside the header, where a wrong value changes what is read.
+                std::size_t at = next() % 4 ? next() % std::min<std::size_t>(bytes.size(), 352) : next() % bytes.size();
+                bytes[at] = char(next() >> 24);
+            }
+            const std::string path = dir.file(sample.name);
+            test::writeFile(path, bytes);
+            try {
+                auto source = openVolume(path);
+                readAll(*source, 2);
+                ++opened;
+            } catch (const Error& e) {
+                EXPECT_NE(std::string(e.what()).find(sample.name), std::string::npos) << e.what();
+                ++refused;
+            }
+        }
+    }
+    EXPECT_GT(refused, 0);
+    EXPECT_GT(opened, 0);
+}
+
 } // namespace
 } // namespace svr
