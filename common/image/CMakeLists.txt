@@ -1,0 +1,7 @@
+# PNG (libpng) and JPEG (libjpeg-turbo) encoding of rendered frames.
+add_library(svr_image STATIC
+    image.cpp)
+add_library(svr::image ALIAS svr_image)
+target_link_libraries(svr_image
+    PUBLIC svr::core
+    PRIVATE svr::dep_png svr::dep_turbojpeg svr::warnings)

@@ -1,0 +1,28 @@
+// Image encoding for svr-render and the server: PNG write/read (libpng) and JPEG encoding
+// (libjpeg-turbo) of 8-bit RGBA images, top row first, straight alpha.
+#pragma once
+
+#include <cstdint>
+#include <string>
+#include <vector>
+
+namespace svr {
+
+struct Image8 {
+    int width = 0, height = 0;
+    std::vector<std::uint8_t> rgba; // width * height * 4
+};
+
+// Encodes to PNG (RGBA, 8 bits per channel). Throws svr::Error on bad dimensions.
+std::vector<std::uint8_t> encodePng(const std::uint8_t* rgba, int width, int height);
+// Writes a PNG file atomically (temporary file renamed); svr::Error names the file on failure.
+void writePng(const std::string& path, const std::uint8_t* rgba, int width, int height);
+// Reads any PNG (grey, palette, 16-bit, with or without alpha) as RGBA8; svr::Error naming the
+// file for anything that is not a valid PNG or is larger than 16384 x 16384.
+Image8 readPng(const std::string& path);
+Image8 decodePng(const std::uint8_t* data, std::size_t size, const std::string& what);
+
+// Encodes RGB from the RGBA pixels (alpha dropped) at quality 1..100.
+std::vector<std::uint8_t> encodeJpeg(const std::uint8_t* rgba, int width, int height, int quality);
+
+} // namespace svr

@@ -1,0 +1,74 @@
+// PNG round trip, PNG rejection of bad files, JPEG encoding that decodes to the same picture.
+#include <gtest/gtest.h>
+
+#include <turbojpeg.h>
+
+#include <cstdio>
+#include <fstream>
+
+#include "core/error.h"
+#include "image/image.h"
+
+namespace svr {
+namespace {
+
+std::vector<std::uint8_t> gradient(int w, int h) {
+    std::vector<std::uint8_t> p(std::size_t(w) * h * 4);
+    for (int y = 0; y < h; ++y)
+        for (int x = 0; x < w; ++x) {
+            std::uint8_t* q = &p[std::size_t(4 * (y * w + x))];
+            q[0] = std::uint8_t(x * 255 / (w - 1));
+            q[1] = std::uint8_t(y * 255 / (h - 1));
+            q[2] = std::uint8_t((x + y) % 256);
+            q[3] = std::uint8_t(255 - x);
+        }
+    return p;
+}
+
+TEST(Png, RoundTripIsExact) {
+    auto pixels = gradient(37, 23);
+    std::string path = std::string(SVR_BINARY_DIR) + "/image_test_roundtrip.png";
+    writePng(path, pixels.data(), 37, 23);
+    Image8 back = readPng(path);
+    EXPECT_EQ(back.width, 37);
+    EXPECT_EQ(back.height, 23);
+    EXPECT_EQ(back.rgba, pixels);
+    std::remove(path.c_str());
+}
+
+TEST(Png, BadFilesAreErrors) {
+    std::string path = std::string(SVR_BINARY_DIR) + "/image_test_bad.png";
+    { std::ofstream(path) << "not a png at all"; }
+    EXPECT_THROW(readPng(path), Error);
+    auto bytes = encodePng(gradient(8, 8).data(), 8, 8);
+    bytes.resize(bytes.size() / 2); // truncated
+    EXPECT_THROW(decodePng(bytes.data(), bytes.size(), "half.png"), Error);
+    EXPECT_THROW(readPng(path + ".missing"), Error);
+    EXPECT_THROW(encodePng(nullptr, 0, 5), Error);
+    std::remove(path.c_str());
+}
+
+TEST(Jpeg, EncodesTheSamePicture) {
+    int w = 64, h = 48;
+    auto pixels = gradient(w, h);
+    auto jpeg = encodeJpeg(pixels.data(), w, h, 90);
+    ASSERT_GT(jpeg.size(), 100u);
+    EXPECT_EQ(jpeg[0], 0xFF);
+    EXPECT_EQ(jpeg[1], 0xD8);
+    tjhandle d = tjInitDecompress();
+    int jw = 0, jh = 0, sub = 0, cs = 0;
+    ASSERT_EQ(tjDecompressHeader3(d, jpeg.data(), jpeg.size(), &jw, &jh, &sub, &cs), 0);
+    EXPECT_EQ(jw, w);
+    EXPECT_EQ(jh, h);
+    std::vector<std::uint8_t> rgb(std::size_t(w) * h * 3);
+    ASSERT_EQ(tjDecompress2(d, jpeg.data(), jpeg.size(), rgb.data(), w, 0, h, TJPF_RGB, 0), 0);
+    tjDestroy(d);
+    double err = 0;
+    for (int i = 0; i < w * h; ++i)
+        for (int c = 0; c < 3; ++c) err += std::abs(int(rgb[std::size_t(3 * i + c)]) - int(pixels[std::size_t(4 * i + c)]));
+    EXPECT_LT(err / (w * h * 3), 4.0);
+    EXPECT_THROW(encodeJpeg(pixels.data(), w, h, 0), Error);
+}
+
+} // namespace
+} // namespace svr
