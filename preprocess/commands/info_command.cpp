@@ -68,8 +68,10 @@ nlohmann::json infoJson(const VoxelLayout& layout, const VolumeInfo& info, const
     j["storedBits"] = info.storedBits;
     j["mapping"] = {{"slope", m.slope}, {"intercept", m.intercept}};
     j["unit"] = m.unit;
-    j["range"] = {{"min", m.toReal(stats.minStored)}, {"max", m.toReal(stats.maxStored)},
-                  {"minStored", stats.minStored}, {"maxStored", stats.maxStored}};
+    j["range"] = {{"min", m.toReal(stats.minStored)},
+                  {"max", m.toReal(stats.maxStored)},
+                  {"minStored", stats.minStored},
+                  {"maxStored", stats.maxStored}};
     j["mean"] = m.toReal(stats.mean);
     j["distinctValues"] = stats.distinctValues;
     const auto voxels = std::uint64_t(info.voxelCount());
@@ -99,19 +101,22 @@ nlohmann::json infoJson(const VoxelLayout& layout, const VolumeInfo& info, const
 
 std::string summary(const VoxelLayout& layout, const VolumeInfo& info, const VolumeStats& stats) {
     const ValueMapping& m = info.mapping;
-    std::string s = info.name + ": " + std::to_string(info.dims[0]) + "x" + std::to_string(info.dims[1]) + "x" +
-                    std::to_string(info.dims[2]) + " " + toString(layout.type);
+    std::string s = info.name + ": " + std::to_string(info.dims[0]) + "x" +
+                    std::to_string(info.dims[1]) + "x" + std::to_string(info.dims[2]) + " " +
+                    toString(layout.type);
     if (bytesPerVoxel(layout.type) > 1) s += std::string(" ") + toString(layout.order) + "-endian";
     s += ", " + layout.format + (layout.encoding == Encoding::Gzip ? " gzip" : "");
-    s += ", spacing " + number(info.spacing[0]) + "x" + number(info.spacing[1]) + "x" + number(info.spacing[2]) +
-         " mm, " + toString(info.kind);
+    s += ", spacing " + number(info.spacing[0]) + "x" + number(info.spacing[1]) + "x" +
+         number(info.spacing[2]) + " mm, " + toString(info.kind);
     if (info.kind == VolumeKind::Scalar) {
-        s += ", range " + number(m.toReal(stats.minStored)) + ".." + number(m.toReal(stats.maxStored));
+        s += ", range " + number(m.toReal(stats.minStored)) + ".." +
+             number(m.toReal(stats.maxStored));
         if (!m.unit.empty()) s += " " + m.unit;
         s += "\n";
         return s;
     }
-    s += ", values " + std::to_string(stats.minStored) + ".." + std::to_string(stats.maxStored) + "\n";
+    s += ", values " + std::to_string(stats.minStored) + ".." + std::to_string(stats.maxStored) +
+         "\n";
     s += std::to_string(labelsPresent(stats)) + " labels";
     std::size_t shown = 0;
     for (const LabelInfo& label : info.labels) {
@@ -151,8 +156,10 @@ int infoCommand(int argc, const char* const* argv) {
     const VoxelLayout layout = probeVolume(path, options);
     VolumeSourcePtr source = openLayout(layout);
     const VolumeStats stats = computeStats(*source, true);
-    if (args.flag("summary")) std::cout << summary(layout, source->info(), stats);
-    else std::cout << infoJson(layout, source->info(), stats, source->sourceBytes()).dump(2) << "\n";
+    if (args.flag("summary"))
+        std::cout << summary(layout, source->info(), stats);
+    else
+        std::cout << infoJson(layout, source->info(), stats, source->sourceBytes()).dump(2) << "\n";
     return 0;
 }
 

@@ -55,7 +55,8 @@ bool normaliseRelative(const std::string& path, std::string& out) {
         }
     }
     out.clear();
-    for (const auto& p : parts) out += (out.empty() ? "" : "/") + p;
+    for (const auto& p : parts)
+        out += (out.empty() ? "" : "/") + p;
     return true;
 }
 
@@ -111,7 +112,8 @@ bool hasGzipMagic(const std::string& path, std::uint64_t offset) {
 
 std::string readGzipPrefix(const std::string& path, std::uint64_t offset, std::size_t maxBytes) {
     Fd fd(path);
-    if (::lseek(fd.get(), off_t(offset), SEEK_SET) < 0) throw fileError(path, "cannot seek: " + errnoText());
+    if (::lseek(fd.get(), off_t(offset), SEEK_SET) < 0)
+        throw fileError(path, "cannot seek: " + errnoText());
     gzFile gz = gzdopen(fd.get(), "rb");
     if (!gz) throw fileError(path, "cannot start reading the gzip stream");
     fd.release();
@@ -136,24 +138,28 @@ std::string confinedDataPath(const std::string& headerPath, const std::string& n
     if (name.empty()) throw fileError(headerPath, "'data file' is empty");
     const std::string folder = parentFolder(headerPath);
     const std::string realFolder = realPath(folder);
-    if (realFolder.empty()) throw fileError(headerPath, "cannot resolve the header's folder: " + errnoText());
+    if (realFolder.empty())
+        throw fileError(headerPath, "cannot resolve the header's folder: " + errnoText());
     // Lexically first, so "../x" is refused even when it does not exist; then through realpath,
     // which also catches absolute names and symbolic links that leave the folder.
     std::string candidate = name;
     if (name[0] != '/') {
         std::string normal;
         if (!normaliseRelative(name, normal) || normal.empty())
-            throw fileError(headerPath, "data file '" + name + "' is outside the header's folder (refused)");
+            throw fileError(headerPath,
+                            "data file '" + name + "' is outside the header's folder (refused)");
         candidate = folder + "/" + normal;
     }
     const std::string resolved = realPath(candidate);
     if (resolved.empty()) {
         if (name[0] == '/' && !isInside(name, realFolder))
-            throw fileError(headerPath, "data file '" + name + "' is outside the header's folder (refused)");
+            throw fileError(headerPath,
+                            "data file '" + name + "' is outside the header's folder (refused)");
         throw fileError(headerPath, "data file '" + name + "' not found: " + errnoText());
     }
     if (!isInside(resolved, realFolder))
-        throw fileError(headerPath, "data file '" + name + "' is outside the header's folder (refused)");
+        throw fileError(headerPath,
+                        "data file '" + name + "' is outside the header's folder (refused)");
     struct stat st {};
     if (::stat(resolved.c_str(), &st) != 0 || !S_ISREG(st.st_mode))
         throw fileError(headerPath, "data file '" + name + "' is not a regular file");

@@ -19,28 +19,40 @@ namespace svr {
 
 const char* toString(FileType type) {
     switch (type) {
-    case FileType::UInt8: return "uint8";
-    case FileType::Int8: return "int8";
-    case FileType::UInt16: return "uint16";
-    case FileType::Int16: return "int16";
-    case FileType::UInt32: return "uint32";
-    case FileType::Int32: return "int32";
-    case FileType::Float32: return "float32";
+    case FileType::UInt8:
+        return "uint8";
+    case FileType::Int8:
+        return "int8";
+    case FileType::UInt16:
+        return "uint16";
+    case FileType::Int16:
+        return "int16";
+    case FileType::UInt32:
+        return "uint32";
+    case FileType::Int32:
+        return "int32";
+    case FileType::Float32:
+        return "float32";
     }
     return "?";
 }
 
-const char* toString(Encoding encoding) { return encoding == Encoding::Raw ? "raw" : "gzip"; }
+const char* toString(Encoding encoding) {
+    return encoding == Encoding::Raw ? "raw" : "gzip";
+}
 
 int bytesPerVoxel(FileType type) {
     switch (type) {
     case FileType::UInt8:
-    case FileType::Int8: return 1;
+    case FileType::Int8:
+        return 1;
     case FileType::UInt16:
-    case FileType::Int16: return 2;
+    case FileType::Int16:
+        return 2;
     case FileType::UInt32:
     case FileType::Int32:
-    case FileType::Float32: return 4;
+    case FileType::Float32:
+        return 4;
     }
     return 1;
 }
@@ -124,17 +136,20 @@ private:
             int n = gzread(mGz, dst, step);
             if (n < 0) {
                 int code = Z_OK;
-                throw fileError(mLayout.dataPath, std::string("gzip data is corrupt (") + gzerror(mGz, &code) + ")");
+                throw fileError(mLayout.dataPath,
+                                std::string("gzip data is corrupt (") + gzerror(mGz, &code) + ")");
             }
             if (n == 0) {
                 int code = Z_OK;
                 const char* message = gzerror(mGz, &code);
                 if (code != Z_OK && code != Z_BUF_ERROR)
-                    throw fileError(mLayout.dataPath, std::string("gzip data is corrupt (") + message + ")");
+                    throw fileError(mLayout.dataPath,
+                                    std::string("gzip data is corrupt (") + message + ")");
                 throw fileError(mLayout.dataPath,
                                 inSkip ? std::string("gzip stream ends before the voxel data")
-                                       : "gzip stream ends early (after " + std::to_string(mPos) + " of " +
-                                             std::to_string(mLayout.dataBytes()) + " bytes of voxel data)");
+                                       : "gzip stream ends early (after " + std::to_string(mPos) +
+                                             " of " + std::to_string(mLayout.dataBytes()) +
+                                             " bytes of voxel data)");
             }
             dst += n;
             mPos += std::uint64_t(n);
@@ -149,8 +164,7 @@ private:
     unsigned char mScratch[1 << 16];
 };
 
-template <typename T>
-inline T load(const unsigned char* p, bool swap) {
+template <typename T> inline T load(const unsigned char* p, bool swap) {
     T v;
     if constexpr (sizeof(T) == 1) {
         std::memcpy(&v, p, 1);
@@ -183,14 +197,16 @@ public:
 
     void readSlices(std::int64_t z0, std::int64_t count, std::uint16_t* out) override {
         if (z0 < 0 || count < 0 || z0 + count > mInfo.dims[2])
-            throw fileError(mLayout.path, "slices " + std::to_string(z0) + ".." + std::to_string(z0 + count) +
+            throw fileError(mLayout.path, "slices " + std::to_string(z0) + ".." +
+                                              std::to_string(z0 + count) +
                                               " are outside the volume (depth " +
                                               std::to_string(mInfo.dims[2]) + ")");
         std::uint64_t first = std::uint64_t(z0 * mInfo.sliceVoxels());
         std::uint64_t total = std::uint64_t(count * mInfo.sliceVoxels());
-        forEachChunk(first, total, [&](const unsigned char* bytes, std::uint64_t index, std::size_t n) {
-            convert(bytes, index, n, out + (index - first));
-        });
+        forEachChunk(first, total,
+                     [&](const unsigned char* bytes, std::uint64_t index, std::size_t n) {
+                         convert(bytes, index, n, out + (index - first));
+                     });
     }
 
     void rewind() override {} // positions are explicit: the stream reopens itself to go back
@@ -204,24 +220,29 @@ private:
         probe.storedBits = 16;
         probe.mapping = ValueMapping{};
         validate(probe, mLayout.path);
-        if (!std::isfinite(mLayout.fileSlope) || !std::isfinite(mLayout.fileIntercept) || mLayout.fileSlope == 0)
-            throw fileError(mLayout.path, "rescale slope/intercept must be finite with a non-zero slope");
+        if (!std::isfinite(mLayout.fileSlope) || !std::isfinite(mLayout.fileIntercept) ||
+            mLayout.fileSlope == 0)
+            throw fileError(mLayout.path,
+                            "rescale slope/intercept must be finite with a non-zero slope");
         const bool label = mLayout.info.kind == VolumeKind::Label;
         if (!label && (mLayout.type == FileType::UInt32 || mLayout.type == FileType::Int32))
-            throw fileError(mLayout.path, std::string(toString(mLayout.type)) +
-                                              " voxels are supported for label volumes only (try --kind label)");
+            throw fileError(mLayout.path,
+                            std::string(toString(mLayout.type)) +
+                                " voxels are supported for label volumes only (try --kind label)");
         const std::uint64_t fileSize = regularFileSize(mLayout.dataPath);
         const std::uint64_t need = mLayout.dataBytes();
         if (mLayout.dataOffset > fileSize)
-            throw fileError(mLayout.path, "voxel data offset " + std::to_string(mLayout.dataOffset) +
-                                              " is past the end of the file (" + std::to_string(fileSize) +
-                                              " bytes)");
+            throw fileError(mLayout.path, "voxel data offset " +
+                                              std::to_string(mLayout.dataOffset) +
+                                              " is past the end of the file (" +
+                                              std::to_string(fileSize) + " bytes)");
         if (mLayout.encoding == Encoding::Raw) {
             if (need > fileSize - mLayout.dataOffset)
-                throw fileError(mLayout.dataPath,
-                                "header says " + std::to_string(need) + " bytes of voxel data from offset " +
-                                    std::to_string(mLayout.dataOffset) + " but the file has only " +
-                                    std::to_string(fileSize) + " bytes (truncated file or wrong header)");
+                throw fileError(
+                    mLayout.dataPath,
+                    "header says " + std::to_string(need) + " bytes of voxel data from offset " +
+                        std::to_string(mLayout.dataOffset) + " but the file has only " +
+                        std::to_string(fileSize) + " bytes (truncated file or wrong header)");
             mSourceBytes = need;
             return;
         }
@@ -229,9 +250,10 @@ private:
             throw fileError(mLayout.dataPath, "encoding is gzip but the data is not a gzip stream");
         const std::uint64_t compressed = fileSize - mLayout.dataOffset;
         if (need + mLayout.streamSkip > compressed * kMaxDeflateRatio + 1024)
-            throw fileError(mLayout.dataPath,
-                            "header says " + std::to_string(need) + " bytes of voxel data but a gzip stream of " +
-                                std::to_string(compressed) + " bytes cannot hold that many (wrong header?)");
+            throw fileError(mLayout.dataPath, "header says " + std::to_string(need) +
+                                                  " bytes of voxel data but a gzip stream of " +
+                                                  std::to_string(compressed) +
+                                                  " bytes cannot hold that many (wrong header?)");
         mSourceBytes = compressed;
     }
 
@@ -239,14 +261,26 @@ private:
         VolumeInfo info = mLayout.info;
         const bool label = info.kind == VolumeKind::Label;
         switch (mLayout.type) {
-        case FileType::UInt8: info.sourceType = VoxelType::UInt8; break;
-        case FileType::Int8: info.sourceType = VoxelType::Int8; break;
-        case FileType::UInt16: info.sourceType = VoxelType::UInt16; break;
-        case FileType::Int16: info.sourceType = VoxelType::Int16; break;
-        case FileType::Float32: info.sourceType = VoxelType::Float32; break;
+        case FileType::UInt8:
+            info.sourceType = VoxelType::UInt8;
+            break;
+        case FileType::Int8:
+            info.sourceType = VoxelType::Int8;
+            break;
+        case FileType::UInt16:
+            info.sourceType = VoxelType::UInt16;
+            break;
+        case FileType::Int16:
+            info.sourceType = VoxelType::Int16;
+            break;
+        case FileType::Float32:
+            info.sourceType = VoxelType::Float32;
+            break;
         // VoxelType has no 32-bit integers; such label volumes hold uint16 labels once read.
         case FileType::UInt32:
-        case FileType::Int32: info.sourceType = VoxelType::UInt16; break;
+        case FileType::Int32:
+            info.sourceType = VoxelType::UInt16;
+            break;
         }
         info.sourceOrder = mLayout.order;
         info.storedBits = bytesPerVoxel(mLayout.type) == 1 ? 8 : 16;
@@ -262,13 +296,18 @@ private:
         m.slope = s;
         m.intercept = i;
         switch (mLayout.type) {
-        case FileType::Int8: m.intercept = i - 128.0 * s; break;
-        case FileType::Int16: m.intercept = i - 32768.0 * s; break;
+        case FileType::Int8:
+            m.intercept = i - 128.0 * s;
+            break;
+        case FileType::Int16:
+            m.intercept = i - 32768.0 * s;
+            break;
         case FileType::Float32:
             m.intercept = s * double(mMin) + i;
             if (mMax > mMin) m.slope = s * (double(mMax) - double(mMin)) / 65535.0;
             break;
-        default: break;
+        default:
+            break;
         }
         return m;
     }
@@ -285,7 +324,8 @@ private:
                          for (std::size_t k = 0; k < n; ++k) {
                              float v = load<float>(bytes + 4 * k, swap);
                              if (label) {
-                                 if (!(v >= 0 && v <= 65535 && v == std::floor(v))) badLabel(v, index + k);
+                                 if (!(v >= 0 && v <= 65535 && v == std::floor(v)))
+                                     badLabel(v, index + k);
                                  continue;
                              }
                              if (!std::isfinite(v)) continue;
@@ -313,22 +353,26 @@ private:
     }
 
     [[noreturn]] void badLabel(double value, std::uint64_t index) const {
-        const std::uint64_t sx = std::uint64_t(mInfo.dims[0]), sxy = std::uint64_t(mInfo.sliceVoxels());
+        const std::uint64_t sx = std::uint64_t(mInfo.dims[0]),
+                            sxy = std::uint64_t(mInfo.sliceVoxels());
         char text[64];
         std::snprintf(text, sizeof text, "%.9g", value);
-        throw fileError(mLayout.path, std::string("label value ") + text + " at voxel (" +
-                                          std::to_string(index % sx) + "," + std::to_string(index % sxy / sx) +
-                                          "," + std::to_string(index / sxy) +
-                                          ") is not an integer in 0..65535");
+        throw fileError(mLayout.path,
+                        std::string("label value ") + text + " at voxel (" +
+                            std::to_string(index % sx) + "," + std::to_string(index % sxy / sx) +
+                            "," + std::to_string(index / sxy) + ") is not an integer in 0..65535");
     }
 
     template <typename T, typename Map>
-    void convertAs(const unsigned char* bytes, std::uint64_t index, std::size_t n, std::uint16_t* out, Map map) {
+    void convertAs(const unsigned char* bytes, std::uint64_t index, std::size_t n,
+                   std::uint16_t* out, Map map) {
         const bool swap = (mLayout.order == ByteOrder::Little) != kHostLittle;
-        for (std::size_t k = 0; k < n; ++k) out[k] = map(load<T>(bytes + sizeof(T) * k, swap), index + k);
+        for (std::size_t k = 0; k < n; ++k)
+            out[k] = map(load<T>(bytes + sizeof(T) * k, swap), index + k);
     }
 
-    void convert(const unsigned char* bytes, std::uint64_t index, std::size_t n, std::uint16_t* out) {
+    void convert(const unsigned char* bytes, std::uint64_t index, std::size_t n,
+                 std::uint16_t* out) {
         const bool label = mInfo.kind == VolumeKind::Label;
         auto checked = [this](auto v, std::uint64_t at) -> std::uint16_t {
             if constexpr (std::is_signed_v<decltype(v)>) {
@@ -341,23 +385,35 @@ private:
         };
         switch (mLayout.type) {
         case FileType::UInt8:
-            convertAs<std::uint8_t>(bytes, index, n, out, [](std::uint8_t v, std::uint64_t) { return v; });
+            convertAs<std::uint8_t>(bytes, index, n, out,
+                                    [](std::uint8_t v, std::uint64_t) { return v; });
             break;
         case FileType::UInt16:
-            convertAs<std::uint16_t>(bytes, index, n, out, [](std::uint16_t v, std::uint64_t) { return v; });
+            convertAs<std::uint16_t>(bytes, index, n, out,
+                                     [](std::uint16_t v, std::uint64_t) { return v; });
             break;
         case FileType::Int8:
-            if (label) convertAs<std::int8_t>(bytes, index, n, out, checked);
-            else convertAs<std::int8_t>(bytes, index, n, out,
-                                        [](std::int8_t v, std::uint64_t) { return std::uint16_t(v + 128); });
+            if (label)
+                convertAs<std::int8_t>(bytes, index, n, out, checked);
+            else
+                convertAs<std::int8_t>(bytes, index, n, out, [](std::int8_t v, std::uint64_t) {
+                    return std::uint16_t(v + 128);
+                });
             break;
         case FileType::Int16:
-            if (label) convertAs<std::int16_t>(bytes, index, n, out, checked);
-            else convertAs<std::int16_t>(bytes, index, n, out,
-                                         [](std::int16_t v, std::uint64_t) { return std::uint16_t(v + 32768); });
+            if (label)
+                convertAs<std::int16_t>(bytes, index, n, out, checked);
+            else
+                convertAs<std::int16_t>(bytes, index, n, out, [](std::int16_t v, std::uint64_t) {
+                    return std::uint16_t(v + 32768);
+                });
             break;
-        case FileType::UInt32: convertAs<std::uint32_t>(bytes, index, n, out, checked); break;
-        case FileType::Int32: convertAs<std::int32_t>(bytes, index, n, out, checked); break;
+        case FileType::UInt32:
+            convertAs<std::uint32_t>(bytes, index, n, out, checked);
+            break;
+        case FileType::Int32:
+            convertAs<std::int32_t>(bytes, index, n, out, checked);
+            break;
         case FileType::Float32:
             if (label) {
                 convertAs<float>(bytes, index, n, out, [this](float v, std::uint64_t at) {
@@ -387,6 +443,8 @@ private:
 
 } // namespace
 
-VolumeSourcePtr openLayout(const VoxelLayout& layout) { return std::make_unique<LayoutSource>(layout); }
+VolumeSourcePtr openLayout(const VoxelLayout& layout) {
+    return std::make_unique<LayoutSource>(layout);
+}
 
 } // namespace svr

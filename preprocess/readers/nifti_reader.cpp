@@ -43,25 +43,42 @@ private:
 
 constexpr bool kHostLittle = __BYTE_ORDER__ == __ORDER_LITTLE_ENDIAN__;
 
-std::int32_t sizeofHdr(std::string_view bytes, bool swap) { return HeaderBytes(bytes, swap).i32(0); }
+std::int32_t sizeofHdr(std::string_view bytes, bool swap) {
+    return HeaderBytes(bytes, swap).i32(0);
+}
 
 FileType niftiType(int datatype, const std::string& path) {
     switch (datatype) {
-    case 2: return FileType::UInt8;
-    case 256: return FileType::Int8;
-    case 4: return FileType::Int16;
-    case 512: return FileType::UInt16;
-    case 8: return FileType::Int32;
-    case 768: return FileType::UInt32;
-    case 16: return FileType::Float32;
-    default: break;
+    case 2:
+        return FileType::UInt8;
+    case 256:
+        return FileType::Int8;
+    case 4:
+        return FileType::Int16;
+    case 512:
+        return FileType::UInt16;
+    case 8:
+        return FileType::Int32;
+    case 768:
+        return FileType::UInt32;
+    case 16:
+        return FileType::Float32;
+    default:
+        break;
     }
-    const char* name = datatype == 64 ? " (float64)" : datatype == 128 ? " (RGB)" : datatype == 1024 ? " (int64)" : "";
-    throw fileError(path, "NIfTI datatype " + std::to_string(datatype) + name +
-                              " is not supported (uint8, int8, int16, uint16, float32; int32/uint32 for labels)");
+    const char* name = datatype == 64     ? " (float64)"
+                       : datatype == 128  ? " (RGB)"
+                       : datatype == 1024 ? " (int64)"
+                                          : "";
+    throw fileError(
+        path,
+        "NIfTI datatype " + std::to_string(datatype) + name +
+            " is not supported (uint8, int8, int16, uint16, float32; int32/uint32 for labels)");
 }
 
-double length(const std::array<double, 3>& v) { return std::sqrt(v[0] * v[0] + v[1] * v[1] + v[2] * v[2]); }
+double length(const std::array<double, 3>& v) {
+    return std::sqrt(v[0] * v[0] + v[1] * v[1] + v[2] * v[2]);
+}
 
 // Columns of a RAS matrix become unit directions in LPS; false when a column is degenerate.
 bool setDirections(NiftiHeader& h, const double m[3][3]) {
@@ -82,10 +99,12 @@ void orientation(NiftiHeader& h, const HeaderBytes& b) {
         double m[3][3];
         double offset[3];
         for (int r = 0; r < 3; ++r) {
-            for (int c = 0; c < 3; ++c) m[r][c] = b.f32(280 + std::size_t(r) * 16 + std::size_t(c) * 4);
+            for (int c = 0; c < 3; ++c)
+                m[r][c] = b.f32(280 + std::size_t(r) * 16 + std::size_t(c) * 4);
             offset[r] = b.f32(280 + std::size_t(r) * 16 + 12);
         }
-        if (setDirections(h, m) && std::isfinite(offset[0]) && std::isfinite(offset[1]) && std::isfinite(offset[2])) {
+        if (setDirections(h, m) && std::isfinite(offset[0]) && std::isfinite(offset[1]) &&
+            std::isfinite(offset[2])) {
             h.origin = {{0.0 - offset[0] + 0.0, 0.0 - offset[1] + 0.0, offset[2] + 0.0}};
             return;
         }
@@ -102,10 +121,14 @@ void orientation(NiftiHeader& h, const HeaderBytes& b) {
             qa = std::sqrt(qa);
         }
         const double qfac = b.f32(76) < 0 ? -1.0 : 1.0;
-        double m[3][3] = {{qa * qa + qb * qb - qc * qc - qd * qd, 2 * (qb * qc - qa * qd), 2 * (qb * qd + qa * qc)},
-                          {2 * (qb * qc + qa * qd), qa * qa + qc * qc - qb * qb - qd * qd, 2 * (qc * qd - qa * qb)},
-                          {2 * (qb * qd - qa * qc), 2 * (qc * qd + qa * qb), qa * qa + qd * qd - qc * qc - qb * qb}};
-        for (int r = 0; r < 3; ++r) m[r][2] *= qfac;
+        double m[3][3] = {{qa * qa + qb * qb - qc * qc - qd * qd, 2 * (qb * qc - qa * qd),
+                           2 * (qb * qd + qa * qc)},
+                          {2 * (qb * qc + qa * qd), qa * qa + qc * qc - qb * qb - qd * qd,
+                           2 * (qc * qd - qa * qb)},
+                          {2 * (qb * qd - qa * qc), 2 * (qc * qd + qa * qb),
+                           qa * qa + qd * qd - qc * qc - qb * qb}};
+        for (int r = 0; r < 3; ++r)
+            m[r][2] *= qfac;
         double ox = b.f32(268), oy = b.f32(272), oz = b.f32(276);
         if (std::isfinite(qa + qb + qc + qd) && setDirections(h, m) && std::isfinite(ox + oy + oz))
             h.origin = {{0.0 - ox + 0.0, 0.0 - oy + 0.0, oz + 0.0}};
@@ -120,14 +143,17 @@ std::string withoutGz(const std::string& path) {
 
 bool looksLikeNifti(std::string_view bytes) {
     if (bytes.size() < kNiftiHeaderBytes) return false;
-    const bool le = sizeofHdr(bytes, !kHostLittle) == 348, be = sizeofHdr(bytes, kHostLittle) == 348;
+    const bool le = sizeofHdr(bytes, !kHostLittle) == 348,
+               be = sizeofHdr(bytes, kHostLittle) == 348;
     std::string_view magic = bytes.substr(344, 4);
-    return (le || be) && (magic == std::string_view("n+1\0", 4) || magic == std::string_view("ni1\0", 4));
+    return (le || be) &&
+           (magic == std::string_view("n+1\0", 4) || magic == std::string_view("ni1\0", 4));
 }
 
 NiftiHeader parseNiftiHeader(std::string_view bytes, const std::string& path) {
     if (bytes.size() < kNiftiHeaderBytes)
-        throw fileError(path, "not a NIfTI-1 file (only " + std::to_string(bytes.size()) + " bytes, a header needs 348)");
+        throw fileError(path, "not a NIfTI-1 file (only " + std::to_string(bytes.size()) +
+                                  " bytes, a header needs 348)");
     NiftiHeader h;
     bool swap;
     if (sizeofHdr(bytes, !kHostLittle) == 348) {
@@ -139,25 +165,34 @@ NiftiHeader parseNiftiHeader(std::string_view bytes, const std::string& path) {
     } else if (sizeofHdr(bytes, !kHostLittle) == 540 || sizeofHdr(bytes, kHostLittle) == 540) {
         throw fileError(path, "NIfTI-2 files are not supported (convert to NIfTI-1)");
     } else {
-        throw fileError(path, "not a NIfTI-1 file (sizeof_hdr is " + std::to_string(sizeofHdr(bytes, !kHostLittle)) +
+        throw fileError(path, "not a NIfTI-1 file (sizeof_hdr is " +
+                                  std::to_string(sizeofHdr(bytes, !kHostLittle)) +
                                   ", expected 348)");
     }
     const HeaderBytes b(bytes, swap);
     std::string_view magic = bytes.substr(344, 4);
-    if (magic == std::string_view("n+1\0", 4)) h.pair = false;
-    else if (magic == std::string_view("ni1\0", 4)) h.pair = true;
-    else throw fileError(path, "not a NIfTI-1 file (no n+1/ni1 magic; Analyze 7.5 is not supported)");
+    if (magic == std::string_view("n+1\0", 4))
+        h.pair = false;
+    else if (magic == std::string_view("ni1\0", 4))
+        h.pair = true;
+    else
+        throw fileError(path,
+                        "not a NIfTI-1 file (no n+1/ni1 magic; Analyze 7.5 is not supported)");
 
     const int rank = b.i16(40);
     if (rank < 3 || rank > 7)
-        throw fileError(path, "NIfTI dim[0] is " + std::to_string(rank) + " (a volume needs 3, or more with size-1 axes)");
+        throw fileError(path, "NIfTI dim[0] is " + std::to_string(rank) +
+                                  " (a volume needs 3, or more with size-1 axes)");
     for (int a = 0; a < 3; ++a) {
         h.dims[a] = b.i16(42 + 2 * std::size_t(a));
-        if (h.dims[a] < 1) throw fileError(path, "NIfTI dim[" + std::to_string(a + 1) + "] is " + std::to_string(h.dims[a]));
+        if (h.dims[a] < 1)
+            throw fileError(path, "NIfTI dim[" + std::to_string(a + 1) + "] is " +
+                                      std::to_string(h.dims[a]));
     }
     for (int a = 4; a <= rank; ++a)
         if (b.i16(40 + 2 * std::size_t(a)) != 1)
-            throw fileError(path, "NIfTI dim[" + std::to_string(a) + "] is " + std::to_string(b.i16(40 + 2 * std::size_t(a))) +
+            throw fileError(path, "NIfTI dim[" + std::to_string(a) + "] is " +
+                                      std::to_string(b.i16(40 + 2 * std::size_t(a))) +
                                       " (only single 3-D volumes are supported)");
     h.type = niftiType(b.i16(70), path);
 
@@ -167,14 +202,18 @@ NiftiHeader parseNiftiHeader(std::string_view bytes, const std::string& path) {
     for (int a = 0; a < 3; ++a) {
         double v = std::fabs(double(b.f32(80 + 4 * std::size_t(a)))) * toMm;
         if (!std::isfinite(v) || v <= 0)
-            throw fileError(path, "NIfTI pixdim[" + std::to_string(a + 1) + "] must be a non-zero finite number");
+            throw fileError(path, "NIfTI pixdim[" + std::to_string(a + 1) +
+                                      "] must be a non-zero finite number");
         h.spacing[a] = v;
     }
 
     const double voxOffset = b.f32(108);
-    if (!std::isfinite(voxOffset) || voxOffset < 0 || voxOffset != std::floor(voxOffset) || voxOffset > 1e15)
+    if (!std::isfinite(voxOffset) || voxOffset < 0 || voxOffset != std::floor(voxOffset) ||
+        voxOffset > 1e15)
         throw fileError(path, "NIfTI vox_offset is not a whole number of bytes");
-    if (!h.pair && voxOffset < 348) throw fileError(path, "NIfTI vox_offset " + std::to_string(voxOffset) + " lies inside the header");
+    if (!h.pair && voxOffset < 348)
+        throw fileError(path, "NIfTI vox_offset " + std::to_string(voxOffset) +
+                                  " lies inside the header");
     h.voxOffset = std::uint64_t(voxOffset);
 
     // scl_slope 0 or NaN means "no scaling".
@@ -196,7 +235,8 @@ std::vector<LabelInfo> parseLabelNames(std::string_view text, const std::string&
     int lineNo = 0;
     while (pos < text.size()) {
         std::size_t nl = text.find('\n', pos);
-        std::string line(text.substr(pos, nl == std::string_view::npos ? std::string_view::npos : nl - pos));
+        std::string line(
+            text.substr(pos, nl == std::string_view::npos ? std::string_view::npos : nl - pos));
         pos = nl == std::string_view::npos ? text.size() : nl + 1;
         ++lineNo;
         std::size_t b = line.find_first_not_of(" \t\r");
@@ -207,12 +247,15 @@ std::vector<LabelInfo> parseLabelNames(std::string_view text, const std::string&
         if (end == line.c_str() + b || errno != 0 || (*end != ' ' && *end != '\t'))
             throw fileError(path, "line " + std::to_string(lineNo) + " is not 'index name'");
         if (index < 0 || index > 65535)
-            throw fileError(path, "line " + std::to_string(lineNo) + ": label index " + std::to_string(index) + " is not 0..65535");
+            throw fileError(path, "line " + std::to_string(lineNo) + ": label index " +
+                                      std::to_string(index) + " is not 0..65535");
         std::string rest(end);
         std::size_t nb = rest.find_first_not_of(" \t");
         std::size_t ne = nb == std::string::npos ? nb : rest.find_first_of(" \t\r", nb);
-        if (nb == std::string::npos) throw fileError(path, "line " + std::to_string(lineNo) + " has no label name");
-        if (seen[int(index)]) throw fileError(path, "label " + std::to_string(index) + " is named twice");
+        if (nb == std::string::npos)
+            throw fileError(path, "line " + std::to_string(lineNo) + " has no label name");
+        if (seen[int(index)])
+            throw fileError(path, "label " + std::to_string(index) + " is named twice");
         seen[int(index)] = true;
         LabelInfo label;
         label.value = std::uint16_t(index);
@@ -222,19 +265,23 @@ std::vector<LabelInfo> parseLabelNames(std::string_view text, const std::string&
     return labels;
 }
 
-std::array<std::array<std::uint8_t, 3>, 256> parseMricronLut(std::string_view bytes, const std::string& path) {
+std::array<std::array<std::uint8_t, 3>, 256> parseMricronLut(std::string_view bytes,
+                                                             const std::string& path) {
     if (bytes.size() != 768)
-        throw fileError(path, "an MRIcron colour table has 768 bytes, this one has " + std::to_string(bytes.size()));
+        throw fileError(path, "an MRIcron colour table has 768 bytes, this one has " +
+                                  std::to_string(bytes.size()));
     std::array<std::array<std::uint8_t, 3>, 256> lut{};
     for (std::size_t i = 0; i < 256; ++i)
-        for (std::size_t c = 0; c < 3; ++c) lut[i][c] = static_cast<std::uint8_t>(bytes[c * 256 + i]);
+        for (std::size_t c = 0; c < 3; ++c)
+            lut[i][c] = static_cast<std::uint8_t>(bytes[c * 256 + i]);
     return lut;
 }
 
 VoxelLayout niftiLayout(const std::string& path, bool noLabels) {
     const std::uint64_t fileSize = regularFileSize(path);
     const bool gz = hasGzipMagic(path);
-    const std::string head = gz ? readGzipPrefix(path, 0, kNiftiHeaderBytes) : readFileBytes(path, 0, kNiftiHeaderBytes);
+    const std::string head =
+        gz ? readGzipPrefix(path, 0, kNiftiHeaderBytes) : readFileBytes(path, 0, kNiftiHeaderBytes);
     if (gz && head.size() < kNiftiHeaderBytes)
         throw fileError(path, "gzip stream ends inside the NIfTI header (truncated file?)");
     const NiftiHeader h = parseNiftiHeader(head, path);
@@ -263,11 +310,16 @@ VoxelLayout niftiLayout(const std::string& path, bool noLabels) {
         // ni1: the voxels live in X.img (or X.img.gz) beside X.hdr.
         std::string base = withoutGz(path);
         if (!endsWith(lowerCase(base), ".hdr"))
-            throw fileError(path, "NIfTI magic ni1 means a .hdr/.img pair, but this file is not a .hdr");
+            throw fileError(path,
+                            "NIfTI magic ni1 means a .hdr/.img pair, but this file is not a .hdr");
         base.resize(base.size() - 4);
-        if (fileExists(base + ".img")) layout.dataPath = base + ".img";
-        else if (fileExists(base + ".img.gz")) layout.dataPath = base + ".img.gz";
-        else throw fileError(path, "the image file " + base + ".img of this .hdr/.img pair is missing");
+        if (fileExists(base + ".img"))
+            layout.dataPath = base + ".img";
+        else if (fileExists(base + ".img.gz"))
+            layout.dataPath = base + ".img.gz";
+        else
+            throw fileError(path,
+                            "the image file " + base + ".img of this .hdr/.img pair is missing");
         dataFileSize = regularFileSize(layout.dataPath);
     }
     const bool dataGz = h.pair ? hasGzipMagic(layout.dataPath) : gz;
@@ -277,7 +329,8 @@ VoxelLayout niftiLayout(const std::string& path, bool noLabels) {
         layout.streamSkip = h.voxOffset;
     } else {
         if (h.voxOffset > dataFileSize)
-            throw fileError(layout.dataPath, "NIfTI vox_offset " + std::to_string(h.voxOffset) + " is past the end of the file");
+            throw fileError(layout.dataPath, "NIfTI vox_offset " + std::to_string(h.voxOffset) +
+                                                 " is past the end of the file");
         layout.dataOffset = h.voxOffset;
     }
 
@@ -290,12 +343,14 @@ VoxelLayout niftiLayout(const std::string& path, bool noLabels) {
     std::array<std::array<std::uint8_t, 3>, 256> colours{};
     if (hasLut) {
         if (regularFileSize(lut) != 768)
-            throw fileError(lut, "an MRIcron colour table has 768 bytes, this one has " + std::to_string(regularFileSize(lut)));
+            throw fileError(lut, "an MRIcron colour table has 768 bytes, this one has " +
+                                     std::to_string(regularFileSize(lut)));
         colours = parseMricronLut(readFileBytes(lut, 0, 768), lut);
     }
     if (hasTxt) {
         const std::uint64_t size = regularFileSize(txt);
-        if (size > (std::uint64_t(16) << 20)) throw fileError(txt, "label name file is larger than 16 MB");
+        if (size > (std::uint64_t(16) << 20))
+            throw fileError(txt, "label name file is larger than 16 MB");
         layout.info.labels = parseLabelNames(readFileBytes(txt, 0, std::size_t(size)), txt);
     } else {
         for (int v = 1; v < 256; ++v) {
@@ -307,7 +362,8 @@ VoxelLayout niftiLayout(const std::string& path, bool noLabels) {
     if (hasLut)
         for (LabelInfo& label : layout.info.labels)
             if (label.value < 256)
-                label.rgba = {{colours[label.value][0], colours[label.value][1], colours[label.value][2], 255}};
+                label.rgba = {{colours[label.value][0], colours[label.value][1],
+                               colours[label.value][2], 255}};
     return layout;
 }
 

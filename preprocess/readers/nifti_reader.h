@@ -47,7 +47,8 @@ bool looksLikeNifti(std::string_view bytes);
 std::vector<LabelInfo> parseLabelNames(std::string_view text, const std::string& path);
 
 // MRIcron colour table: exactly 768 bytes, 256 reds, then 256 greens, then 256 blues.
-std::array<std::array<std::uint8_t, 3>, 256> parseMricronLut(std::string_view bytes, const std::string& path);
+std::array<std::array<std::uint8_t, 3>, 256> parseMricronLut(std::string_view bytes,
+                                                             const std::string& path);
 
 // Reads the header of the NIfTI file at `path` (and its label siblings unless `noLabels`) and
 // says where its voxels are.

@@ -16,8 +16,10 @@ constexpr std::size_t kMaxHeaderBytes = std::size_t(16) << 20; // 65535 labels f
 
 std::string trim(std::string_view s) {
     std::size_t b = 0, e = s.size();
-    while (b < e && (s[b] == ' ' || s[b] == '\t')) ++b;
-    while (e > b && (s[e - 1] == ' ' || s[e - 1] == '\t')) --e;
+    while (b < e && (s[b] == ' ' || s[b] == '\t'))
+        ++b;
+    while (e > b && (s[e - 1] == ' ' || s[e - 1] == '\t'))
+        --e;
     return std::string(s.substr(b, e - b));
 }
 
@@ -25,9 +27,11 @@ std::vector<std::string> words(const std::string& s) {
     std::vector<std::string> out;
     std::size_t i = 0;
     while (i < s.size()) {
-        while (i < s.size() && (s[i] == ' ' || s[i] == '\t')) ++i;
+        while (i < s.size() && (s[i] == ' ' || s[i] == '\t'))
+            ++i;
         std::size_t j = i;
-        while (j < s.size() && s[j] != ' ' && s[j] != '\t') ++j;
+        while (j < s.size() && s[j] != ' ' && s[j] != '\t')
+            ++j;
         if (j > i) out.push_back(s.substr(i, j - i));
         i = j;
     }
@@ -54,7 +58,8 @@ public:
         errno = 0;
         char* end = nullptr;
         double v = std::strtod(text.c_str(), &end);
-        if (text.empty() || end == text.c_str() || *end != 0 || (errno != 0 && std::isfinite(v) && v != 0))
+        if (text.empty() || end == text.c_str() || *end != 0 ||
+            (errno != 0 && std::isfinite(v) && v != 0))
             fail("field '" + field + "': '" + text + "' is not a number");
         return v;
     }
@@ -72,7 +77,8 @@ public:
                 start = i + 1;
             }
         }
-        if (parts.size() != 3) fail("field '" + field + "': vectors must have 3 components, got '" + text + "'");
+        if (parts.size() != 3)
+            fail("field '" + field + "': vectors must have 3 components, got '" + text + "'");
         std::array<double, 3> v{};
         for (int k = 0; k < 3; ++k) {
             v[k] = number(parts[k], field);
@@ -98,9 +104,11 @@ public:
                 i = close + 1;
             } else {
                 std::size_t j = i;
-                while (j < text.size() && text[j] != ' ' && text[j] != '\t') ++j;
+                while (j < text.size() && text[j] != ' ' && text[j] != '\t')
+                    ++j;
                 std::string word = text.substr(i, j - i);
-                if (word != "none") fail("field '" + field + "': expected a vector or none, got '" + word + "'");
+                if (word != "none")
+                    fail("field '" + field + "': expected a vector or none, got '" + word + "'");
                 out.push_back(word);
                 i = j;
             }
@@ -116,24 +124,38 @@ FileType nrrdType(const std::string& raw, const Parser& p) {
     std::string t;
     for (char c : lowerCase(raw))
         if (c != ' ' || (!t.empty() && t.back() != ' ')) t += c;
-    static const std::map<std::string, FileType> types = {
-        {"uchar", FileType::UInt8},       {"unsigned char", FileType::UInt8},
-        {"uint8", FileType::UInt8},       {"uint8_t", FileType::UInt8},
-        {"signed char", FileType::Int8},  {"int8", FileType::Int8},
-        {"int8_t", FileType::Int8},       {"short", FileType::Int16},
-        {"short int", FileType::Int16},   {"signed short", FileType::Int16},
-        {"signed short int", FileType::Int16}, {"int16", FileType::Int16},
-        {"int16_t", FileType::Int16},     {"ushort", FileType::UInt16},
-        {"unsigned short", FileType::UInt16}, {"unsigned short int", FileType::UInt16},
-        {"uint16", FileType::UInt16},     {"uint16_t", FileType::UInt16},
-        {"int", FileType::Int32},         {"signed int", FileType::Int32},
-        {"int32", FileType::Int32},       {"int32_t", FileType::Int32},
-        {"uint", FileType::UInt32},       {"unsigned int", FileType::UInt32},
-        {"uint32", FileType::UInt32},     {"uint32_t", FileType::UInt32},
-        {"float", FileType::Float32},     {"float32", FileType::Float32}};
+    static const std::map<std::string, FileType> types = {{"uchar", FileType::UInt8},
+                                                          {"unsigned char", FileType::UInt8},
+                                                          {"uint8", FileType::UInt8},
+                                                          {"uint8_t", FileType::UInt8},
+                                                          {"signed char", FileType::Int8},
+                                                          {"int8", FileType::Int8},
+                                                          {"int8_t", FileType::Int8},
+                                                          {"short", FileType::Int16},
+                                                          {"short int", FileType::Int16},
+                                                          {"signed short", FileType::Int16},
+                                                          {"signed short int", FileType::Int16},
+                                                          {"int16", FileType::Int16},
+                                                          {"int16_t", FileType::Int16},
+                                                          {"ushort", FileType::UInt16},
+                                                          {"unsigned short", FileType::UInt16},
+                                                          {"unsigned short int", FileType::UInt16},
+                                                          {"uint16", FileType::UInt16},
+                                                          {"uint16_t", FileType::UInt16},
+                                                          {"int", FileType::Int32},
+                                                          {"signed int", FileType::Int32},
+                                                          {"int32", FileType::Int32},
+                                                          {"int32_t", FileType::Int32},
+                                                          {"uint", FileType::UInt32},
+                                                          {"unsigned int", FileType::UInt32},
+                                                          {"uint32", FileType::UInt32},
+                                                          {"uint32_t", FileType::UInt32},
+                                                          {"float", FileType::Float32},
+                                                          {"float32", FileType::Float32}};
     auto it = types.find(t);
     if (it == types.end())
-        p.fail("voxel type '" + raw + "' is not supported (uint8, int8, uint16, int16, float; int32/uint32 for labels)");
+        p.fail("voxel type '" + raw +
+               "' is not supported (uint8, int8, uint16, int16, float; int32/uint32 for labels)");
     return it->second;
 }
 
@@ -147,7 +169,8 @@ void toLps(const std::string& space, NrrdHeader& h, const Parser& p) {
         flipY = true;
     } else if (s != "left-posterior-superior" && s != "lps" && s != "scanner-xyz" &&
                s != "3d-right-handed" && s != "3d-left-handed") {
-        p.fail("space '" + space + "' is not supported (use left-posterior-superior or right-anterior-superior)");
+        p.fail("space '" + space +
+               "' is not supported (use left-posterior-superior or right-anterior-superior)");
     }
     for (int a = 0; a < 3; ++a) {
         if (flipX) h.directions[a][0] = 0.0 - h.directions[a][0];
@@ -169,9 +192,12 @@ void parseLabel(const std::string& key, const std::string& value, NrrdHeader& h,
         std::size_t start = 0;
         for (int c = 0; c < 4; ++c) {
             std::size_t comma = rgba.find(',', start);
-            if ((comma == std::string::npos) != (c == 3)) p.fail("key '" + key + "': colour must be r,g,b,a");
-            std::int64_t part = p.integer(trim(std::string_view(rgba).substr(start, comma - start)), key);
-            if (part < 0 || part > 255) p.fail("key '" + key + "': colour components must be 0..255");
+            if ((comma == std::string::npos) != (c == 3))
+                p.fail("key '" + key + "': colour must be r,g,b,a");
+            std::int64_t part =
+                p.integer(trim(std::string_view(rgba).substr(start, comma - start)), key);
+            if (part < 0 || part > 255)
+                p.fail("key '" + key + "': colour components must be 0..255");
             label.rgba[std::size_t(c)] = std::uint8_t(part);
             start = comma + 1;
         }
@@ -179,14 +205,19 @@ void parseLabel(const std::string& key, const std::string& value, NrrdHeader& h,
     h.labels.push_back(label);
 }
 
-void parseKeyValue(const std::string& key, const std::string& value, NrrdHeader& h, const Parser& p) {
+void parseKeyValue(const std::string& key, const std::string& value, NrrdHeader& h,
+                   const Parser& p) {
     if (key == "svr_kind") {
-        if (value == "label") h.isLabel = true;
-        else if (value == "scalar") h.isLabel = false;
-        else p.fail("key 'svr_kind' must be label or scalar, got '" + value + "'");
+        if (value == "label")
+            h.isLabel = true;
+        else if (value == "scalar")
+            h.isLabel = false;
+        else
+            p.fail("key 'svr_kind' must be label or scalar, got '" + value + "'");
     } else if (key == "svr_rescale_slope") {
         h.slope = p.number(value, key);
-        if (!std::isfinite(h.slope) || h.slope == 0) p.fail("key 'svr_rescale_slope' must be finite and non-zero");
+        if (!std::isfinite(h.slope) || h.slope == 0)
+            p.fail("key 'svr_rescale_slope' must be finite and non-zero");
     } else if (key == "svr_rescale_intercept") {
         h.intercept = p.number(value, key);
         if (!std::isfinite(h.intercept)) p.fail("key 'svr_rescale_intercept' must be finite");
@@ -220,7 +251,8 @@ NrrdHeader parseNrrdHeader(std::string_view text, const std::string& path) {
         if (!line.empty() && line.back() == '\r') line.remove_suffix(1);
         if (firstLine) {
             firstLine = false;
-            if (line.size() != 8) p.fail("not an NRRD file (the first line must be exactly NRRD000x)");
+            if (line.size() != 8)
+                p.fail("not an NRRD file (the first line must be exactly NRRD000x)");
             continue;
         }
         if (line.empty()) {
@@ -229,13 +261,16 @@ NrrdHeader parseNrrdHeader(std::string_view text, const std::string& path) {
         }
         for (char c : line)
             if (static_cast<unsigned char>(c) < 0x20 && c != '\t')
-                p.fail("binary bytes inside the header (is the blank line before the data missing?)");
+                p.fail(
+                    "binary bytes inside the header (is the blank line before the data missing?)");
         if (line[0] == '#') continue;
         std::size_t colon = line.find(':');
         if (colon == std::string_view::npos || colon == 0)
-            p.fail("header line '" + std::string(line.substr(0, 60)) + "' is neither 'field: value' nor 'key:=value'");
+            p.fail("header line '" + std::string(line.substr(0, 60)) +
+                   "' is neither 'field: value' nor 'key:=value'");
         if (colon + 1 < line.size() && line[colon + 1] == '=') {
-            parseKeyValue(std::string(line.substr(0, colon)), std::string(line.substr(colon + 2)), h, p);
+            parseKeyValue(std::string(line.substr(0, colon)), std::string(line.substr(colon + 2)),
+                          h, p);
             continue;
         }
         std::string field = lowerCase(trim(line.substr(0, colon)));
@@ -246,17 +281,37 @@ NrrdHeader parseNrrdHeader(std::string_view text, const std::string& path) {
     }
     h.headerBytes = pos;
 
-    static const char* ignored[] = {"kinds", "content", "min", "max", "old min", "old max", "units",
-                                    "labels", "centers", "centerings", "thicknesses", "axis mins",
-                                    "axismins", "axis maxs", "axismaxs", "measurement frame",
-                                    "space units", "sample units", "sampleunits", "block size",
-                                    "blocksize", "number", "space dimension"};
+    static const char* ignored[] = {"kinds",
+                                    "content",
+                                    "min",
+                                    "max",
+                                    "old min",
+                                    "old max",
+                                    "units",
+                                    "labels",
+                                    "centers",
+                                    "centerings",
+                                    "thicknesses",
+                                    "axis mins",
+                                    "axismins",
+                                    "axis maxs",
+                                    "axismaxs",
+                                    "measurement frame",
+                                    "space units",
+                                    "sample units",
+                                    "sampleunits",
+                                    "block size",
+                                    "blocksize",
+                                    "number",
+                                    "space dimension"};
     for (const auto& [field, value] : fields) {
-        bool known = field == "type" || field == "dimension" || field == "sizes" || field == "endian" ||
-                     field == "encoding" || field == "spacings" || field == "space directions" ||
-                     field == "space origin" || field == "space" || field == "byte skip" ||
-                     field == "byteskip" || field == "line skip" || field == "lineskip" || field == "data file";
-        for (const char* name : ignored) known = known || field == name;
+        bool known = field == "type" || field == "dimension" || field == "sizes" ||
+                     field == "endian" || field == "encoding" || field == "spacings" ||
+                     field == "space directions" || field == "space origin" || field == "space" ||
+                     field == "byte skip" || field == "byteskip" || field == "line skip" ||
+                     field == "lineskip" || field == "data file";
+        for (const char* name : ignored)
+            known = known || field == name;
         if (!known) p.fail("unknown header field '" + field + "'");
     }
     auto need = [&](const char* field) -> const std::string& {
@@ -269,10 +324,12 @@ NrrdHeader parseNrrdHeader(std::string_view text, const std::string& path) {
     h.type = nrrdType(need("type"), p);
     const std::int64_t dimension = p.integer(need("dimension"), "dimension");
     if (dimension != 3 && dimension != 4)
-        p.fail("dimension " + std::to_string(dimension) + " is not supported (3, or 4 with one size-1 axis)");
+        p.fail("dimension " + std::to_string(dimension) +
+               " is not supported (3, or 4 with one size-1 axis)");
     std::vector<std::string> sizes = words(need("sizes"));
     if (std::int64_t(sizes.size()) != dimension)
-        p.fail("'sizes' has " + std::to_string(sizes.size()) + " values for dimension " + std::to_string(dimension));
+        p.fail("'sizes' has " + std::to_string(sizes.size()) + " values for dimension " +
+               std::to_string(dimension));
     std::vector<std::int64_t> size;
     for (const auto& s : sizes) {
         size.push_back(p.integer(s, "sizes"));
@@ -281,14 +338,18 @@ NrrdHeader parseNrrdHeader(std::string_view text, const std::string& path) {
     // The three spatial axes among the file's axes.
     int firstAxis = 0;
     if (dimension == 4) {
-        if (size[0] == 1) firstAxis = 1;
-        else if (size[3] != 1) p.fail("4-dimensional data is supported only with a size-1 first or last axis");
+        if (size[0] == 1)
+            firstAxis = 1;
+        else if (size[3] != 1)
+            p.fail("4-dimensional data is supported only with a size-1 first or last axis");
     }
-    for (int a = 0; a < 3; ++a) h.dims[a] = size[std::size_t(firstAxis + a)];
+    for (int a = 0; a < 3; ++a)
+        h.dims[a] = size[std::size_t(firstAxis + a)];
 
     if (has("spacings")) {
         std::vector<std::string> sp = words(fields["spacings"]);
-        if (std::int64_t(sp.size()) != dimension) p.fail("'spacings' needs " + std::to_string(dimension) + " values");
+        if (std::int64_t(sp.size()) != dimension)
+            p.fail("'spacings' needs " + std::to_string(dimension) + " values");
         for (int a = 0; a < 3; ++a) {
             double v = p.number(sp[std::size_t(firstAxis + a)], "spacings");
             if (std::isnan(v)) v = 1.0; // unknown
@@ -297,7 +358,8 @@ NrrdHeader parseNrrdHeader(std::string_view text, const std::string& path) {
         }
     }
     if (has("space directions")) {
-        std::vector<std::string> dirs = p.vectorList(fields["space directions"], "space directions");
+        std::vector<std::string> dirs =
+            p.vectorList(fields["space directions"], "space directions");
         if (std::int64_t(dirs.size()) != dimension)
             p.fail("'space directions' needs " + std::to_string(dimension) + " entries");
         for (int a = 0; a < 3; ++a) {
@@ -305,9 +367,11 @@ NrrdHeader parseNrrdHeader(std::string_view text, const std::string& path) {
             if (d == "none") p.fail("'space directions' is none for a spatial axis");
             std::array<double, 3> v = p.vector3(d, "space directions");
             double norm = std::sqrt(v[0] * v[0] + v[1] * v[1] + v[2] * v[2]);
-            if (!(norm > 0) || !std::isfinite(norm)) p.fail("'space directions' has a zero or infinite vector");
+            if (!(norm > 0) || !std::isfinite(norm))
+                p.fail("'space directions' has a zero or infinite vector");
             h.spacing[a] = norm;
-            for (int k = 0; k < 3; ++k) h.directions[a][k] = v[k] / norm;
+            for (int k = 0; k < 3; ++k)
+                h.directions[a][k] = v[k] / norm;
         }
     }
     if (has("space origin")) h.origin = p.vector3(fields["space origin"], "space origin");
@@ -318,24 +382,32 @@ NrrdHeader parseNrrdHeader(std::string_view text, const std::string& path) {
 
     if (has("endian")) {
         std::string e = lowerCase(fields["endian"]);
-        if (e == "little") h.order = ByteOrder::Little;
-        else if (e == "big") h.order = ByteOrder::Big;
-        else p.fail("'endian' must be little or big, got '" + fields["endian"] + "'");
+        if (e == "little")
+            h.order = ByteOrder::Little;
+        else if (e == "big")
+            h.order = ByteOrder::Big;
+        else
+            p.fail("'endian' must be little or big, got '" + fields["endian"] + "'");
         h.hasEndian = true;
     } else if (bytesPerVoxel(h.type) > 1) {
         p.fail("field 'endian' is missing (needed for " + std::string(toString(h.type)) + " data)");
     }
     std::string encoding = lowerCase(need("encoding"));
-    if (encoding == "raw") h.encoding = Encoding::Raw;
-    else if (encoding == "gzip" || encoding == "gz") h.encoding = Encoding::Gzip;
-    else p.fail("encoding '" + encoding + "' is not supported (use raw or gzip)");
+    if (encoding == "raw")
+        h.encoding = Encoding::Raw;
+    else if (encoding == "gzip" || encoding == "gz")
+        h.encoding = Encoding::Gzip;
+    else
+        p.fail("encoding '" + encoding + "' is not supported (use raw or gzip)");
 
     for (const char* f : {"byte skip", "byteskip"})
         if (has(f)) h.byteSkip = p.integer(fields[f], "byte skip");
     if (h.byteSkip < -1) p.fail("'byte skip' must be -1 or more");
-    if (h.byteSkip == -1 && h.encoding != Encoding::Raw) p.fail("'byte skip: -1' is allowed with raw encoding only");
+    if (h.byteSkip == -1 && h.encoding != Encoding::Raw)
+        p.fail("'byte skip: -1' is allowed with raw encoding only");
     for (const char* f : {"line skip", "lineskip"})
-        if (has(f) && p.integer(fields[f], "line skip") != 0) p.fail("'line skip' is not supported");
+        if (has(f) && p.integer(fields[f], "line skip") != 0)
+            p.fail("'line skip' is not supported");
 
     if (has("data file")) {
         const std::string& df = fields["data file"];
@@ -356,10 +428,12 @@ VoxelLayout nrrdLayout(const std::string& path) {
         const bool whole = text.size() >= fileSize;
         // Parse complete lines only, so a line cut at the end of the read is not misread.
         std::string_view lines = text;
-        if (!whole && lines.find('\n') != std::string_view::npos) lines = lines.substr(0, lines.rfind('\n') + 1);
+        if (!whole && lines.find('\n') != std::string_view::npos)
+            lines = lines.substr(0, lines.rfind('\n') + 1);
         h = parseNrrdHeader(lines, path);
         if (h.endedAtBlankLine || whole) break;
-        if (text.size() >= kMaxHeaderBytes) throw fileError(path, "NRRD header is larger than 16 MB");
+        if (text.size() >= kMaxHeaderBytes)
+            throw fileError(path, "NRRD header is larger than 16 MB");
     }
     VoxelLayout layout;
     layout.path = path;
@@ -380,7 +454,9 @@ VoxelLayout nrrdLayout(const std::string& path) {
 
     std::uint64_t start = 0;
     if (h.dataFile.empty()) {
-        if (!h.endedAtBlankLine) throw fileError(path, "NRRD header names no data file and has no blank line before attached data");
+        if (!h.endedAtBlankLine)
+            throw fileError(
+                path, "NRRD header names no data file and has no blank line before attached data");
         layout.dataPath = path;
         start = h.headerBytes;
     } else {
@@ -392,7 +468,8 @@ VoxelLayout nrrdLayout(const std::string& path) {
         VolumeInfo probe = layout.info;
         validate(probe, path);
         if (layout.dataBytes() > dataSize - start)
-            throw fileError(path, "data file is smaller than the " + std::to_string(layout.dataBytes()) +
+            throw fileError(path, "data file is smaller than the " +
+                                      std::to_string(layout.dataBytes()) +
                                       " bytes of voxel data the header describes");
         layout.dataOffset = dataSize - layout.dataBytes();
     } else if (h.encoding == Encoding::Raw) {

@@ -12,7 +12,7 @@
 namespace svr {
 
 struct NrrdHeader {
-    int version = 0;            // the digit of NRRD000x
+    int version = 0; // the digit of NRRD000x
     FileType type = FileType::UInt8;
     std::array<std::int64_t, 3> dims{{0, 0, 0}};
     std::array<double, 3> spacing{{1.0, 1.0, 1.0}};
@@ -21,8 +21,8 @@ struct NrrdHeader {
     bool hasEndian = false;
     ByteOrder order = ByteOrder::Little;
     Encoding encoding = Encoding::Raw;
-    std::int64_t byteSkip = 0;  // -1: the data is the last bytes of the file (raw only)
-    std::string dataFile;       // empty: attached
+    std::int64_t byteSkip = 0;   // -1: the data is the last bytes of the file (raw only)
+    std::string dataFile;        // empty: attached
     std::size_t headerBytes = 0; // where attached data starts (after the blank line)
     bool endedAtBlankLine = false;
     // svr_* key/values (and the plain NRRD ones we understand)

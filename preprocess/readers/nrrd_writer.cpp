@@ -46,7 +46,8 @@ std::string baseName(const std::string& path) {
 }
 
 bool endsWith(const std::string& s, const std::string& suffix) {
-    return s.size() >= suffix.size() && s.compare(s.size() - suffix.size(), suffix.size(), suffix) == 0;
+    return s.size() >= suffix.size() &&
+           s.compare(s.size() - suffix.size(), suffix.size(), suffix) == 0;
 }
 
 bool needsSpaceFields(const VolumeInfo& info) {
@@ -70,7 +71,8 @@ std::string headerText(const VolumeInfo& info, const NrrdWriteOptions& options,
         h << "space: left-posterior-superior\nspace directions:";
         for (int a = 0; a < 3; ++a) {
             std::array<double, 3> d{};
-            for (int b = 0; b < 3; ++b) d[b] = info.directions[a][b] * info.spacing[a];
+            for (int b = 0; b < 3; ++b)
+                d[b] = info.directions[a][b] * info.spacing[a];
             h << " " << vectorText(d);
         }
         h << "\nspace origin: " << vectorText(info.origin) << "\n";
@@ -100,14 +102,16 @@ std::string headerText(const VolumeInfo& info, const NrrdWriteOptions& options,
 class PendingFile {
 public:
     PendingFile(std::string path, bool gzip, int level)
-        : mPath(std::move(path)), mTemp(mPath + ".tmp-" + std::to_string(::getpid())), mGzipLevel(level),
-          mGzip(gzip) {
+        : mPath(std::move(path)), mTemp(mPath + ".tmp-" + std::to_string(::getpid())),
+          mGzipLevel(level), mGzip(gzip) {
         mFd = ::open(mTemp.c_str(), O_WRONLY | O_CREAT | O_TRUNC | O_CLOEXEC, 0644);
         if (mFd < 0) throw fileError(mPath, "cannot create: " + errnoText());
     }
     ~PendingFile() {
-        if (mGz) gzclose(mGz);
-        else if (mFd >= 0) ::close(mFd);
+        if (mGz)
+            gzclose(mGz);
+        else if (mFd >= 0)
+            ::close(mFd);
         if (!mCommitted) ::unlink(mTemp.c_str());
     }
     PendingFile(const PendingFile&) = delete;
@@ -144,7 +148,8 @@ public:
             mGz = nullptr;
             if (rc != Z_OK) throw fileError(mPath, "cannot finish gzip stream (disk full?)");
         } else {
-            if (::fsync(mFd) != 0 && errno != EINVAL) throw fileError(mPath, "cannot write: " + errnoText());
+            if (::fsync(mFd) != 0 && errno != EINVAL)
+                throw fileError(mPath, "cannot write: " + errnoText());
             int rc = ::close(mFd);
             mFd = -1;
             if (rc != 0) throw fileError(mPath, "cannot write: " + errnoText());
@@ -199,7 +204,8 @@ void encodeSlab(const std::vector<std::uint16_t>& values, const VolumeInfo& info
 void streamVoxels(VolumeSource& source, PendingFile& out, const NrrdWriteOptions& options,
                   const std::string& path) {
     const VolumeInfo& info = source.info();
-    const std::int64_t slab = std::max<std::int64_t>(1, (std::int64_t(1) << 22) / info.sliceVoxels());
+    const std::int64_t slab =
+        std::max<std::int64_t>(1, (std::int64_t(1) << 22) / info.sliceVoxels());
     std::unique_ptr<ProgressBar> bar;
     if (options.showProgress)
         bar = std::make_unique<ProgressBar>("write", std::uint64_t(info.dims[2]), "slices");
@@ -237,7 +243,8 @@ void writeNrrd(VolumeSource& source, const std::string& path, const NrrdWriteOpt
         return;
     }
     const std::string dataPath = detachedDataPath(path, options.gzip);
-    if (dataPath == path) throw fileError(path, "detached header and data file would be the same file");
+    if (dataPath == path)
+        throw fileError(path, "detached header and data file would be the same file");
     PendingFile data(dataPath, options.gzip, options.gzipLevel);
     streamVoxels(source, data, options, dataPath);
     PendingFile header(path, false, 0);

@@ -12,11 +12,16 @@ namespace {
 
 FileType fileType(VoxelType type) {
     switch (type) {
-    case VoxelType::UInt8: return FileType::UInt8;
-    case VoxelType::Int8: return FileType::Int8;
-    case VoxelType::UInt16: return FileType::UInt16;
-    case VoxelType::Int16: return FileType::Int16;
-    case VoxelType::Float32: return FileType::Float32;
+    case VoxelType::UInt8:
+        return FileType::UInt8;
+    case VoxelType::Int8:
+        return FileType::Int8;
+    case VoxelType::UInt16:
+        return FileType::UInt16;
+    case VoxelType::Int16:
+        return FileType::Int16;
+    case VoxelType::Float32:
+        return FileType::Float32;
     }
     return FileType::UInt8;
 }
@@ -60,7 +65,8 @@ Format sniff(const std::string& path) {
     std::string head = readFileBytes(path, 0, kNiftiHeaderBytes);
     if (head.compare(0, 7, "NRRD000") == 0) return Format::Nrrd;
     if (looksLikeNifti(head)) return Format::Nifti;
-    if (hasGzipMagic(path) && looksLikeNifti(readGzipPrefix(path, 0, kNiftiHeaderBytes))) return Format::Nifti;
+    if (hasGzipMagic(path) && looksLikeNifti(readGzipPrefix(path, 0, kNiftiHeaderBytes)))
+        return Format::Nifti;
     return Format::Unknown;
 }
 
@@ -73,11 +79,17 @@ VoxelLayout probeVolume(const std::string& path, const OpenOptions& options) {
         layout = rawLayout(path, options);
     } else {
         switch (sniff(path)) {
-        case Format::Nrrd: layout = nrrdLayout(path); break;
-        case Format::Nifti: layout = niftiLayout(path, options.kind == VolumeKind::Scalar); break;
+        case Format::Nrrd:
+            layout = nrrdLayout(path);
+            break;
+        case Format::Nifti:
+            layout = niftiLayout(path, options.kind == VolumeKind::Scalar);
+            break;
         case Format::Unknown:
-            throw fileError(path, "not a volume svr recognises (no NRRD or NIfTI-1 header); for headerless "
-                                  "data give --raw-dims WxHxD --raw-type T [--raw-endian --raw-spacing --raw-offset]");
+            throw fileError(
+                path, "not a volume svr recognises (no NRRD or NIfTI-1 header); for headerless "
+                      "data give --raw-dims WxHxD --raw-type T [--raw-endian --raw-spacing "
+                      "--raw-offset]");
         }
     }
     if (options.kind) {
@@ -103,8 +115,8 @@ const char* const kOpenOptionsHelp =
     "  --unit U               unit of the real values (HU, ...)\n";
 
 const std::set<std::string>& openOptionNames() {
-    static const std::set<std::string> names = {"raw-dims", "raw-type", "raw-endian", "raw-spacing",
-                                                "raw-offset", "kind", "unit"};
+    static const std::set<std::string> names = {
+        "raw-dims", "raw-type", "raw-endian", "raw-spacing", "raw-offset", "kind", "unit"};
     return names;
 }
 
@@ -115,7 +127,9 @@ OpenOptions openOptionsFromArgs(const Args& args) {
     const bool anyRaw = args.has("raw-type") || args.has("raw-endian") || args.has("raw-spacing") ||
                         args.has("raw-offset");
     if (!args.has("raw-dims")) {
-        if (anyRaw) throw Error("--raw-type, --raw-endian, --raw-spacing and --raw-offset need --raw-dims WxHxD");
+        if (anyRaw)
+            throw Error(
+                "--raw-type, --raw-endian, --raw-spacing and --raw-offset need --raw-dims WxHxD");
         return o;
     }
     auto dims = parseIntList(args.required("raw-dims"), 3, "--raw-dims");
@@ -125,12 +139,16 @@ OpenOptions openOptionsFromArgs(const Args& args) {
     }
     o.rawType = parseVoxelType(args.str("raw-type", "uint8"));
     std::string endian = args.str("raw-endian", "little");
-    if (endian == "little") o.rawOrder = ByteOrder::Little;
-    else if (endian == "big") o.rawOrder = ByteOrder::Big;
-    else throw Error("--raw-endian must be little or big, got '" + endian + "'");
+    if (endian == "little")
+        o.rawOrder = ByteOrder::Little;
+    else if (endian == "big")
+        o.rawOrder = ByteOrder::Big;
+    else
+        throw Error("--raw-endian must be little or big, got '" + endian + "'");
     if (args.has("raw-spacing")) {
         auto sp = parseNumberList(args.required("raw-spacing"), 3, "--raw-spacing");
-        for (int a = 0; a < 3; ++a) o.rawSpacing[std::size_t(a)] = sp[std::size_t(a)];
+        for (int a = 0; a < 3; ++a)
+            o.rawSpacing[std::size_t(a)] = sp[std::size_t(a)];
     }
     std::int64_t offset = args.integer("raw-offset", 0);
     if (offset < 0) throw Error("--raw-offset must not be negative");

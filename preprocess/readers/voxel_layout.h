@@ -24,9 +24,9 @@ const char* toString(Encoding encoding);
 int bytesPerVoxel(FileType type);
 
 struct VoxelLayout {
-    std::string path;         // the file the user named (errors name it)
-    std::string format;       // "raw", "nrrd", "nifti-1"
-    std::string dataPath;     // the file holding the voxels (== path unless detached)
+    std::string path;     // the file the user named (errors name it)
+    std::string format;   // "raw", "nrrd", "nifti-1"
+    std::string dataPath; // the file holding the voxels (== path unless detached)
     std::uint64_t dataOffset = 0;
     std::uint64_t streamSkip = 0; // gzip only: decompressed bytes before the voxels
     Encoding encoding = Encoding::Raw;

@@ -58,7 +58,8 @@ public:
     void readSlices(std::int64_t z0, std::int64_t count, std::uint16_t* out) override {
         for (std::int64_t z = z0; z < z0 + count; ++z)
             for (std::int64_t y = 0; y < kH; ++y)
-                for (std::int64_t x = 0; x < kW; ++x) *out++ = ctVoxel(x, y, z);
+                for (std::int64_t x = 0; x < kW; ++x)
+                    *out++ = ctVoxel(x, y, z);
     }
     void rewind() override {}
     std::uint64_t sourceBytes() const override { return std::uint64_t(kW * kH * kD); }
@@ -112,7 +113,8 @@ std::uint64_t readThrough(const std::string& path, const OpenOptions& options) {
     for (std::int64_t z = 0; z < info.dims[2]; z += slab) {
         const std::int64_t count = std::min(slab, info.dims[2] - z);
         source->readSlices(z, count, buffer.data());
-        for (std::size_t i = 0; i < std::size_t(count * info.sliceVoxels()); ++i) sum += buffer[i];
+        for (std::size_t i = 0; i < std::size_t(count * info.sliceVoxels()); ++i)
+            sum += buffer[i];
     }
     return sum;
 }
@@ -142,22 +144,26 @@ int main() {
         gz.gzip = true;
         writeNrrd(source, inputs[2].path, gz);
         writeNiftiGz(source, inputs[3].path);
-        std::printf("reader_bench: %lldx%lldx%lld uint8 CT-like volume (%.1f MB of voxels), files written in %.1f s\n",
-                    (long long)kW, (long long)kH, (long long)kD, double(kW * kH * kD) / 1e6, seconds(start));
-        std::printf("%-14s %9s %9s %10s   %s\n", "format", "file MB", "seconds", "MB/s", "checksum");
+        std::printf("reader_bench: %lldx%lldx%lld uint8 CT-like volume (%.1f MB of voxels), files "
+                    "written in %.1f s\n",
+                    (long long)kW, (long long)kH, (long long)kD, double(kW * kH * kD) / 1e6,
+                    seconds(start));
+        std::printf("%-14s %9s %9s %10s   %s\n", "format", "file MB", "seconds", "MB/s",
+                    "checksum");
         const double voxelMb = double(kW * kH * kD) / 1e6;
         for (const Input& in : inputs) {
             std::uint64_t sum = readThrough(in.path, in.options); // warm-up (and page cache)
             std::vector<double> times;
             for (int run = 0; run < 3; ++run) {
                 auto t0 = std::chrono::steady_clock::now();
-                if (readThrough(in.path, in.options) != sum) throw Error(in.path + ": reads differ");
+                if (readThrough(in.path, in.options) != sum)
+                    throw Error(in.path + ": reads differ");
                 times.push_back(seconds(t0));
             }
             std::sort(times.begin(), times.end());
             const double fileMb = double(std::filesystem::file_size(in.path)) / 1e6;
-            std::printf("%-14s %9.1f %9.3f %10.1f   %llu\n", in.format, fileMb, times[1], voxelMb / times[1],
-                        (unsigned long long)sum);
+            std::printf("%-14s %9.1f %9.3f %10.1f   %llu\n", in.format, fileMb, times[1],
+                        voxelMb / times[1], (unsigned long long)sum);
         }
         return 0;
     } catch (const std::exception& e) {

@@ -44,11 +44,13 @@ std::string pseudoRandomBytes(std::size_t n, std::uint32_t seed) {
     return out;
 }
 
-const std::string kHeader = "NRRD0004\ntype: int16\ndimension: 3\nsizes: 6 4 5\nendian: little\nencoding: ";
+const std::string kHeader =
+    "NRRD0004\ntype: int16\ndimension: 3\nsizes: 6 4 5\nendian: little\nencoding: ";
 
 std::string ramp16() {
     std::vector<std::int16_t> v(120);
-    for (int i = 0; i < 120; ++i) v[std::size_t(i)] = std::int16_t(i * 100);
+    for (int i = 0; i < 120; ++i)
+        v[std::size_t(i)] = std::int16_t(i * 100);
     return encode(v, false);
 }
 
@@ -75,11 +77,14 @@ TEST(BadInput, TruncatedFiles) {
 TEST(BadInput, HeadersThatLieAboutTheSize) {
     test::TempFolder dir;
     // 4 GB of voxels claimed by a file of a few hundred bytes: refused before any allocation.
-    test::writeFile(dir.file("lie.nrrd"),
-                    "NRRD0004\ntype: uint8\ndimension: 3\nsizes: 2000 2000 1000\nencoding: raw\n\n" + ramp16());
+    test::writeFile(
+        dir.file("lie.nrrd"),
+        "NRRD0004\ntype: uint8\ndimension: 3\nsizes: 2000 2000 1000\nencoding: raw\n\n" + ramp16());
     expectError(dir.file("lie.nrrd"), "lie.nrrd", "bytes");
-    test::writeFile(dir.file("lie-gz.nrrd"), "NRRD0004\ntype: uint8\ndimension: 3\nsizes: 60000 60000 100\n"
-                                             "encoding: gzip\n\n" + test::gzip(ramp16()));
+    test::writeFile(dir.file("lie-gz.nrrd"),
+                    "NRRD0004\ntype: uint8\ndimension: 3\nsizes: 60000 60000 100\n"
+                    "encoding: gzip\n\n" +
+                        test::gzip(ramp16()));
     expectError(dir.file("lie-gz.nrrd"), "lie-gz.nrrd", "gzip");
     test::NiftiSpec s;
     s.dims[1] = 30000, s.dims[2] = 30000, s.dims[3] = 30000;
@@ -96,13 +101,15 @@ TEST(BadInput, UnknownTypes) {
     test::writeFile(dir.file("double.nrrd"), "NRRD0004\ntype: double\ndimension: 3\nsizes: 1 1 1\n"
                                              "endian: little\nencoding: raw\n\n12345678");
     expectError(dir.file("double.nrrd"), "double.nrrd", "double");
-    test::writeFile(dir.file("banana.nrrd"), "NRRD0004\ntype: banana\ndimension: 3\nsizes: 1 1 1\nencoding: raw\n\nx");
+    test::writeFile(dir.file("banana.nrrd"),
+                    "NRRD0004\ntype: banana\ndimension: 3\nsizes: 1 1 1\nencoding: raw\n\nx");
     expectError(dir.file("banana.nrrd"), "banana.nrrd", "banana");
     test::NiftiSpec s;
     s.datatype = 64; // float64
     test::writeFile(dir.file("f64.nii"), test::niftiHeader(s) + std::string(8, '\0'));
     expectError(dir.file("f64.nii"), "f64.nii", "datatype");
-    test::writeFile(dir.file("bz2.nrrd"), "NRRD0004\ntype: uint8\ndimension: 3\nsizes: 1 1 1\nencoding: bz2\n\nx");
+    test::writeFile(dir.file("bz2.nrrd"),
+                    "NRRD0004\ntype: uint8\ndimension: 3\nsizes: 1 1 1\nencoding: bz2\n\nx");
     expectError(dir.file("bz2.nrrd"), "bz2.nrrd", "bz2");
 }
 
@@ -134,8 +141,8 @@ TEST(BadInput, ZeroNegativeAndAbsurdDims) {
     for (const char* sizes : {"0 4 5", "6 -4 5", "6 4 70000", "99999999999999999999 1 1", "6 4"}) {
         SCOPED_TRACE(sizes);
         test::writeFile(dir.file("dims.nrrd"),
-                        "NRRD0004\ntype: uint8\ndimension: 3\nsizes: " + std::string(sizes) + "\nencoding: raw\n\n" +
-                            std::string(200, 'x'));
+                        "NRRD0004\ntype: uint8\ndimension: 3\nsizes: " + std::string(sizes) +
+                            "\nencoding: raw\n\n" + std::string(200, 'x'));
         expectError(dir.file("dims.nrrd"), "dims.nrrd");
     }
     test::NiftiSpec s;
@@ -171,7 +178,8 @@ TEST(BadInput, FilesThatAreNotVolumes) {
     expectError(dir.file("random.bin"), "random.bin", "--raw-dims");
     test::writeFile(dir.file("garbage.nrrd"), "NRRD0004\n" + pseudoRandomBytes(3000, 4));
     expectError(dir.file("garbage.nrrd"), "garbage.nrrd");
-    test::writeFile(dir.file("analyze.hdr"), test::niftiHeader(test::NiftiSpec{}).replace(344, 4, 4, '\0'));
+    test::writeFile(dir.file("analyze.hdr"),
+                    test::niftiHeader(test::NiftiSpec{}).replace(344, 4, 4, '\0'));
     expectError(dir.file("analyze.hdr"), "analyze.hdr", "magic");
     test::NiftiSpec two;
     two.sizeofHdr = 540;
@@ -184,11 +192,14 @@ TEST(BadInput, FilesThatAreNotVolumes) {
 TEST(BadInput, CorruptAndShortGzip) {
     test::TempFolder dir;
     std::string data;
-    for (int i = 0; i < 20000; ++i) data += char(i * 7 % 251);
+    for (int i = 0; i < 20000; ++i)
+        data += char(i * 7 % 251);
     const std::string gz = test::gzip(data);
-    const std::string header = "NRRD0004\ntype: uint8\ndimension: 3\nsizes: 100 100 2\nencoding: gzip\n\n";
+    const std::string header =
+        "NRRD0004\ntype: uint8\ndimension: 3\nsizes: 100 100 2\nencoding: gzip\n\n";
     std::string corrupt = gz;
-    for (std::size_t i = 20; i < 60 && i < corrupt.size(); ++i) corrupt[i] = char(corrupt[i] ^ 0x5a);
+    for (std::size_t i = 20; i < 60 && i < corrupt.size(); ++i)
+        corrupt[i] = char(corrupt[i] ^ 0x5a);
     test::writeFile(dir.file("corrupt.nrrd"), header + corrupt);
     expectError(dir.file("corrupt.nrrd"), "corrupt.nrrd", "gzip");
     test::writeFile(dir.file("cut.nrrd"), header + gz.substr(0, gz.size() / 2));
@@ -210,27 +221,36 @@ TEST(BadInput, LabelsMustBeIntegersInRange) {
     expectError(dir.file("neg.nrrd"), "neg.nrrd", "label value -2");
     std::vector<float> f(120, 3.0f);
     f[5] = 2.5f;
-    test::writeFile(dir.file("frac.nrrd"), "NRRD0004\ntype: float\ndimension: 3\nsizes: 6 4 5\nendian: little\n"
-                                           "encoding: raw\nsvr_kind:=label\n\n" + encode(f, false));
+    test::writeFile(dir.file("frac.nrrd"),
+                    "NRRD0004\ntype: float\ndimension: 3\nsizes: 6 4 5\nendian: little\n"
+                    "encoding: raw\nsvr_kind:=label\n\n" +
+                        encode(f, false));
     expectError(dir.file("frac.nrrd"), "frac.nrrd", "label value 2.5");
     std::vector<std::uint32_t> big(120, 1);
     big[0] = 70000;
-    test::writeFile(dir.file("big.nrrd"), "NRRD0004\ntype: uint32\ndimension: 3\nsizes: 6 4 5\nendian: big\n"
-                                          "encoding: raw\nsvr_kind:=label\n\n" + encode(big, true));
+    test::writeFile(dir.file("big.nrrd"),
+                    "NRRD0004\ntype: uint32\ndimension: 3\nsizes: 6 4 5\nendian: big\n"
+                    "encoding: raw\nsvr_kind:=label\n\n" +
+                        encode(big, true));
     expectError(dir.file("big.nrrd"), "big.nrrd", "70000");
 }
 
 TEST(BadInput, MalformedHeaderFields) {
     const char* bad[] = {
         "NRRD0004\ntype: uint8\ndimension: 3\nsizes: 2 2 2\nencoding: raw\nspacings: 1 0 1\n\n",
-        "NRRD0004\ntype: uint8\ndimension: 3\nsizes: 2 2 2\nencoding: raw\nspace directions: (1,0) (0,1,0) (0,0,1)\n\n",
-        "NRRD0004\ntype: uint8\ndimension: 3\nsizes: 2 2 2\nencoding: raw\nspace directions: (0,0,0) (0,1,0) (0,0,1)\n\n",
+        "NRRD0004\ntype: uint8\ndimension: 3\nsizes: 2 2 2\nencoding: raw\nspace directions: (1,0) "
+        "(0,1,0) (0,0,1)\n\n",
+        "NRRD0004\ntype: uint8\ndimension: 3\nsizes: 2 2 2\nencoding: raw\nspace directions: "
+        "(0,0,0) (0,1,0) (0,0,1)\n\n",
         "NRRD0004\ntype: uint8\ndimension: 3\nsizes: 2 2 2\nencoding: raw\nsizes: 2 2 2\n\n",
         "NRRD0004\ntype: uint8\ndimension: 3\nsizes: 2 2 2\nencoding: raw\nfrobnicate: yes\n\n",
         "NRRD0004\ntype: uint16\ndimension: 3\nsizes: 2 2 2\nencoding: raw\n\n",
-        "NRRD0004\ntype: uint8\ndimension: 3\nsizes: 2 2 2\nencoding: raw\nsvr_label_x:=a|1,2,3,4\n\n",
-        "NRRD0004\ntype: uint8\ndimension: 3\nsizes: 2 2 2\nencoding: raw\nsvr_label_1:=a|1,2,300,4\n\n",
-        "NRRD0004\ntype: uint8\ndimension: 3\nsizes: 2 2 2\nencoding: raw\ndata file: part%03d.raw 1 3 1\n\n",
+        "NRRD0004\ntype: uint8\ndimension: 3\nsizes: 2 2 2\nencoding: "
+        "raw\nsvr_label_x:=a|1,2,3,4\n\n",
+        "NRRD0004\ntype: uint8\ndimension: 3\nsizes: 2 2 2\nencoding: "
+        "raw\nsvr_label_1:=a|1,2,300,4\n\n",
+        "NRRD0004\ntype: uint8\ndimension: 3\nsizes: 2 2 2\nencoding: raw\ndata file: part%03d.raw "
+        "1 3 1\n\n",
         "NRRD0004\ntype: uint8\ndimension: 5\nsizes: 2 2 2 1 1\nencoding: raw\n\n",
         "NRRD0004\ntype: uint8\ndimension: 3\nsizes: 2 2 2\nencoding: gzip\nbyte skip: -1\n\n",
         "NRRD0004\ntype: uint8\ndimension: 3\nsizes: 2 2 2\nencoding: raw\nspace: sideways\n\n",
@@ -249,9 +269,10 @@ TEST(BadInput, MalformedHeaderFields) {
 
 TEST(BadInput, ParsersSurviveEveryPrefixOfAHeader) {
     // A cheap stand-in for fuzzing: every truncation is either parsed or an svr::Error.
-    const std::string nrrd = "NRRD0004\ntype: short\ndimension: 3\nsizes: 6 4 5\nspace: RAS\n"
-                             "space directions: (1,0,0) (0,2,0) (0,0,3)\nendian: big\nencoding: gzip\n"
-                             "svr_label_2:=x|1,2,3,4\n\n";
+    const std::string nrrd =
+        "NRRD0004\ntype: short\ndimension: 3\nsizes: 6 4 5\nspace: RAS\n"
+        "space directions: (1,0,0) (0,2,0) (0,0,3)\nendian: big\nencoding: gzip\n"
+        "svr_label_2:=x|1,2,3,4\n\n";
     for (std::size_t n = 0; n <= nrrd.size(); ++n) {
         try {
             parseNrrdHeader(std::string_view(nrrd).substr(0, n), "p.nrrd");
@@ -275,7 +296,8 @@ TEST(BadInput, MutatedFilesGiveDataOrSvrErrors) {
     // svr::Error; anything else (a crash, bad_alloc, another exception) fails the test.
     test::TempFolder dir;
     std::vector<std::int16_t> v(120);
-    for (int i = 0; i < 120; ++i) v[std::size_t(i)] = std::int16_t(i * 50 - 3000);
+    for (int i = 0; i < 120; ++i)
+        v[std::size_t(i)] = std::int16_t(i * 50 - 3000);
     test::NiftiSpec s;
     s.dims[1] = 6, s.dims[2] = 4, s.dims[3] = 5;
     s.datatype = 4;
@@ -300,7 +322,8 @@ TEST(BadInput, MutatedFilesGiveDataOrSvrErrors) {
             const int flips = 1 + int(next() % 4);
             for (int f = 0; f < flips; ++f) {
                 // Mostly inside the header, where a wrong value changes what is read.
-                std::size_t at = next() % 4 ? next() % std::min<std::size_t>(bytes.size(), 352) : next() % bytes.size();
+                std::size_t at = next() % 4 ? next() % std::min<std::size_t>(bytes.size(), 352)
+                                            : next() % bytes.size();
                 bytes[at] = char(next() >> 24);
             }
             const std::string path = dir.file(sample.name);

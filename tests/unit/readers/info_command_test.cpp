@@ -13,7 +13,8 @@ namespace {
 std::string runInfo(std::vector<std::string> args) {
     args.insert(args.begin(), "info");
     std::vector<const char*> argv;
-    for (const auto& a : args) argv.push_back(a.c_str());
+    for (const auto& a : args)
+        argv.push_back(a.c_str());
     ::testing::internal::CaptureStdout();
     int rc = 1;
     try {
@@ -29,7 +30,8 @@ std::string runInfo(std::vector<std::string> args) {
 // A small CT-like raw file: int16 big-endian, air -1000 with a block of bone 1500.
 std::string writeCt(const test::TempFolder& dir) {
     std::vector<std::int16_t> v(8 * 6 * 4, -1000);
-    for (int i = 0; i < 20; ++i) v[std::size_t(i * 5)] = 1500;
+    for (int i = 0; i < 20; ++i)
+        v[std::size_t(i * 5)] = 1500;
     const std::string path = dir.file("head.raw");
     test::writeFile(path, test::encode(v, true));
     return path;
@@ -38,8 +40,9 @@ std::string writeCt(const test::TempFolder& dir) {
 TEST(InfoCommand, JsonDescribesARawVolume) {
     test::TempFolder dir;
     const std::string path = writeCt(dir);
-    auto j = nlohmann::json::parse(runInfo({path, "--raw-dims", "8x6x4", "--raw-type", "int16", "--raw-endian",
-                                            "big", "--raw-spacing", "0.5,0.5,2", "--unit", "HU"}));
+    auto j = nlohmann::json::parse(
+        runInfo({path, "--raw-dims", "8x6x4", "--raw-type", "int16", "--raw-endian", "big",
+                 "--raw-spacing", "0.5,0.5,2", "--unit", "HU"}));
     EXPECT_EQ(j["format"], "raw");
     EXPECT_EQ(j["dims"], nlohmann::json({8, 6, 4}));
     EXPECT_EQ(j["sourceType"], "int16");
@@ -55,7 +58,8 @@ TEST(InfoCommand, JsonDescribesARawVolume) {
     EXPECT_DOUBLE_EQ(j["histogram"]["p1"].get<double>(), -1000.0);
     EXPECT_DOUBLE_EQ(j["histogram"]["p99"].get<double>(), 1500.0);
     std::uint64_t total = 0;
-    for (auto c : j["histogram"]["counts"]) total += c.get<std::uint64_t>();
+    for (auto c : j["histogram"]["counts"])
+        total += c.get<std::uint64_t>();
     EXPECT_EQ(total, 192u);
 }
 
@@ -64,7 +68,8 @@ TEST(InfoCommand, SummaryNamesLabels) {
     test::NiftiSpec s;
     s.dims[1] = 4, s.dims[2] = 4, s.dims[3] = 4;
     std::string voxels(64, '\0');
-    for (int i = 0; i < 64; ++i) voxels[std::size_t(i)] = char(i % 3);
+    for (int i = 0; i < 64; ++i)
+        voxels[std::size_t(i)] = char(i % 3);
     test::writeFile(dir.file("atlas.nii"), test::niftiHeader(s) + voxels);
     test::writeFile(dir.file("atlas.nii.txt"), "1 Precentral_L\n2 Precentral_R\n");
     const std::string out = runInfo({dir.file("atlas.nii"), "--summary"});
@@ -75,8 +80,8 @@ TEST(InfoCommand, SummaryNamesLabels) {
 
 TEST(InfoCommand, ScalarSummaryShowsRangeAndUnit) {
     test::TempFolder dir;
-    const std::string out = runInfo({writeCt(dir), "--raw-dims", "8x6x4", "--raw-type", "int16", "--raw-endian",
-                                     "big", "--unit", "HU", "--summary"});
+    const std::string out = runInfo({writeCt(dir), "--raw-dims", "8x6x4", "--raw-type", "int16",
+                                     "--raw-endian", "big", "--unit", "HU", "--summary"});
     EXPECT_NE(out.find("head: 8x6x4 int16 big-endian"), std::string::npos) << out;
     EXPECT_NE(out.find("range -1000..1500 HU"), std::string::npos) << out;
 }
@@ -84,7 +89,8 @@ TEST(InfoCommand, ScalarSummaryShowsRangeAndUnit) {
 TEST(InfoCommand, DirectoriesAndBadOptionsAreErrors) {
     test::TempFolder dir;
     EXPECT_THROW(runInfo({dir.path()}), Error);
-    EXPECT_THROW(runInfo({writeCt(dir), "--raw-type", "int16"}), Error); // --raw-type without --raw-dims
+    EXPECT_THROW(runInfo({writeCt(dir), "--raw-type", "int16"}),
+                 Error); // --raw-type without --raw-dims
     EXPECT_THROW(runInfo({writeCt(dir), "--bogus", "1"}), Error);
     EXPECT_THROW(runInfo({}), Error);
 }

@@ -23,19 +23,25 @@ test::NiftiSpec spec(std::int16_t datatype, std::int16_t bitpix, bool big) {
     s.dims[1] = W, s.dims[2] = H, s.dims[3] = D;
     s.datatype = datatype;
     s.bitpix = bitpix;
-    s.pixdim[1] = 0.8f, s.pixdim[2] = -1.2f, s.pixdim[3] = 3.0f; // a negative pixdim is its absolute value
+    s.pixdim[1] = 0.8f, s.pixdim[2] = -1.2f,
+    s.pixdim[3] = 3.0f; // a negative pixdim is its absolute value
     s.bigEndian = big;
     return s;
 }
 
 template <typename T>
-void checkDatatype(std::int16_t datatype, const std::vector<T>& values, const std::vector<std::uint16_t>& want) {
+void checkDatatype(std::int16_t datatype, const std::vector<T>& values,
+                   const std::vector<std::uint16_t>& want) {
     test::TempFolder dir;
     for (bool big : {false, true})
         for (bool gz : {false, true}) {
-            SCOPED_TRACE(std::to_string(datatype) + (big ? " big" : " little") + (gz ? " .nii.gz" : " .nii"));
-            std::string bytes = test::niftiHeader(spec(datatype, std::int16_t(8 * sizeof(T)), big)) + encode(values, big);
-            const std::string path = dir.file(std::string("v") + (big ? "b" : "l") + (gz ? ".nii.gz" : ".nii"));
+            SCOPED_TRACE(std::to_string(datatype) + (big ? " big" : " little") +
+                         (gz ? " .nii.gz" : " .nii"));
+            std::string bytes =
+                test::niftiHeader(spec(datatype, std::int16_t(8 * sizeof(T)), big)) +
+                encode(values, big);
+            const std::string path =
+                dir.file(std::string("v") + (big ? "b" : "l") + (gz ? ".nii.gz" : ".nii"));
             test::writeFile(path, gz ? test::gzip(bytes) : bytes);
             auto source = openVolume(path);
             const VolumeInfo& info = source->info();
@@ -51,38 +57,47 @@ void checkDatatype(std::int16_t datatype, const std::vector<T>& values, const st
 
 TEST(NiftiReader, UInt8) {
     std::vector<std::uint8_t> v(N);
-    for (std::int64_t i = 0; i < N; ++i) v[std::size_t(i)] = std::uint8_t(i * 13 % 256);
+    for (std::int64_t i = 0; i < N; ++i)
+        v[std::size_t(i)] = std::uint8_t(i * 13 % 256);
     checkDatatype<std::uint8_t>(2, v, std::vector<std::uint16_t>(v.begin(), v.end()));
 }
 
 TEST(NiftiReader, Int8) {
     std::vector<std::int8_t> v(N);
     std::vector<std::uint16_t> want;
-    for (std::int64_t i = 0; i < N; ++i) v[std::size_t(i)] = std::int8_t(i * 13 % 256 - 128);
-    for (auto x : v) want.push_back(std::uint16_t(x + 128));
+    for (std::int64_t i = 0; i < N; ++i)
+        v[std::size_t(i)] = std::int8_t(i * 13 % 256 - 128);
+    for (auto x : v)
+        want.push_back(std::uint16_t(x + 128));
     checkDatatype<std::int8_t>(256, v, want);
 }
 
 TEST(NiftiReader, Int16) {
     std::vector<std::int16_t> v(N);
     std::vector<std::uint16_t> want;
-    for (std::int64_t i = 0; i < N; ++i) v[std::size_t(i)] = std::int16_t(i * 541 % 65536 - 32768);
-    for (auto x : v) want.push_back(std::uint16_t(x + 32768));
+    for (std::int64_t i = 0; i < N; ++i)
+        v[std::size_t(i)] = std::int16_t(i * 541 % 65536 - 32768);
+    for (auto x : v)
+        want.push_back(std::uint16_t(x + 32768));
     checkDatatype<std::int16_t>(4, v, want);
 }
 
 TEST(NiftiReader, UInt16) {
     std::vector<std::uint16_t> v(N);
-    for (std::int64_t i = 0; i < N; ++i) v[std::size_t(i)] = std::uint16_t(i * 541 % 65536);
+    for (std::int64_t i = 0; i < N; ++i)
+        v[std::size_t(i)] = std::uint16_t(i * 541 % 65536);
     checkDatatype<std::uint16_t>(512, v, v);
 }
 
 TEST(NiftiReader, Float32) {
     std::vector<float> v(N);
     std::vector<std::uint16_t> want;
-    for (std::int64_t i = 0; i < N; ++i) v[std::size_t(i)] = std::sin(float(i)) * 100.0f;
-    const double lo = *std::min_element(v.begin(), v.end()), hi = *std::max_element(v.begin(), v.end());
-    for (float x : v) want.push_back(std::uint16_t(std::lround((double(x) - lo) / (hi - lo) * 65535)));
+    for (std::int64_t i = 0; i < N; ++i)
+        v[std::size_t(i)] = std::sin(float(i)) * 100.0f;
+    const double lo = *std::min_element(v.begin(), v.end()),
+                 hi = *std::max_element(v.begin(), v.end());
+    for (float x : v)
+        want.push_back(std::uint16_t(std::lround((double(x) - lo) / (hi - lo) * 65535)));
     checkDatatype<float>(16, v, want);
 }
 
@@ -113,17 +128,23 @@ TEST(NiftiReader, VoxOffsetBeyondTheHeaderIsHonoured) {
     std::string bytes = test::niftiHeader(s) + encode(v, false);
     test::writeFile(dir.file("off.nii"), bytes);
     test::writeFile(dir.file("off.nii.gz"), test::gzip(bytes));
-    EXPECT_EQ(readAll(*openVolume(dir.file("off.nii"))), std::vector<std::uint16_t>(std::size_t(N), 77));
-    EXPECT_EQ(readAll(*openVolume(dir.file("off.nii.gz"))), std::vector<std::uint16_t>(std::size_t(N), 77));
+    EXPECT_EQ(readAll(*openVolume(dir.file("off.nii"))),
+              std::vector<std::uint16_t>(std::size_t(N), 77));
+    EXPECT_EQ(readAll(*openVolume(dir.file("off.nii.gz"))),
+              std::vector<std::uint16_t>(std::size_t(N), 77));
 }
 
 TEST(NiftiReader, GzipFoundByMagicNotByName) {
     test::TempFolder dir;
     std::vector<std::uint8_t> v(N, 5);
-    test::writeFile(dir.file("compressed.nii"), test::gzip(test::niftiHeader(spec(2, 8, false)) + encode(v, false)));
-    test::writeFile(dir.file("noext"), test::gzip(test::niftiHeader(spec(2, 8, true)) + encode(v, true)));
-    EXPECT_EQ(readAll(*openVolume(dir.file("compressed.nii"))), std::vector<std::uint16_t>(std::size_t(N), 5));
-    EXPECT_EQ(readAll(*openVolume(dir.file("noext"))), std::vector<std::uint16_t>(std::size_t(N), 5));
+    test::writeFile(dir.file("compressed.nii"),
+                    test::gzip(test::niftiHeader(spec(2, 8, false)) + encode(v, false)));
+    test::writeFile(dir.file("noext"),
+                    test::gzip(test::niftiHeader(spec(2, 8, true)) + encode(v, true)));
+    EXPECT_EQ(readAll(*openVolume(dir.file("compressed.nii"))),
+              std::vector<std::uint16_t>(std::size_t(N), 5));
+    EXPECT_EQ(readAll(*openVolume(dir.file("noext"))),
+              std::vector<std::uint16_t>(std::size_t(N), 5));
 }
 
 TEST(NiftiReader, SformAndQformOrientation) {
@@ -155,7 +176,8 @@ TEST(NiftiReader, HdrImgPair) {
     s.magic = "ni1";
     s.voxOffset = 0;
     std::vector<std::uint16_t> v(N);
-    for (std::int64_t i = 0; i < N; ++i) v[std::size_t(i)] = std::uint16_t(i * 3);
+    for (std::int64_t i = 0; i < N; ++i)
+        v[std::size_t(i)] = std::uint16_t(i * 3);
     test::writeFile(dir.file("pair.hdr"), test::niftiHeader(s).substr(0, 348));
     test::writeFile(dir.file("pair.img"), encode(v, true));
     EXPECT_EQ(readAll(*openVolume(dir.file("pair.hdr"))), v);
@@ -169,16 +191,20 @@ TEST(NiftiReader, FourthDimensionOfOneIsAccepted) {
     test::writeFile(dir.file("t1.nii"), test::niftiHeader(s) + std::string(std::size_t(N), '\x02'));
     EXPECT_EQ(openVolume(dir.file("t1.nii"))->info().dims[2], D);
     s.dims[4] = 2;
-    test::writeFile(dir.file("t2.nii"), test::niftiHeader(s) + std::string(std::size_t(N) * 2, '\x02'));
+    test::writeFile(dir.file("t2.nii"),
+                    test::niftiHeader(s) + std::string(std::size_t(N) * 2, '\x02'));
     EXPECT_THROW(openVolume(dir.file("t2.nii")), Error);
 }
 
 TEST(NiftiReader, MricronSiblingsMakeALabelAtlas) {
     test::TempFolder dir;
     std::vector<std::uint8_t> v(N);
-    for (std::int64_t i = 0; i < N; ++i) v[std::size_t(i)] = std::uint8_t(i % 4);
-    test::writeFile(dir.file("atlas.nii.gz"), test::gzip(test::niftiHeader(spec(2, 8, false)) + encode(v, false)));
-    test::writeFile(dir.file("atlas.nii.txt"), "1 Precentral_L 2001\n2\tPrecentral_R 2002\n\n3 Frontal_Sup_L\n");
+    for (std::int64_t i = 0; i < N; ++i)
+        v[std::size_t(i)] = std::uint8_t(i % 4);
+    test::writeFile(dir.file("atlas.nii.gz"),
+                    test::gzip(test::niftiHeader(spec(2, 8, false)) + encode(v, false)));
+    test::writeFile(dir.file("atlas.nii.txt"),
+                    "1 Precentral_L 2001\n2\tPrecentral_R 2002\n\n3 Frontal_Sup_L\n");
     std::string lut(768, '\0');
     lut[2] = char(200);       // red of label 2
     lut[256 + 2] = char(100); // green
@@ -203,7 +229,8 @@ TEST(NiftiReader, MricronSiblingsMakeALabelAtlas) {
 
 TEST(NiftiReader, LutAloneMakesALabelVolume) {
     test::TempFolder dir;
-    test::writeFile(dir.file("a.nii"), test::niftiHeader(spec(2, 8, false)) + std::string(std::size_t(N), '\x01'));
+    test::writeFile(dir.file("a.nii"),
+                    test::niftiHeader(spec(2, 8, false)) + std::string(std::size_t(N), '\x01'));
     test::writeFile(dir.file("a.nii.lut"), std::string(768, '\x10'));
     auto source = openVolume(dir.file("a.nii"));
     EXPECT_EQ(source->info().kind, VolumeKind::Label);
@@ -212,7 +239,8 @@ TEST(NiftiReader, LutAloneMakesALabelVolume) {
 
 TEST(NiftiReader, BadSiblingFilesAreErrorsNamingThem) {
     test::TempFolder dir;
-    test::writeFile(dir.file("b.nii"), test::niftiHeader(spec(2, 8, false)) + std::string(std::size_t(N), '\x01'));
+    test::writeFile(dir.file("b.nii"),
+                    test::niftiHeader(spec(2, 8, false)) + std::string(std::size_t(N), '\x01'));
     test::writeFile(dir.file("b.nii.lut"), std::string(700, '\x10'));
     try {
         openVolume(dir.file("b.nii"));

@@ -19,20 +19,24 @@ constexpr std::int64_t W = 6, H = 4, D = 5, N = W * H * D;
 
 std::vector<std::int16_t> ramp() {
     std::vector<std::int16_t> v(N);
-    for (std::int64_t i = 0; i < N; ++i) v[std::size_t(i)] = std::int16_t(i * 523 % 60000 - 30000);
+    for (std::int64_t i = 0; i < N; ++i)
+        v[std::size_t(i)] = std::int16_t(i * 523 % 60000 - 30000);
     return v;
 }
 
 std::vector<std::uint16_t> storedInt16(const std::vector<std::int16_t>& v) {
     std::vector<std::uint16_t> out;
-    for (auto x : v) out.push_back(std::uint16_t(x + 32768));
+    for (auto x : v)
+        out.push_back(std::uint16_t(x + 32768));
     return out;
 }
 
 std::string header(const std::string& type, const std::string& endian, const std::string& encoding,
                    const std::string& extra = "") {
-    return "NRRD0004\n# a comment\ntype: " + type + "\ndimension: 3\nsizes: 6 4 5\nspacings: 0.5 1 2.5\n" +
-           (endian.empty() ? "" : "endian: " + endian + "\n") + "encoding: " + encoding + "\n" + extra;
+    return "NRRD0004\n# a comment\ntype: " + type +
+           "\ndimension: 3\nsizes: 6 4 5\nspacings: 0.5 1 2.5\n" +
+           (endian.empty() ? "" : "endian: " + endian + "\n") + "encoding: " + encoding + "\n" +
+           extra;
 }
 
 TEST(NrrdReader, AttachedAndDetachedRawAndGzipBothOrders) {
@@ -41,7 +45,8 @@ TEST(NrrdReader, AttachedAndDetachedRawAndGzipBothOrders) {
     for (bool detached : {false, true})
         for (bool gz : {false, true})
             for (bool big : {false, true}) {
-                const std::string tag = std::string(detached ? "d" : "a") + (gz ? "g" : "r") + (big ? "b" : "l");
+                const std::string tag =
+                    std::string(detached ? "d" : "a") + (gz ? "g" : "r") + (big ? "b" : "l");
                 SCOPED_TRACE(tag);
                 std::string data = encode(values, big);
                 if (gz) data = test::gzip(data);
@@ -49,11 +54,14 @@ TEST(NrrdReader, AttachedAndDetachedRawAndGzipBothOrders) {
                 if (detached) {
                     test::writeFile(dir.file(tag + ".data"), data);
                     path = dir.file(tag + ".nhdr");
-                    test::writeFile(path, header("short", big ? "big" : "little", gz ? "gzip" : "raw",
-                                                 "data file: " + tag + ".data\n"));
+                    test::writeFile(path,
+                                    header("short", big ? "big" : "little", gz ? "gzip" : "raw",
+                                           "data file: " + tag + ".data\n"));
                 } else {
                     path = dir.file(tag + ".nrrd");
-                    test::writeFile(path, header("short", big ? "big" : "little", gz ? "gz" : "raw") + "\n" + data);
+                    test::writeFile(path,
+                                    header("short", big ? "big" : "little", gz ? "gz" : "raw") +
+                                        "\n" + data);
                 }
                 auto source = openVolume(path);
                 EXPECT_EQ(source->info().sourceType, VoxelType::Int16);
@@ -69,14 +77,15 @@ TEST(NrrdReader, EveryTypeSpelling) {
         const char* spelling;
         VoxelType type;
     };
-    const Case cases[] = {{"uchar", VoxelType::UInt8},         {"unsigned char", VoxelType::UInt8},
-                          {"uint8", VoxelType::UInt8},         {"uint8_t", VoxelType::UInt8},
-                          {"signed char", VoxelType::Int8},    {"int8", VoxelType::Int8},
-                          {"int8_t", VoxelType::Int8},         {"short", VoxelType::Int16},
-                          {"short int", VoxelType::Int16},     {"signed short", VoxelType::Int16},
-                          {"int16", VoxelType::Int16},         {"ushort", VoxelType::UInt16},
-                          {"unsigned short", VoxelType::UInt16}, {"uint16", VoxelType::UInt16},
-                          {"float", VoxelType::Float32}};
+    const Case cases[] = {
+        {"uchar", VoxelType::UInt8},           {"unsigned char", VoxelType::UInt8},
+        {"uint8", VoxelType::UInt8},           {"uint8_t", VoxelType::UInt8},
+        {"signed char", VoxelType::Int8},      {"int8", VoxelType::Int8},
+        {"int8_t", VoxelType::Int8},           {"short", VoxelType::Int16},
+        {"short int", VoxelType::Int16},       {"signed short", VoxelType::Int16},
+        {"int16", VoxelType::Int16},           {"ushort", VoxelType::UInt16},
+        {"unsigned short", VoxelType::UInt16}, {"uint16", VoxelType::UInt16},
+        {"float", VoxelType::Float32}};
     for (const Case& c : cases) {
         SCOPED_TRACE(c.spelling);
         NrrdHeader h = parseNrrdHeader(header(c.spelling, "little", "raw") + "\n", "x.nrrd");
@@ -96,7 +105,8 @@ TEST(NrrdReader, EachTypeConvertsToStoredValues) {
         u16[std::size_t(i)] = std::uint16_t(i * 1031 % 65536);
         f[std::size_t(i)] = float(i) * 0.25f - 3.0f;
     }
-    auto check = [&](const std::string& type, const std::string& bytes, const std::vector<std::uint16_t>& want) {
+    auto check = [&](const std::string& type, const std::string& bytes,
+                     const std::vector<std::uint16_t>& want) {
         SCOPED_TRACE(type);
         const std::string path = dir.file(type + ".nrrd");
         test::writeFile(path, header(type, "big", "raw") + "\n" + bytes);
@@ -105,19 +115,22 @@ TEST(NrrdReader, EachTypeConvertsToStoredValues) {
     };
     check("uint8", encode(u8, true), std::vector<std::uint16_t>(u8.begin(), u8.end()));
     std::vector<std::uint16_t> i8want;
-    for (auto x : i8) i8want.push_back(std::uint16_t(x + 128));
+    for (auto x : i8)
+        i8want.push_back(std::uint16_t(x + 128));
     check("int8", encode(i8, true), i8want);
     check("uint16", encode(u16, true), u16);
     std::vector<std::uint16_t> fwant;
     const double lo = -3.0, hi = double(N - 1) * 0.25 - 3.0;
-    for (float x : f) fwant.push_back(std::uint16_t(std::lround((double(x) - lo) / (hi - lo) * 65535)));
+    for (float x : f)
+        fwant.push_back(std::uint16_t(std::lround((double(x) - lo) / (hi - lo) * 65535)));
     check("float", encode(f, true), fwant);
 }
 
 TEST(NrrdReader, SpaceDirectionsGiveSpacingAndDirections) {
     NrrdHeader h = parseNrrdHeader(
         "NRRD0005\ntype: uint8\ndimension: 3\nsizes: 2 2 2\nspace: left-posterior-superior\n"
-        "space directions: (0,0.5,0) (-2,0,0) (0,0,3)\nspace origin: (10,-20,30.5)\nencoding: raw\n\n",
+        "space directions: (0,0.5,0) (-2,0,0) (0,0,3)\nspace origin: (10,-20,30.5)\nencoding: "
+        "raw\n\n",
         "dirs.nrrd");
     EXPECT_DOUBLE_EQ(h.spacing[0], 0.5);
     EXPECT_DOUBLE_EQ(h.spacing[1], 2.0);
@@ -138,10 +151,13 @@ TEST(NrrdReader, SpaceDirectionsGiveSpacingAndDirections) {
 TEST(NrrdReader, FourDimensionsWithLeadingSizeOneAxis) {
     test::TempFolder dir;
     std::vector<std::uint8_t> v(N);
-    for (std::int64_t i = 0; i < N; ++i) v[std::size_t(i)] = std::uint8_t(i);
+    for (std::int64_t i = 0; i < N; ++i)
+        v[std::size_t(i)] = std::uint8_t(i);
     const std::string path = dir.file("four.nrrd");
-    test::writeFile(path, "NRRD0004\ntype: uchar\ndimension: 4\nsizes: 1 6 4 5\nspacings: nan 0.5 1 2.5\n"
-                          "encoding: raw\n\n" + encode(v, false));
+    test::writeFile(path,
+                    "NRRD0004\ntype: uchar\ndimension: 4\nsizes: 1 6 4 5\nspacings: nan 0.5 1 2.5\n"
+                    "encoding: raw\n\n" +
+                        encode(v, false));
     auto source = openVolume(path);
     EXPECT_EQ(source->info().dims, (std::array<std::int64_t, 3>{{W, H, D}}));
     EXPECT_EQ(source->info().spacing, (std::array<double, 3>{{0.5, 1.0, 2.5}}));
@@ -153,23 +169,26 @@ TEST(NrrdReader, ByteSkipRawAndGzipAndFromTheEnd) {
     const auto values = ramp();
     const std::string data = encode(values, false);
     test::writeFile(dir.file("skip.raw"), std::string(17, 'j') + data);
-    test::writeFile(dir.file("skip.nhdr"), header("int16", "little", "raw", "byte skip: 17\ndata file: skip.raw\n"));
+    test::writeFile(dir.file("skip.nhdr"),
+                    header("int16", "little", "raw", "byte skip: 17\ndata file: skip.raw\n"));
     EXPECT_EQ(readAll(*openVolume(dir.file("skip.nhdr"))), storedInt16(values));
     test::writeFile(dir.file("skipgz.raw.gz"), test::gzip(std::string(33, 'j') + data));
     test::writeFile(dir.file("skipgz.nhdr"),
                     header("int16", "little", "gzip", "byte skip: 33\ndatafile: skipgz.raw.gz\n"));
     EXPECT_EQ(readAll(*openVolume(dir.file("skipgz.nhdr"))), storedInt16(values));
-    test::writeFile(dir.file("end.nrrd"), header("int16", "little", "raw", "byte skip: -1\n") + "\n" +
-                                              std::string(5, 'x') + data);
+    test::writeFile(dir.file("end.nrrd"), header("int16", "little", "raw", "byte skip: -1\n") +
+                                              "\n" + std::string(5, 'x') + data);
     EXPECT_EQ(readAll(*openVolume(dir.file("end.nrrd"))), storedInt16(values));
 }
 
 TEST(NrrdReader, SvrKeysGiveKindMappingUnitNameAndLabels) {
-    NrrdHeader h = parseNrrdHeader(header("uint16", "little", "raw",
-                                          "svr_kind:=label\nsvr_rescale_slope:=0.5\nsvr_rescale_intercept:=-7\n"
-                                          "svr_unit:=HU\nsvr_name:=head\nsvr_label_3:=Left|Hippocampus|10,20,30,40\n"
-                                          "other_program:=whatever\n") + "\n",
-                                   "keys.nrrd");
+    NrrdHeader h = parseNrrdHeader(
+        header("uint16", "little", "raw",
+               "svr_kind:=label\nsvr_rescale_slope:=0.5\nsvr_rescale_intercept:=-7\n"
+               "svr_unit:=HU\nsvr_name:=head\nsvr_label_3:=Left|Hippocampus|10,20,30,40\n"
+               "other_program:=whatever\n") +
+            "\n",
+        "keys.nrrd");
     EXPECT_TRUE(h.isLabel);
     EXPECT_DOUBLE_EQ(h.slope, 0.5);
     EXPECT_DOUBLE_EQ(h.intercept, -7);
@@ -184,11 +203,14 @@ TEST(NrrdReader, SvrKeysGiveKindMappingUnitNameAndLabels) {
 TEST(NrrdReader, Int32LabelsWithinRangeAreAccepted) {
     test::TempFolder dir;
     std::vector<std::int32_t> v(N);
-    for (std::int64_t i = 0; i < N; ++i) v[std::size_t(i)] = std::int32_t(i * 500);
+    for (std::int64_t i = 0; i < N; ++i)
+        v[std::size_t(i)] = std::int32_t(i * 500);
     const std::string path = dir.file("labels.nrrd");
-    test::writeFile(path, header("int", "little", "raw", "svr_kind:=label\n") + "\n" + encode(v, false));
+    test::writeFile(path,
+                    header("int", "little", "raw", "svr_kind:=label\n") + "\n" + encode(v, false));
     auto got = readAll(*openVolume(path));
-    for (std::int64_t i = 0; i < N; ++i) EXPECT_EQ(got[std::size_t(i)], std::uint16_t(v[std::size_t(i)]));
+    for (std::int64_t i = 0; i < N; ++i)
+        EXPECT_EQ(got[std::size_t(i)], std::uint16_t(v[std::size_t(i)]));
     // As a scalar volume the same file is refused: int32 scalars have no stored mapping.
     OpenOptions scalar;
     scalar.kind = VolumeKind::Scalar;
@@ -199,8 +221,9 @@ TEST(NrrdReader, WindowsLineEndingsAreAccepted) {
     test::TempFolder dir;
     std::vector<std::uint8_t> v(N, 9);
     const std::string path = dir.file("crlf.nrrd");
-    test::writeFile(path, "NRRD0004\r\ntype: uint8\r\ndimension: 3\r\nsizes: 6 4 5\r\nencoding: raw\r\n\r\n" +
-                              encode(v, false));
+    test::writeFile(
+        path, "NRRD0004\r\ntype: uint8\r\ndimension: 3\r\nsizes: 6 4 5\r\nencoding: raw\r\n\r\n" +
+                  encode(v, false));
     EXPECT_EQ(readAll(*openVolume(path)), std::vector<std::uint16_t>(std::size_t(N), 9));
 }
 

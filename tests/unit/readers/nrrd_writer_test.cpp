@@ -27,12 +27,14 @@ test::MemorySource makeSource(int storedBits, VolumeKind kind) {
         info.mapping.intercept = -1024.0;
         info.mapping.unit = "HU";
     } else {
-        info.labels = {{1, "Skull", {{230, 220, 200, 255}}}, {7, "Grey matter", {{120, 120, 120, 128}}},
+        info.labels = {{1, "Skull", {{230, 220, 200, 255}}},
+                       {7, "Grey matter", {{120, 120, 120, 128}}},
                        {300, "odd|name", {{1, 2, 3, 4}}}};
     }
     std::vector<std::uint16_t> values(std::size_t(info.voxelCount()));
     const std::uint32_t top = storedBits == 8 ? 256 : 65536;
-    for (std::size_t i = 0; i < values.size(); ++i) values[i] = std::uint16_t((i * 2654435761u >> 7) % top);
+    for (std::size_t i = 0; i < values.size(); ++i)
+        values[i] = std::uint16_t((i * 2654435761u >> 7) % top);
     return test::MemorySource(info, values);
 }
 
@@ -64,9 +66,11 @@ TEST(NrrdWriter, RoundTripsEveryVariant) {
             for (bool gz : {false, true})
                 for (bool detached : {false, true})
                     for (ByteOrder order : {ByteOrder::Little, ByteOrder::Big}) {
-                        if (kind == VolumeKind::Label && bits == 8) continue; // label 300 needs 16 bits
-                        const std::string tag = std::to_string(bits) + toString(kind) + (gz ? "g" : "r") +
-                                                (detached ? "d" : "a") + toString(order);
+                        if (kind == VolumeKind::Label && bits == 8)
+                            continue; // label 300 needs 16 bits
+                        const std::string tag = std::to_string(bits) + toString(kind) +
+                                                (gz ? "g" : "r") + (detached ? "d" : "a") +
+                                                toString(order);
                         SCOPED_TRACE(tag);
                         auto source = makeSource(bits, kind);
                         NrrdWriteOptions o;

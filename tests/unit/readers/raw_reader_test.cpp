@@ -16,10 +16,10 @@ using test::readAll;
 constexpr std::int64_t W = 7, H = 5, D = 6, N = W * H * D;
 
 // Deterministic values spread over the type's range (including its extremes).
-template <typename T>
-std::vector<T> sampleValues(double lo, double hi) {
+template <typename T> std::vector<T> sampleValues(double lo, double hi) {
     std::vector<T> v(N);
-    for (std::int64_t i = 0; i < N; ++i) v[std::size_t(i)] = T(lo + (hi - lo) * double((i * 37) % N) / double(N - 1));
+    for (std::int64_t i = 0; i < N; ++i)
+        v[std::size_t(i)] = T(lo + (hi - lo) * double((i * 37) % N) / double(N - 1));
     return v;
 }
 
@@ -33,16 +33,19 @@ OpenOptions rawOptions(VoxelType type, ByteOrder order) {
 }
 
 template <typename T>
-void checkType(VoxelType type, const std::vector<T>& values, const std::vector<std::uint16_t>& expected,
-               int storedBits) {
+void checkType(VoxelType type, const std::vector<T>& values,
+               const std::vector<std::uint16_t>& expected, int storedBits) {
     test::TempFolder dir;
     for (bool big : {false, true}) {
         for (bool gz : {false, true}) {
-            SCOPED_TRACE(std::string(toString(type)) + (big ? " big" : " little") + (gz ? " gzip" : " raw"));
-            const std::string path = dir.file(std::string("v") + (big ? "b" : "l") + (gz ? ".raw.gz" : ".raw"));
+            SCOPED_TRACE(std::string(toString(type)) + (big ? " big" : " little") +
+                         (gz ? " gzip" : " raw"));
+            const std::string path =
+                dir.file(std::string("v") + (big ? "b" : "l") + (gz ? ".raw.gz" : ".raw"));
             std::string bytes = encode(values, big);
             test::writeFile(path, gz ? test::gzip(bytes) : bytes);
-            auto source = openVolume(path, rawOptions(type, big ? ByteOrder::Big : ByteOrder::Little));
+            auto source =
+                openVolume(path, rawOptions(type, big ? ByteOrder::Big : ByteOrder::Little));
             const VolumeInfo& info = source->info();
             EXPECT_EQ(info.dims, (std::array<std::int64_t, 3>{{W, H, D}}));
             EXPECT_EQ(info.spacing, (std::array<double, 3>{{0.5, 0.75, 2.0}}));
@@ -61,7 +64,8 @@ TEST(RawReader, UInt8IsStoredAsIs) {
 TEST(RawReader, Int8IsShiftedBy128AndMappedBack) {
     auto v = sampleValues<std::int8_t>(-128, 127);
     std::vector<std::uint16_t> expected;
-    for (auto x : v) expected.push_back(std::uint16_t(x + 128));
+    for (auto x : v)
+        expected.push_back(std::uint16_t(x + 128));
     checkType(VoxelType::Int8, v, expected, 8);
     test::TempFolder dir;
     test::writeFile(dir.file("a.raw"), encode(v, false));
@@ -78,7 +82,8 @@ TEST(RawReader, UInt16IsStoredAsIs) {
 TEST(RawReader, Int16IsShiftedBy32768AndMappedBack) {
     auto v = sampleValues<std::int16_t>(-32768, 32767);
     std::vector<std::uint16_t> expected;
-    for (auto x : v) expected.push_back(std::uint16_t(x + 32768));
+    for (auto x : v)
+        expected.push_back(std::uint16_t(x + 32768));
     checkType(VoxelType::Int16, v, expected, 16);
     test::TempFolder dir;
     test::writeFile(dir.file("a.raw"), encode(v, false));
@@ -90,7 +95,8 @@ TEST(RawReader, Float32UsesMinMaxOfAPrePass) {
     auto v = sampleValues<float>(-3.5, 1000.25);
     const double lo = -3.5, hi = 1000.25;
     std::vector<std::uint16_t> expected;
-    for (float x : v) expected.push_back(std::uint16_t(std::lround((double(x) - lo) / (hi - lo) * 65535.0)));
+    for (float x : v)
+        expected.push_back(std::uint16_t(std::lround((double(x) - lo) / (hi - lo) * 65535.0)));
     checkType(VoxelType::Float32, v, expected, 16);
     test::TempFolder dir;
     test::writeFile(dir.file("f.raw"), encode(v, true));
@@ -115,14 +121,16 @@ TEST(RawReader, OffsetSkipsAHeaderAndSlabSizesAgree) {
 TEST(RawReader, LabelKindKeepsIntegerLabels) {
     test::TempFolder dir;
     std::vector<std::int16_t> v(N);
-    for (std::int64_t i = 0; i < N; ++i) v[std::size_t(i)] = std::int16_t(i % 9 * 1000);
+    for (std::int64_t i = 0; i < N; ++i)
+        v[std::size_t(i)] = std::int16_t(i % 9 * 1000);
     test::writeFile(dir.file("l.raw"), encode(v, false));
     OpenOptions o = rawOptions(VoxelType::Int16, ByteOrder::Little);
     o.kind = VolumeKind::Label;
     auto source = openVolume(dir.file("l.raw"), o);
     EXPECT_EQ(source->info().kind, VolumeKind::Label);
     auto got = readAll(*source);
-    for (std::int64_t i = 0; i < N; ++i) EXPECT_EQ(got[std::size_t(i)], std::uint16_t(v[std::size_t(i)]));
+    for (std::int64_t i = 0; i < N; ++i)
+        EXPECT_EQ(got[std::size_t(i)], std::uint16_t(v[std::size_t(i)]));
 }
 
 TEST(RawReader, MissingDimsForHeaderlessFileIsAnError) {

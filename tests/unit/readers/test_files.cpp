@@ -22,7 +22,8 @@ TempFolder::TempFolder() {
     std::replace(name.begin(), name.end(), '/', '_');
     std::string base = ::testing::TempDir();
     if (base.empty() || base.back() != '/') base += '/';
-    mPath = base + "svr_readers_" + std::to_string(::getpid()) + "_" + std::to_string(counter++) + "_" + name;
+    mPath = base + "svr_readers_" + std::to_string(::getpid()) + "_" + std::to_string(counter++) +
+            "_" + name;
     std::filesystem::remove_all(mPath);
     std::filesystem::create_directories(mPath);
 }
@@ -63,8 +64,7 @@ std::string gzip(const std::string& bytes, int level) {
 
 namespace {
 
-template <typename T>
-void put(std::string& h, std::size_t at, T value, bool big) {
+template <typename T> void put(std::string& h, std::size_t at, T value, bool big) {
     std::string b = encode(std::vector<T>{value}, big);
     h.replace(at, b.size(), b);
 }
@@ -75,19 +75,23 @@ std::string niftiHeader(const NiftiSpec& s) {
     std::string h(352, '\0');
     const bool big = s.bigEndian;
     put<std::int32_t>(h, 0, s.sizeofHdr, big);
-    for (int i = 0; i < 8; ++i) put<std::int16_t>(h, 40 + 2 * std::size_t(i), s.dims[i], big);
+    for (int i = 0; i < 8; ++i)
+        put<std::int16_t>(h, 40 + 2 * std::size_t(i), s.dims[i], big);
     put<std::int16_t>(h, 70, s.datatype, big);
     put<std::int16_t>(h, 72, s.bitpix, big);
-    for (int i = 0; i < 8; ++i) put<float>(h, 76 + 4 * std::size_t(i), s.pixdim[i], big);
+    for (int i = 0; i < 8; ++i)
+        put<float>(h, 76 + 4 * std::size_t(i), s.pixdim[i], big);
     put<float>(h, 108, s.voxOffset, big);
     put<float>(h, 112, s.sclSlope, big);
     put<float>(h, 116, s.sclInter, big);
     h[123] = 2; // millimetres
     put<std::int16_t>(h, 252, s.qformCode, big);
     put<std::int16_t>(h, 254, s.sformCode, big);
-    for (int i = 0; i < 6; ++i) put<float>(h, 256 + 4 * std::size_t(i), s.quatern[i], big);
+    for (int i = 0; i < 6; ++i)
+        put<float>(h, 256 + 4 * std::size_t(i), s.quatern[i], big);
     for (int r = 0; r < 3; ++r)
-        for (int c = 0; c < 4; ++c) put<float>(h, 280 + 16 * std::size_t(r) + 4 * std::size_t(c), s.srow[r][c], big);
+        for (int c = 0; c < 4; ++c)
+            put<float>(h, 280 + 16 * std::size_t(r) + 4 * std::size_t(c), s.srow[r][c], big);
     std::memcpy(&h[344], s.magic, std::min<std::size_t>(4, std::strlen(s.magic) + 1));
     if (s.voxOffset > 352) h.resize(std::size_t(s.voxOffset), '\0');
     return h;
@@ -98,7 +102,8 @@ MemorySource::MemorySource(VolumeInfo info, std::vector<std::uint16_t> values)
 
 void MemorySource::readSlices(std::int64_t z0, std::int64_t count, std::uint16_t* out) {
     if (mFailAt >= 0 && z0 + count > mFailAt) throw Error("memory source: failing on purpose");
-    std::memcpy(out, mValues.data() + z0 * mInfo.sliceVoxels(), std::size_t(count * mInfo.sliceVoxels()) * 2);
+    std::memcpy(out, mValues.data() + z0 * mInfo.sliceVoxels(),
+                std::size_t(count * mInfo.sliceVoxels()) * 2);
 }
 
 std::vector<std::uint16_t> readAll(VolumeSource& source, std::int64_t slab) {

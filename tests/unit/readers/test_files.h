@@ -31,8 +31,7 @@ std::string readFile(const std::string& path);
 std::string gzip(const std::string& bytes, int level = 6);
 
 // Values of type T as bytes, little or big endian.
-template <typename T>
-std::string encode(const std::vector<T>& values, bool bigEndian) {
+template <typename T> std::string encode(const std::vector<T>& values, bool bigEndian) {
     std::string out(values.size() * sizeof(T), '\0');
     for (std::size_t i = 0; i < values.size(); ++i) {
         unsigned char b[sizeof(T)];
