@@ -4,9 +4,11 @@
 #pragma once
 
 #include <cstdint>
+#include <functional>
 #include <memory>
 #include <string>
 
+#include "core/error.h"
 #include "octree/brick_provider.h"
 #include "store/dataset_metadata.h"
 
@@ -23,9 +25,16 @@ public:
 // so a failed build leaves no dataset; kill -9 leaves only a *.tmp-* folder that the next build
 // of the same `dir` removes. An existing `dir` is replaced only with overwrite, and only at the
 // rename, so an interrupted rebuild keeps the previous dataset.
+struct WriterOptions {
+    std::uint32_t pageSize = 8192;        // Berkeley DB page size (docs/FORMAT.md says why)
+    std::uint64_t dbCacheBytes = 64ull << 20; // Berkeley DB cache while building
+    bool verify = true;                   // commit() re-reads and decodes every record
+};
+
 class DatasetWriter {
 public:
     DatasetWriter(const std::string& dir, bool overwrite);
+    DatasetWriter(const std::string& dir, bool overwrite, WriterOptions options);
     ~DatasetWriter();
     DatasetWriter(const DatasetWriter&) = delete;
     DatasetWriter& operator=(const DatasetWriter&) = delete;
@@ -39,6 +48,8 @@ public:
     void commit(DatasetMetadata metadata);
 
     std::uint64_t bytesWritten() const; // compressed payload bytes so far
+    std::uint64_t bricksWritten() const;
+    const std::string& temporaryDir() const; // where the dataset is being built
 
 private:
     struct Impl;
@@ -46,8 +57,15 @@ private:
 };
 
 struct StoreOptions {
-    std::uint64_t cacheBytes = 512ull << 20; // decoded bricks kept (LRU)
+    std::uint64_t cacheBytes = 512ull << 20; // decoded bricks kept (LRU); 0 disables the cache
     int readTimeoutMs = 5000;                // watchdog on one Berkeley DB read
+    int readerThreads = 4;                   // threads that perform the Berkeley DB reads
+    std::uint64_t dbCacheBytes = 16ull << 20; // Berkeley DB's own page cache (per process)
+    // Read the whole file once at open to find all-zero pages, which Berkeley DB's checksums
+    // do not cover (docs/FORMAT.md, "Corruption"). Costs one sequential read of bricks.db.
+    bool scanPages = true;
+    // Fault injection for tests: called on the reader thread before each database read.
+    std::function<void(std::uint64_t packedKey)> beforeRead;
 };
 
 struct StoreStats {
@@ -55,6 +73,8 @@ struct StoreStats {
     std::uint64_t bytesRead = 0;    // compressed bytes read from the database
     std::uint64_t bytesCached = 0;  // decoded bytes in the cache now
     std::uint64_t reopens = 0;      // environment reopened after DB_RUNRECOVERY
+    std::uint64_t joins = 0;        // requests that waited for another thread's read of the key
+    std::uint64_t timeouts = 0;     // reads abandoned by the watchdog (the store is then failed)
 };
 
 class BrickStore : public BrickProvider {
@@ -69,6 +89,9 @@ public:
     NodeInfo node(const BrickKey& key) const override;
     BrickPtr brick(const BrickKey& key) override;
     StoreStats stats() const;
+    const std::string& dir() const;
+    // True after a read timed out: every later brick() throws StoreError (docs/FORMAT.md).
+    bool failed() const;
 
 private:
     BrickStore();

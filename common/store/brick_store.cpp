@@ -1,0 +1,252 @@
+#include "store/brick_store.h"
+
+#include <future>
+#include <list>
+#include <optional>
+#include <mutex>
+#include <unordered_map>
+
+#include "store/bdb_database.h"
+#include "store/brick_codec.h"
+#include "store/dataset_dir.h"
+#include "store/db_reader.h"
+#include "store/store_format.h"
+
+namespace svr {
+
+using namespace store;
+
+namespace {
+
+bool sameGeometry(const LevelGeometry& a, const LevelGeometry& b) {
+    if (a.brickEdge != b.brickEdge || a.levelCount != b.levelCount) return false;
+    for (int l = 0; l < a.levelCount; ++l)
+        if (a.voxels[l] != b.voxels[l] || a.bricks[l] != b.bricks[l]) return false;
+    return true;
+}
+
+std::size_t brickBytes(const Brick& b) { return sizeof(Brick) + b.payloadBytes(); }
+
+} // namespace
+
+struct BrickStore::Impl {
+    std::string dir;       // as named by the caller, for messages
+    fs::path path;         // where it is read from
+    StoreOptions options;
+    DatasetMetadata metadata;
+    std::vector<NodeInfo> nodes[kMethodCount][kMaxLevels];
+    std::unique_ptr<DbReader> reader;
+
+    struct Entry {
+        std::uint64_t key;
+        BrickPtr brick;
+        std::size_t bytes;
+    };
+    mutable std::mutex mutex; // cache, in-flight loads, stats
+    std::list<Entry> lru;     // most recent first
+    std::unordered_map<std::uint64_t, std::list<Entry>::iterator> cached;
+    std::unordered_map<std::uint64_t, std::shared_future<BrickPtr>> loading;
+    StoreStats stats;
+
+    [[noreturn]] void fail(const std::string& message) const { throw StoreError(dir + ": " + message); }
+    [[noreturn]] void failBrick(const BrickKey& key, const std::string& message) const {
+        fail("brick " + brickName(key) + ": " + message);
+    }
+
+    // One record through the watchdog; nullopt when absent.
+    std::optional<Bytes> readRecord(const DbKey& key, const std::string& what) {
+        ReadResult r;
+        try {
+            r = reader->read(key);
+        } catch (const ReadTimeout& e) {
+            fail(what + ": " + e.what());
+        }
+        if (r.status == ReadResult::Status::NotFound) return std::nullopt;
+        if (r.status == ReadResult::Status::Failed)
+            fail(what + ": Berkeley DB read failed (damaged database?): " + r.error);
+        std::lock_guard<std::mutex> lock(mutex);
+        stats.bytesRead += r.data.size();
+        return std::move(r.data);
+    }
+
+    void loadIndex() {
+        std::optional<Bytes> meta = readRecord(metadataDbKey(), "metadata");
+        if (!meta) fail("not an svr dataset (bricks.db has no metadata record)");
+        try {
+            metadata = decodeMetadataRecord(meta->data(), meta->size());
+        } catch (const FormatError& e) {
+            fail(e.what());
+        }
+        const LevelGeometry& g = metadata.geometry;
+        try {
+            validate(metadata.volume, dir);
+        } catch (const Error& e) {
+            throw StoreError(e.what());
+        }
+        if (!sameGeometry(g, makeLevelGeometry(metadata.volume.dims, g.brickEdge)))
+            fail("metadata geometry does not match the volume's dimensions");
+        if (int(metadata.levels.size()) != g.levelCount)
+            fail("metadata has " + std::to_string(metadata.levels.size()) + " level summaries for " +
+                 std::to_string(g.levelCount) + " levels");
+        for (int m = 0; m < kMethodCount; ++m) {
+            for (int l = 0; l < g.levelCount; ++l) {
+                if (!storedLevel(Method(m), l)) continue;
+                const std::string what = std::string("node index of ") + toString(Method(m)) +
+                                         " level " + std::to_string(l);
+                std::optional<Bytes> rec = readRecord(nodeIndexDbKey(Method(m), l), what);
+                if (!rec) fail(what + " is missing");
+                try {
+                    nodes[m][l] = decodeNodeIndexRecord(rec->data(), rec->size(), Method(m), l,
+                                                        g.bricks[l]);
+                } catch (const FormatError& e) {
+                    fail(what + ": " + e.what());
+                }
+            }
+        }
+    }
+
+    NodeInfo node(const BrickKey& key) const {
+        if (unsigned(key.method) >= unsigned(kMethodCount)) return {};
+        const LevelGeometry& g = metadata.geometry;
+        if (!g.contains(key.level, key.x, key.y, key.z)) return {};
+        const bool derived = !storedLevel(key.method, key.level);
+        const auto& level = nodes[int(derived ? Method::Nearest : key.method)][key.level];
+        const auto& b = g.bricks[key.level];
+        NodeInfo n = level[std::size_t((std::int64_t(key.z) * b[1] + key.y) * b[0] + key.x)];
+        if (derived) n.splitPercent = 0;
+        return n;
+    }
+
+    BrickPtr load(const BrickKey& key, const NodeInfo& expected) {
+        BrickKey readKey = key;
+        if (!storedLevel(key.method, key.level)) readKey.method = Method::Nearest;
+        std::optional<Bytes> record = readRecord(brickDbKey(readKey), "brick " + brickName(key));
+        if (!record) failBrick(key, "missing from bricks.db although the node index lists it");
+        Brick brick;
+        try {
+            brick = decodeBrick(record->data(), record->size(), readKey);
+        } catch (const FormatError& e) {
+            failBrick(key, std::string(e.what()) + " (damaged database)");
+        }
+        if (brick.edge != metadata.geometry.brickEdge)
+            failBrick(key, "edge " + std::to_string(brick.edge) + " differs from the dataset's");
+        NodeInfo got = nodeInfoOf(brick);
+        if (readKey.method != key.method) {
+            brick = splitFromNearest(brick);
+            got.splitPercent = 0;
+        }
+        if (got.flags != expected.flags || got.minValue != expected.minValue ||
+            got.maxValue != expected.maxValue || got.splitPercent != expected.splitPercent)
+            failBrick(key, "brick disagrees with the node index (damaged database)");
+        return std::make_shared<const Brick>(std::move(brick));
+    }
+
+    void insert(std::uint64_t packed, const BrickPtr& brick) {
+        const std::size_t bytes = brickBytes(*brick);
+        if (bytes > options.cacheBytes) return;
+        while (stats.bytesCached + bytes > options.cacheBytes && !lru.empty()) {
+            stats.bytesCached -= lru.back().bytes;
+            cached.erase(lru.back().key);
+            lru.pop_back();
+        }
+        lru.push_front({packed, brick, bytes});
+        cached[packed] = lru.begin();
+        stats.bytesCached += bytes;
+    }
+
+    BrickPtr brick(const BrickKey& key) {
+        if (unsigned(key.method) >= unsigned(kMethodCount)) fail("brick with an unknown method");
+        if (!metadata.geometry.contains(key.level, key.x, key.y, key.z))
+            failBrick(key, "outside the dataset's geometry");
+        const NodeInfo expected = node(key);
+        if (!expected.exists()) failBrick(key, "not in the dataset (the node index has no such brick)");
+        if (reader->failed())
+            fail("an earlier read did not finish in time; the dataset is closed (open it again)");
+        const std::uint64_t packed = key.pack();
+        std::promise<BrickPtr> promise;
+        {
+            std::unique_lock<std::mutex> lock(mutex);
+            auto hit = cached.find(packed);
+            if (hit != cached.end()) {
+                lru.splice(lru.begin(), lru, hit->second);
+                ++stats.cacheHits;
+                return hit->second->brick;
+            }
+            auto pending = loading.find(packed);
+            if (pending != loading.end()) {
+                ++stats.joins;
+                std::shared_future<BrickPtr> wait = pending->second;
+                lock.unlock();
+                return wait.get(); // the loader is under the watchdog, so this ends
+            }
+            ++stats.cacheMisses;
+            loading.emplace(packed, promise.get_future().share());
+        }
+        BrickPtr result;
+        try {
+            result = load(key, expected);
+        } catch (...) {
+            std::lock_guard<std::mutex> lock(mutex);
+            loading.erase(packed);
+            promise.set_exception(std::current_exception());
+            throw;
+        }
+        std::lock_guard<std::mutex> lock(mutex);
+        insert(packed, result);
+        loading.erase(packed);
+        promise.set_value(result);
+        return result;
+    }
+};
+
+BrickStore::BrickStore() : mImpl(std::make_unique<Impl>()) {}
+BrickStore::~BrickStore() = default;
+
+std::shared_ptr<BrickStore> BrickStore::open(const std::string& dir, StoreOptions options) {
+    std::shared_ptr<BrickStore> store(new BrickStore());
+    Impl& s = *store->mImpl;
+    s.dir = dir;
+    s.options = std::move(options);
+    s.path = datasetPath(dir);
+    std::error_code ec;
+    if (!fs::exists(s.path, ec)) {
+        // An interrupted replacement may have left the dataset aside (docs/FORMAT.md).
+        std::optional<fs::path> restored = restoreAside(s.path);
+        if (!restored) s.fail("no dataset here (the folder does not exist)");
+        s.path = *restored;
+    }
+    if (!fs::is_directory(s.path, ec)) s.fail("not an svr dataset (not a folder)");
+    if (!fs::is_regular_file(s.path / kDatabaseFile, ec))
+        s.fail(std::string("not an svr dataset (no ") + kDatabaseFile + ")");
+    DbReader::Options ro;
+    ro.threads = s.options.readerThreads;
+    ro.timeoutMs = s.options.readTimeoutMs;
+    ro.cacheBytes = s.options.dbCacheBytes;
+    ro.beforeRead = s.options.beforeRead;
+    try {
+        store::BdbDatabase::checkFile(s.path / kDatabaseFile, s.options.scanPages);
+        s.reader = std::make_unique<DbReader>(s.path, ro);
+    } catch (const std::exception& e) {
+        s.fail(std::string("not a readable svr dataset: ") + e.what());
+    }
+    s.loadIndex();
+    return store;
+}
+
+const DatasetMetadata& BrickStore::metadata() const { return mImpl->metadata; }
+const VolumeInfo& BrickStore::volume() const { return mImpl->metadata.volume; }
+const LevelGeometry& BrickStore::geometry() const { return mImpl->metadata.geometry; }
+NodeInfo BrickStore::node(const BrickKey& key) const { return mImpl->node(key); }
+BrickPtr BrickStore::brick(const BrickKey& key) { return mImpl->brick(key); }
+const std::string& BrickStore::dir() const { return mImpl->dir; }
+bool BrickStore::failed() const { return mImpl->reader->failed(); }
+
+StoreStats BrickStore::stats() const {
+    std::lock_guard<std::mutex> lock(mImpl->mutex);
+    StoreStats s = mImpl->stats;
+    s.reopens = mImpl->reader->reopens();
+    s.timeouts = mImpl->reader->timeouts();
+    return s;
+}
+
+} // namespace svr

@@ -1,0 +1,298 @@
+// DatasetWriter: builds bricks.db in `<dir>.tmp-<pid>`, verifies it, fsyncs it and installs it.
+#include <algorithm>
+#include <atomic>
+#include <mutex>
+#include <set>
+
+#include <db.h>
+#include <unistd.h>
+
+#include "store/bdb_database.h"
+#include "store/brick_codec.h"
+#include "store/brick_store.h"
+#include "store/dataset_dir.h"
+#include "store/store_format.h"
+
+namespace svr {
+
+using namespace store;
+
+namespace {
+
+// Temporary folders of writers alive in this process (they all share one pid).
+std::mutex gActiveMutex;
+std::set<std::string> gActive;
+
+struct LevelCounts {
+    std::int64_t bricks = 0, uniform = 0;
+    std::uint64_t bytes = 0;
+};
+
+bool sameGeometry(const LevelGeometry& a, const LevelGeometry& b) {
+    if (a.brickEdge != b.brickEdge || a.levelCount != b.levelCount) return false;
+    for (int l = 0; l < a.levelCount; ++l)
+        if (a.voxels[l] != b.voxels[l] || a.bricks[l] != b.bricks[l]) return false;
+    return true;
+}
+
+bool sameNode(const NodeInfo& a, const NodeInfo& b) {
+    return a.flags == b.flags && a.minValue == b.minValue && a.maxValue == b.maxValue &&
+           a.splitPercent == b.splitPercent;
+}
+
+} // namespace
+
+struct DatasetWriter::Impl {
+    fs::path dir, tmp;
+    std::string name;    // as given, for messages
+    std::string tmpName; // tmp as text
+    WriterOptions options;
+    std::unique_ptr<BdbDatabase> db;
+
+    std::mutex mutex; // the database handle (single writer) and everything below
+    std::vector<std::pair<std::uint64_t, NodeInfo>> nodes;
+    std::set<int> edges;
+    LevelCounts counts[kMethodCount][kMaxLevels];
+    std::atomic<std::uint64_t> bytes{0}, bricks{0};
+    bool done = false; // committed, or commit failed
+
+    [[noreturn]] void fail(const std::string& message) const { throw Error(name + ": " + message); }
+
+    void start(bool overwrite) {
+        if (dir.filename().empty() || dir.filename() == "." || dir.filename() == "..")
+            fail("not a usable dataset folder name");
+        fs::path parent = dir.parent_path().empty() ? fs::path(".") : dir.parent_path();
+        std::error_code ec;
+        if (!fs::is_directory(parent, ec)) fail("the parent folder does not exist");
+        cleanStaleFolders(dir);
+        if (fs::exists(dir, ec)) {
+            if (!overwrite) fail("already exists (rebuild with overwrite to replace it)");
+            const bool dataset = fs::is_regular_file(dir / kDatabaseFile, ec);
+            const bool empty = fs::is_directory(dir, ec) && fs::is_empty(dir, ec);
+            if (!dataset && !empty)
+                fail("exists and is not an svr dataset; refusing to replace it");
+        }
+        tmp = temporaryPath(dir, long(::getpid()));
+        tmpName = tmp.string();
+        {
+            std::lock_guard<std::mutex> lock(gActiveMutex);
+            if (!gActive.insert(tmp.string()).second)
+                fail("another build of this dataset is running in this process");
+        }
+        removeTree(tmp); // a leftover of an earlier writer of this process
+        if (!fs::create_directory(tmp, ec)) fail("cannot create " + tmp.string() + ": " + ec.message());
+        try {
+            db = std::make_unique<BdbDatabase>(tmp, BdbDatabase::Mode::Create, options.dbCacheBytes,
+                                               options.pageSize);
+        } catch (const BdbError& e) {
+            fail(e.what());
+        }
+    }
+
+    void put(const Brick& brick) {
+        EncodedBrick e;
+        try {
+            e = encodeBrick(brick); // outside the lock: threads compress in parallel
+        } catch (const Error& err) {
+            fail(err.what());
+        }
+        const std::uint64_t packed = brick.key.pack();
+        std::lock_guard<std::mutex> lock(mutex);
+        if (done || !db) fail("putBrick after commit");
+        int rc = db->put(brickDbKey(brick.key), e.record.data(), e.record.size());
+        if (rc == DB_KEYEXIST) fail("brick " + brickName(brick.key) + " written twice");
+        if (rc != 0) fail("cannot write brick " + brickName(brick.key) + ": " + db->describe(rc));
+        nodes.emplace_back(packed, e.node);
+        edges.insert(brick.edge);
+        LevelCounts& c = counts[int(brick.key.method)][brick.key.level];
+        ++c.bricks;
+        c.uniform += e.node.uniform() ? 1 : 0;
+        c.bytes += e.record.size();
+        bytes += e.record.size();
+        ++bricks;
+    }
+
+    // Node index arrays of every stored (method, level), and the level summaries.
+    std::vector<std::vector<NodeInfo>> buildIndex(DatasetMetadata& m) {
+        const LevelGeometry& g = m.geometry;
+        std::vector<std::vector<NodeInfo>> index(std::size_t(kMethodCount * g.levelCount));
+        for (int mth = 0; mth < kMethodCount; ++mth)
+            for (int l = 0; l < g.levelCount; ++l)
+                index[std::size_t(mth * g.levelCount + l)].resize(std::size_t(g.brickCount(l)));
+        for (const auto& [packed, info] : nodes) {
+            BrickKey k = BrickKey::unpack(packed);
+            if (!g.contains(k.level, k.x, k.y, k.z))
+                fail("brick " + brickName(k) + " lies outside the dataset's geometry");
+            if (info.maxValue > m.volume.maxStored())
+                fail("brick " + brickName(k) + " holds values above " +
+                     std::to_string(m.volume.maxStored()) + " in a " +
+                     std::to_string(m.volume.storedBits) + "-bit volume");
+            const auto& b = g.bricks[k.level];
+            index[std::size_t(int(k.method) * g.levelCount + k.level)]
+                 [std::size_t((std::int64_t(k.z) * b[1] + k.y) * b[0] + k.x)] = info;
+        }
+        m.levels.resize(std::size_t(g.levelCount));
+        for (int l = 0; l < g.levelCount; ++l) {
+            LevelSummary& s = m.levels[std::size_t(l)];
+            const LevelCounts& split = counts[int(l == 0 ? Method::Nearest : Method::Split)][l];
+            s.bricks = 0;
+            for (int mth = 0; mth < kMethodCount; ++mth) {
+                s.bricks = std::max(s.bricks, counts[mth][l].bricks);
+                s.storedBytes[std::size_t(mth)] = counts[mth][l].bytes;
+            }
+            s.uniformBricks = split.uniform;
+        }
+        return index;
+    }
+
+    void verify(const DatasetMetadata& m, const std::vector<std::vector<NodeInfo>>& index) {
+        std::string why;
+        if (BdbDatabase::verifyFile(tmp, why) != 0) fail("verification of bricks.db failed: " + why);
+        BdbDatabase check(tmp, BdbDatabase::Mode::ReadOnly, options.dbCacheBytes);
+        const LevelGeometry& g = m.geometry;
+        std::size_t bricksSeen = 0, nodeRecords = 0;
+        bool metaSeen = false;
+        std::string problem;
+        int rc = check.forEach([&](const std::uint8_t* k, std::size_t ks, const std::uint8_t* v,
+                                   std::size_t vs) {
+            try {
+                switch (classifyDbKey(k, ks)) {
+                case KeyKind::Brick: {
+                    BrickKey key = BrickKey::unpack(getBe64(k));
+                    Brick b = decodeBrick(v, vs, key);
+                    const auto& bx = g.bricks[key.level];
+                    const NodeInfo& want =
+                        index[std::size_t(int(key.method) * g.levelCount + key.level)]
+                             [std::size_t((std::int64_t(key.z) * bx[1] + key.y) * bx[0] + key.x)];
+                    if (!sameNode(nodeInfoOf(b), want)) throw FormatError("differs from its node");
+                    ++bricksSeen;
+                    break;
+                }
+                case KeyKind::Metadata:
+                    if (decodeMetadataRecord(v, vs).toJson() != m.toJson())
+                        throw FormatError("metadata reads back differently");
+                    metaSeen = true;
+                    break;
+                case KeyKind::NodeIndex: {
+                    auto mth = Method(k[6]);
+                    int l = k[7];
+                    if (l >= g.levelCount || !storedLevel(mth, l)) throw FormatError("stray node index");
+                    auto nodesRead = decodeNodeIndexRecord(v, vs, mth, l, g.bricks[l]);
+                    const auto& want = index[std::size_t(int(mth) * g.levelCount + l)];
+                    for (std::size_t i = 0; i < want.size(); ++i)
+                        if (!sameNode(nodesRead[i], want[i])) throw FormatError("node index differs");
+                    ++nodeRecords;
+                    break;
+                }
+                case KeyKind::Unknown: throw FormatError("unknown key");
+                }
+            } catch (const std::exception& e) {
+                problem = "record " + std::to_string(bricksSeen + nodeRecords) + ": " + e.what();
+                return false;
+            }
+            return true;
+        });
+        if (!problem.empty()) fail("verification failed: " + problem);
+        if (rc != 0) fail("verification read failed: " + check.describe(rc));
+        std::size_t wantNodes = std::size_t(kMethodCount * g.levelCount - 1);
+        if (!metaSeen || bricksSeen != nodes.size() || nodeRecords != wantNodes)
+            fail("verification found " + std::to_string(bricksSeen) + " bricks of " +
+                 std::to_string(nodes.size()) + " written");
+    }
+
+    void commit(DatasetMetadata m) {
+        std::lock_guard<std::mutex> lock(mutex);
+        if (done || !db) fail("commit called twice");
+        done = true;
+        m.formatVersion = kFormatVersion;
+        validate(m.volume, name);
+        if (!sameGeometry(m.geometry, makeLevelGeometry(m.volume.dims, m.geometry.brickEdge)))
+            fail("metadata geometry does not match the volume's dimensions and brick edge");
+        for (int edge : edges)
+            if (edge != m.geometry.brickEdge)
+                fail("bricks of edge " + std::to_string(edge) + " in a dataset of brick edge " +
+                     std::to_string(m.geometry.brickEdge));
+        std::vector<std::vector<NodeInfo>> index = buildIndex(m);
+        const LevelGeometry& g = m.geometry;
+        for (int mth = 0; mth < kMethodCount; ++mth) {
+            for (int l = 0; l < g.levelCount; ++l) {
+                if (!storedLevel(Method(mth), l)) continue;
+                Bytes rec = encodeNodeIndexRecord(Method(mth), l, g.bricks[l],
+                                                  index[std::size_t(mth * g.levelCount + l)]);
+                int rc = db->put(nodeIndexDbKey(Method(mth), l), rec.data(), rec.size());
+                if (rc != 0) fail("cannot write the node index: " + db->describe(rc));
+            }
+        }
+        Bytes meta = encodeMetadataRecord(m);
+        int rc = db->put(metadataDbKey(), meta.data(), meta.size());
+        if (rc != 0) fail("cannot write the metadata: " + db->describe(rc));
+        rc = db->close();
+        db.reset();
+        if (rc != 0) fail("cannot close bricks.db: " + std::string(db_strerror(rc)));
+        try {
+            if (options.verify) verify(m, index);
+        } catch (const BdbError& e) {
+            fail(std::string("verification failed: ") + e.what());
+        }
+        fsyncTree(tmp);
+        installDataset(tmp, dir);
+        finish();
+    }
+
+    void finish() {
+        std::lock_guard<std::mutex> lock(gActiveMutex);
+        gActive.erase(tmp.string());
+    }
+
+    void abandon() noexcept {
+        try {
+            if (db) db->close();
+        } catch (...) {
+        }
+        db.reset();
+        if (!tmp.empty()) {
+            removeTree(tmp);
+            finish();
+        }
+    }
+};
+
+DatasetWriter::DatasetWriter(const std::string& dir, bool overwrite)
+    : DatasetWriter(dir, overwrite, WriterOptions{}) {}
+
+DatasetWriter::DatasetWriter(const std::string& dir, bool overwrite, WriterOptions options)
+    : mImpl(std::make_unique<Impl>()) {
+    mImpl->dir = datasetPath(dir);
+    mImpl->name = dir;
+    mImpl->options = options;
+    try {
+        mImpl->start(overwrite);
+    } catch (...) {
+        mImpl->abandon();
+        throw;
+    }
+}
+
+DatasetWriter::~DatasetWriter() {
+    if (!mImpl) return;
+    std::error_code ec;
+    // After a successful commit tmp no longer exists; anything else is a failed build.
+    if (!mImpl->tmp.empty() && fs::exists(mImpl->tmp, ec)) mImpl->abandon();
+}
+
+void DatasetWriter::putBrick(const Brick& brick) { mImpl->put(brick); }
+
+void DatasetWriter::commit(DatasetMetadata metadata) {
+    try {
+        mImpl->commit(std::move(metadata));
+    } catch (...) {
+        mImpl->abandon();
+        throw;
+    }
+}
+
+std::uint64_t DatasetWriter::bytesWritten() const { return mImpl->bytes; }
+std::uint64_t DatasetWriter::bricksWritten() const { return mImpl->bricks; }
+const std::string& DatasetWriter::temporaryDir() const { return mImpl->tmpName; }
+
+} // namespace svr

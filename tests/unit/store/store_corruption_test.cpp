@@ -1,0 +1,183 @@
+// A damaged database never crashes the reader and never yields a wrong brick: random byte
+// flips, zeroed and swapped pages and truncation all end in identical bricks or StoreError.
+#include <gtest/gtest.h>
+
+#include <chrono>
+#include <cstdlib>
+#include <fstream>
+
+#include "store/store_format.h"
+#include "store_test_util.h"
+
+namespace svr::test {
+namespace {
+
+namespace fs = std::filesystem;
+
+struct Outcome {
+    bool openFailed = false;
+    int identical = 0, errors = 0, wrong = 0;
+};
+
+std::vector<char> readFile(const fs::path& p) {
+    std::ifstream in(p, std::ios::binary);
+    return std::vector<char>(std::istreambuf_iterator<char>(in), {});
+}
+
+void writeFile(const fs::path& p, const std::vector<char>& bytes) {
+    std::ofstream out(p, std::ios::binary | std::ios::trunc);
+    out.write(bytes.data(), std::streamsize(bytes.size()));
+}
+
+// Opens the damaged copy and reads every brick, split level 0 included.
+Outcome readAll(const std::string& dir, const TestDataset& t, StoreOptions options = {}) {
+    Outcome o;
+    options.cacheBytes = 0;
+    options.readerThreads = 1;
+    options.dbCacheBytes = 1 << 20;
+    std::shared_ptr<BrickStore> store;
+    try {
+        store = BrickStore::open(dir, options);
+    } catch (const StoreError&) {
+        o.openFailed = true;
+        return o;
+    }
+    for (const auto& [packed, want] : t.bricks) {
+        std::vector<BrickKey> keys{want.key};
+        if (want.key.method == Method::Nearest && want.key.level == 0) {
+            BrickKey s = want.key;
+            s.method = Method::Split;
+            keys.push_back(s);
+        }
+        for (const BrickKey& k : keys) {
+            try {
+                BrickPtr got = store->brick(k);
+                bool same = k.method == want.key.method
+                                ? sameBrick(want, *got)
+                                : (got->key == k && expandValues(want).size() == expandSplit(*got).size());
+                if (same && k.method != want.key.method) {
+                    auto v = expandValues(want);
+                    auto s = expandSplit(*got);
+                    for (std::size_t i = 0; i < v.size(); ++i)
+                        same = same && s[i].front == v[i] && s[i].back == v[i] && s[i].plane == 0;
+                }
+                (same ? o.identical : o.wrong)++;
+            } catch (const StoreError&) {
+                ++o.errors;
+            }
+        }
+    }
+    return o;
+}
+
+class StoreCorruption : public ::testing::Test {
+protected:
+    static void SetUpTestSuite() {
+        sScratch = new ScratchDir();
+        sData = new TestDataset(writeDataset(*sScratch / "ds", {24, 24, 16}, 8, 16, 51));
+        sOriginal = new std::vector<char>(readFile(fs::path(sData->dir) / store::kDatabaseFile));
+    }
+    static void TearDownTestSuite() {
+        delete sOriginal;
+        delete sData;
+        delete sScratch;
+    }
+    // A copy of the dataset with `damage` applied to its bricks.db.
+    Outcome trial(const std::vector<char>& damaged, StoreOptions options = {}) {
+        fs::path dir = fs::path(*sScratch / "trial");
+        fs::create_directories(dir);
+        writeFile(dir / store::kDatabaseFile, damaged);
+        return readAll(dir.string(), *sData, options);
+    }
+    static int trials() {
+        const char* env = std::getenv("SVR_CORRUPTION_TRIALS");
+        return env ? std::atoi(env) : 300;
+    }
+
+    static ScratchDir* sScratch;
+    static TestDataset* sData;
+    static std::vector<char>* sOriginal;
+};
+ScratchDir* StoreCorruption::sScratch = nullptr;
+TestDataset* StoreCorruption::sData = nullptr;
+std::vector<char>* StoreCorruption::sOriginal = nullptr;
+
+TEST_F(StoreCorruption, UndamagedCopyReadsBack) {
+    Outcome o = trial(*sOriginal);
+    EXPECT_FALSE(o.openFailed);
+    EXPECT_EQ(o.errors, 0);
+    EXPECT_EQ(o.wrong, 0);
+    EXPECT_GT(o.identical, 60);
+}
+
+TEST_F(StoreCorruption, RandomByteFlips) {
+    std::mt19937 rng(52);
+    int openFailed = 0, damagedTrials = 0;
+    for (int t = 0; t < trials(); ++t) {
+        std::vector<char> d = *sOriginal;
+        const int flips = 1 + int(rng() % 8);
+        for (int f = 0; f < flips; ++f)
+            d[rng() % d.size()] ^= char(1 + rng() % 255);
+        Outcome o = trial(d);
+        ASSERT_EQ(o.wrong, 0) << "trial " << t << " returned a wrong brick";
+        openFailed += o.openFailed;
+        damagedTrials += o.errors > 0;
+    }
+    // Every page carries a checksum, so most damage is seen; print the split for the record.
+    std::printf("  %d trials: %d failed to open, %d had unreadable bricks\n", trials(), openFailed,
+                damagedTrials);
+    EXPECT_GT(openFailed + damagedTrials, trials() / 2);
+}
+
+TEST_F(StoreCorruption, ZeroedAndSwappedPages) {
+    constexpr std::size_t page = 8192; // WriterOptions::pageSize
+    const std::size_t pages = sOriginal->size() / page;
+    ASSERT_GE(pages, 4u);
+    for (std::size_t p = 0; p < pages; ++p) {
+        std::vector<char> d = *sOriginal;
+        std::fill(d.begin() + std::ptrdiff_t(p * page), d.begin() + std::ptrdiff_t((p + 1) * page), 0);
+        Outcome zeroed = trial(d);
+        EXPECT_TRUE(zeroed.openFailed) << "zeroed page " << p << " not found by the page scan";
+        ASSERT_EQ(zeroed.wrong, 0) << "zeroed page " << p;
+        for (std::size_t q : {(p + 1) % pages, (p * 7 + 3) % pages}) {
+            if (q == p) continue;
+            std::vector<char> s = *sOriginal;
+            std::swap_ranges(s.begin() + std::ptrdiff_t(p * page), s.begin() + std::ptrdiff_t((p + 1) * page),
+                             s.begin() + std::ptrdiff_t(q * page));
+            ASSERT_EQ(trial(s).wrong, 0) << "swapped pages " << p << " and " << q;
+        }
+    }
+}
+
+TEST_F(StoreCorruption, TruncatedFileIsAnErrorNotAHang) {
+    for (double keep : {0.0, 0.01, 0.25, 0.5, 0.75, 0.9, 0.99}) {
+        std::vector<char> d = *sOriginal;
+        d.resize(std::size_t(double(d.size()) * keep));
+        Outcome o = trial(d);
+        EXPECT_EQ(o.wrong, 0) << keep;
+        EXPECT_TRUE(o.openFailed || o.errors > 0) << "truncation to " << keep << " went unnoticed";
+    }
+}
+
+// Without the page scan a zeroed page reaches Berkeley DB, which skips the checksum of an
+// all-zero page and can loop in the btree search: the watchdog turns that into a StoreError.
+// Stops at the first hang, since each leaves one abandoned (idle-priority) thread behind.
+TEST_F(StoreCorruption, WatchdogCutsOffARealHang) {
+    constexpr std::size_t page = 8192;
+    bool hung = false;
+    for (std::size_t p = 1; p < sOriginal->size() / page && !hung; ++p) {
+        std::vector<char> d = *sOriginal;
+        std::fill(d.begin() + std::ptrdiff_t(p * page), d.begin() + std::ptrdiff_t((p + 1) * page), 0);
+        StoreOptions options;
+        options.scanPages = false;
+        options.readTimeoutMs = 300;
+        auto start = std::chrono::steady_clock::now();
+        Outcome o = trial(d, options);
+        ASSERT_EQ(o.wrong, 0) << "zeroed page " << p;
+        hung = std::chrono::steady_clock::now() - start > std::chrono::milliseconds(300);
+    }
+    EXPECT_TRUE(hung) << "no zeroed page made Berkeley DB hang (the scan would still catch it)";
+}
+
+} // namespace
+} // namespace svr::test

@@ -1,0 +1,138 @@
+// A dataset written with DatasetWriter reads back brick for brick, with its node index, its
+// metadata and split level 0 served from nearest level 0.
+#include <gtest/gtest.h>
+
+#include "store/store_format.h"
+#include "store_test_util.h"
+
+namespace svr::test {
+namespace {
+
+void expectDatasetReadsBack(const TestDataset& t) {
+    auto store = BrickStore::open(t.dir);
+    const LevelGeometry& g = store->geometry();
+    ASSERT_EQ(g.levelCount, t.metadata.geometry.levelCount);
+    for (const auto& [packed, original] : t.bricks) {
+        BrickPtr b = store->brick(original.key);
+        ASSERT_TRUE(sameBrick(original, *b)) << store::brickName(original.key);
+        EXPECT_EQ(b->apron, original.key.method == Method::Linear ? 1 : 0);
+        NodeInfo want = expectedNode(original), got = store->node(original.key);
+        EXPECT_EQ(got.flags, want.flags) << store::brickName(original.key);
+        EXPECT_EQ(got.minValue, want.minValue);
+        EXPECT_EQ(got.maxValue, want.maxValue);
+        EXPECT_EQ(got.splitPercent, want.splitPercent);
+        EXPECT_EQ(b->uniform, want.uniform());
+    }
+}
+
+TEST(StoreRoundTrip, EightBitDataset) {
+    ScratchDir scratch;
+    expectDatasetReadsBack(writeDataset(scratch / "ds", {40, 33, 20}, 8, 8, 11));
+}
+
+TEST(StoreRoundTrip, SixteenBitDatasetWithLargerBricks) {
+    ScratchDir scratch;
+    expectDatasetReadsBack(writeDataset(scratch / "ds", {70, 40, 33}, 16, 16, 12));
+}
+
+TEST(StoreRoundTrip, SplitLevelZeroIsServedFromNearest) {
+    ScratchDir scratch;
+    TestDataset t = writeDataset(scratch / "ds", {20, 20, 9}, 8, 8, 13);
+    auto store = BrickStore::open(t.dir);
+    const LevelGeometry& g = store->geometry();
+    int checked = 0;
+    for (std::uint32_t z = 0; z < g.bricks[0][2]; ++z)
+        for (std::uint32_t y = 0; y < g.bricks[0][1]; ++y)
+            for (std::uint32_t x = 0; x < g.bricks[0][0]; ++x) {
+                BrickKey sk{Method::Split, 0, x, y, z}, nk{Method::Nearest, 0, x, y, z};
+                const Brick& nearest = t.bricks.at(nk.pack());
+                BrickPtr split = store->brick(sk);
+                EXPECT_EQ(split->key, sk);
+                EXPECT_EQ(split->apron, 0);
+                auto values = expandValues(nearest);
+                auto voxels = expandSplit(*split);
+                ASSERT_EQ(values.size(), voxels.size());
+                for (std::size_t i = 0; i < values.size(); ++i) {
+                    ASSERT_EQ(voxels[i].front, values[i]);
+                    ASSERT_EQ(voxels[i].back, values[i]);
+                    ASSERT_EQ(voxels[i].plane, 0u);
+                }
+                NodeInfo sn = store->node(sk), nn = store->node(nk);
+                EXPECT_EQ(sn.flags, nn.flags);
+                EXPECT_EQ(sn.minValue, nn.minValue);
+                EXPECT_EQ(sn.maxValue, nn.maxValue);
+                EXPECT_EQ(sn.splitPercent, 0);
+                ++checked;
+            }
+    EXPECT_EQ(checked, 3 * 3 * 2);
+}
+
+TEST(StoreRoundTrip, KeysOutsideTheGeometry) {
+    ScratchDir scratch;
+    TestDataset t = writeDataset(scratch / "ds", {20, 12, 9}, 8, 8, 14);
+    auto store = BrickStore::open(t.dir);
+    const LevelGeometry& g = store->geometry();
+    for (BrickKey k : {BrickKey{Method::Nearest, 0, 3, 0, 0}, BrickKey{Method::Linear, 0, 0, 2, 0},
+                       BrickKey{Method::Split, std::uint8_t(g.levelCount), 0, 0, 0},
+                       BrickKey{Method(3), 0, 0, 0, 0}}) {
+        EXPECT_FALSE(store->node(k).exists());
+        EXPECT_THROW(store->brick(k), StoreError);
+    }
+    EXPECT_TRUE(store->node({Method::Nearest, 0, 2, 1, 1}).exists());
+}
+
+TEST(StoreRoundTrip, AbsentBrickInsideTheGeometry) {
+    ScratchDir scratch;
+    DatasetMetadata m = makeMetadata(makeVolume({16, 8, 8}, 8), 8);
+    std::mt19937 rng(1);
+    {
+        DatasetWriter w(scratch / "ds", false);
+        w.putBrick(makeBrick({Method::Nearest, 0, 0, 0, 0}, 8, 8, BrickStyle::Random, rng));
+        w.commit(m);
+    }
+    auto store = BrickStore::open(scratch / "ds");
+    EXPECT_TRUE(store->node({Method::Nearest, 0, 0, 0, 0}).exists());
+    EXPECT_FALSE(store->node({Method::Nearest, 0, 1, 0, 0}).exists());
+    EXPECT_THROW(store->brick({Method::Nearest, 0, 1, 0, 0}), StoreError);
+    EXPECT_THROW(store->brick({Method::Split, 0, 1, 0, 0}), StoreError);
+    EXPECT_NO_THROW(store->brick({Method::Split, 0, 0, 0, 0}));
+}
+
+TEST(StoreRoundTrip, MetadataIsFilledFromWhatWasWritten) {
+    ScratchDir scratch;
+    TestDataset t = writeDataset(scratch / "ds", {40, 33, 20}, 8, 16, 15);
+    auto store = BrickStore::open(t.dir);
+    const DatasetMetadata& m = store->metadata();
+    EXPECT_EQ(m.formatVersion, kFormatVersion);
+    EXPECT_EQ(m.build, t.metadata.build);
+    EXPECT_EQ(m.histogram, t.metadata.histogram);
+    ASSERT_EQ(int(m.levels.size()), m.geometry.levelCount);
+    for (int l = 0; l < m.geometry.levelCount; ++l) {
+        EXPECT_EQ(m.levels[l].bricks, m.geometry.brickCount(l));
+        std::int64_t uniform = 0;
+        for (const auto& [packed, b] : t.bricks) {
+            BrickKey k = BrickKey::unpack(packed);
+            Method counted = l == 0 ? Method::Nearest : Method::Split;
+            if (k.level == l && k.method == counted && expectedNode(b).uniform()) ++uniform;
+        }
+        EXPECT_EQ(m.levels[l].uniformBricks, uniform);
+        EXPECT_EQ(m.levels[l].storedBytes[0] == 0, l == 0);
+        EXPECT_GT(m.levels[l].storedBytes[1], 0u);
+    }
+    // One dataset is one folder holding one file: no region files, nothing else.
+    std::vector<std::string> names;
+    for (const auto& e : std::filesystem::directory_iterator(t.dir)) names.push_back(e.path().filename());
+    EXPECT_EQ(names, std::vector<std::string>{"bricks.db"});
+}
+
+TEST(StoreRoundTrip, ManyStoresOnOneDatasetAtOnce) {
+    ScratchDir scratch;
+    TestDataset t = writeDataset(scratch / "ds", {20, 12, 9}, 8, 8, 16);
+    std::vector<std::shared_ptr<BrickStore>> stores;
+    for (int i = 0; i < 8; ++i) stores.push_back(BrickStore::open(t.dir));
+    for (const auto& [packed, original] : t.bricks)
+        for (auto& s : stores) ASSERT_TRUE(sameBrick(original, *s->brick(original.key)));
+}
+
+} // namespace
+} // namespace svr::test

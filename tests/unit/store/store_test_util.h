@@ -1,0 +1,57 @@
+// Helpers for the store tests: scratch folders, random bricks of every method, and a small
+// dataset written through DatasetWriter with its original bricks kept for comparison.
+#pragma once
+
+#include <cstdint>
+#include <filesystem>
+#include <map>
+#include <random>
+#include <string>
+#include <vector>
+
+#include "octree/brick.h"
+#include "store/brick_store.h"
+#include "store/dataset_metadata.h"
+
+namespace svr::test {
+
+// A fresh folder under the system temp dir, removed with everything in it at destruction.
+class ScratchDir {
+public:
+    ScratchDir();
+    ~ScratchDir();
+    const std::filesystem::path& path() const { return mPath; }
+    std::string operator/(const std::string& name) const { return (mPath / name).string(); }
+
+private:
+    std::filesystem::path mPath;
+};
+
+enum class BrickStyle { Random, Smooth, Uniform, UniformUnflagged, Narrow };
+
+// A brick of `key`'s method (apron 1 for linear) with values below 2^bits.
+Brick makeBrick(const BrickKey& key, int edge, int bits, BrickStyle style, std::mt19937& rng);
+
+// Every voxel, uniform bricks expanded, as 8-byte split voxels or as values.
+std::vector<SplitVoxel> expandSplit(const Brick& b);
+std::vector<std::uint16_t> expandValues(const Brick& b);
+// Same key, edge, apron, min/max and voxels (uniform or not).
+bool sameBrick(const Brick& a, const Brick& b);
+
+// The NodeInfo the store must report, computed here independently of the store's code.
+NodeInfo expectedNode(const Brick& b);
+
+struct TestDataset {
+    std::string dir;
+    DatasetMetadata metadata;             // as given to commit
+    std::map<std::uint64_t, Brick> bricks; // every brick written, by packed key
+};
+
+VolumeInfo makeVolume(std::array<std::int64_t, 3> dims, int bits);
+DatasetMetadata makeMetadata(const VolumeInfo& volume, int edge);
+
+// Writes every brick of every method and level (not split level 0) with a mix of styles.
+TestDataset writeDataset(const std::string& dir, std::array<std::int64_t, 3> dims, int edge,
+                         int bits, unsigned seed, bool overwrite = false);
+
+} // namespace svr::test
