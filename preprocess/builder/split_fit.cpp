@@ -5,8 +5,10 @@
 //
 // Speed: the builder calls this for every voxel of every level >= 1, so the common cases leave
 // early (a window whose whole value range is below the threshold cannot be separated by
-// two-means either), nothing is allocated, and the window grid's least-squares matrix is a
-// constant (diagonal by symmetry) when every child is uniform.
+// two-means either), nothing is allocated, the window grid's least-squares matrix is a
+// constant (diagonal by symmetry) when every child is uniform, and every pass over the samples
+// is branch-free with kLanes independent accumulators so that the compiler vectorises it
+// (sample counts are padded to a multiple of kLanes with zero-weight samples).
 #include "builder/split_fit.h"
 
 #include <cmath>
@@ -17,15 +19,35 @@
 namespace svr {
 namespace {
 
+constexpr int kLanes = 4;
 constexpr int kMaxSamples = 2 * kFitWindowVoxels;
-constexpr int kSweepBins = 256;
+constexpr int kSweepBins = 128;
 constexpr float kChildSide = 0.5f;
+static_assert(kFitWindowVoxels % kLanes == 0, "the grid must fill whole lanes");
+
+// Four floats as one value (GCC/Clang vector extensions, one SSE register on baseline x86-64):
+// keeps the reductions vectorised without -ffast-math.
+typedef float F4 __attribute__((vector_size(16)));
+typedef int I4 __attribute__((vector_size(16)));
+
+inline F4 load4(const float* p) {
+    F4 v;
+    std::memcpy(&v, p, sizeof v);
+    return v;
+}
+inline void store4(float* p, F4 v) { std::memcpy(p, &v, sizeof v); }
+inline F4 splat(float s) { return F4{} + s; }
+inline F4 when(I4 mask, F4 v) { return mask ? v : F4{}; }
+inline float sum4(F4 v) { return (v[0] + v[1]) + (v[2] + v[3]); }
 
 // The fixed window grid: positions, weights, footprint flags.
 struct GridTables {
-    float x[kFitWindowVoxels], y[kFitWindowVoxels], z[kFitWindowVoxels], w[kFitWindowVoxels];
-    float cell[kFitWindowVoxels];
-    std::uint8_t foot[kFitWindowVoxels];
+    alignas(32) float x[kFitWindowVoxels];
+    alignas(32) float y[kFitWindowVoxels];
+    alignas(32) float z[kFitWindowVoxels];
+    alignas(32) float w[kFitWindowVoxels];
+    alignas(32) float cell[kFitWindowVoxels];
+    alignas(32) float foot[kFitWindowVoxels];
     float secondMoment = 0.f; // sum w x^2, the same on every axis; the cross terms vanish
 
     GridTables() {
@@ -45,23 +67,24 @@ struct GridTables {
     }
 };
 const GridTables kGrid;
-}
-bool gRefine = true;
-namespace {
+constexpr int kFootprint[8] = {86, 87, 92, 93, 122, 123, 128, 129}; // i, j, k in {2, 3}
 
 // The weighted samples of one window. `cell` is 1 for a whole uniform child (its value may be a
 // partial-volume mix of the two sides) and 0 for one part of a split child (a pure value).
 struct Samples {
-    int count = 0;
+    int count = 0; // a multiple of kLanes
     bool grid = false; // every child uniform: positions and weights are kGrid's
-    const float *x = nullptr, *y = nullptr, *z = nullptr, *w = nullptr, *cell = nullptr;
-    const std::uint8_t* foot = nullptr;
-    float v[kMaxSamples];
-    float ownX[kMaxSamples], ownY[kMaxSamples], ownZ[kMaxSamples], ownW[kMaxSamples];
-    float ownCell[kMaxSamples];
-    std::uint8_t ownFoot[kMaxSamples];
+    const float *x = nullptr, *y = nullptr, *z = nullptr, *w = nullptr;
+    const float *cell = nullptr, *foot = nullptr;
+    alignas(32) float v[kMaxSamples];
+    alignas(32) float ownX[kMaxSamples];
+    alignas(32) float ownY[kMaxSamples];
+    alignas(32) float ownZ[kMaxSamples];
+    alignas(32) float ownW[kMaxSamples];
+    alignas(32) float ownCell[kMaxSamples];
+    alignas(32) float ownFoot[kMaxSamples];
 
-    void push(float value, float weight, Vec3 p, float isCell, std::uint8_t inFoot) {
+    void push(float value, float weight, Vec3 p, float isCell, float inFoot) {
         v[count] = value;
         ownW[count] = weight;
         ownX[count] = p.x;
@@ -79,7 +102,9 @@ struct Samples {
 struct Cells {
     const float* v = nullptr;
     const float* w = nullptr;
-    float ownV[kFitWindowVoxels], ownW[kFitWindowVoxels];
+    alignas(32) float ownV[kFitWindowVoxels];
+    alignas(32) float ownW[kFitWindowVoxels];
+    float frontFraction[kFitWindowVoxels]; // of each child; 1 when uniform
 };
 
 void gatherSamples(const FitWindow& window, Samples& s, Cells& cells) {
@@ -95,6 +120,7 @@ void gatherSamples(const FitWindow& window, Samples& s, Cells& cells) {
         s.cell = kGrid.cell;
         s.foot = kGrid.foot;
         for (int i = 0; i < kFitWindowVoxels; ++i) s.v[i] = float(window.voxels[i].front);
+        for (int i = 0; i < kFitWindowVoxels; ++i) cells.frontFraction[i] = 1.f;
         cells.v = s.v;
         cells.w = kGrid.w;
         return;
@@ -109,10 +135,12 @@ void gatherSamples(const FitWindow& window, Samples& s, Cells& cells) {
         if (voxel.uniform()) {
             s.push(float(voxel.front), weight, centre, 1.f, kGrid.foot[i]);
             cells.ownV[i] = float(voxel.front);
+            cells.frontFraction[i] = 1.f;
             continue;
         }
         const SplitParts parts = splitParts(voxel);
         const float front = weight * parts.frontFraction, back = weight - front;
+        cells.frontFraction[i] = parts.frontFraction;
         cells.ownV[i] = float(voxel.back) +
                         parts.frontFraction * (float(voxel.front) - float(voxel.back));
         if (front > 0.f)
@@ -122,6 +150,7 @@ void gatherSamples(const FitWindow& window, Samples& s, Cells& cells) {
             s.push(float(voxel.back), back, centre + parts.backCentroid * kChildSide, 0.f,
                    kGrid.foot[i]);
     }
+    while (s.count % kLanes) s.push(0.f, 0.f, Vec3(), 0.f, 0.f);
     s.x = s.ownX;
     s.y = s.ownY;
     s.z = s.ownZ;
@@ -132,18 +161,43 @@ void gatherSamples(const FitWindow& window, Samples& s, Cells& cells) {
     cells.w = cells.ownW;
 }
 
-// Value range of the whole window (both values of split voxels).
-void windowRange(const FitWindow& window, int& lo, int& hi) {
-    int a = 65535, b = 0;
+// True when all 216 voxels are the same uniform voxel: the commonest window (air, one label),
+// checked on the 8-byte words so that it vectorises on any x86-64.
+bool constantWindow(const FitWindow& window) {
+    std::uint64_t first, diff = 0;
+    std::memcpy(&first, &window.voxels[0], sizeof first);
     for (int i = 0; i < kFitWindowVoxels; ++i) {
-        const int f = window.voxels[i].front, g = window.voxels[i].back;
-        a = a < f ? a : f;
-        a = a < g ? a : g;
-        b = b > f ? b : f;
-        b = b > g ? b : g;
+        std::uint64_t word;
+        std::memcpy(&word, &window.voxels[i], sizeof word);
+        diff |= word ^ first;
     }
-    lo = a;
-    hi = b;
+    return diff == 0 && window.voxels[0].uniform();
+}
+
+// Value range of the whole window (both values of split voxels). Two voxels per step as eight
+// 16-bit lanes, the plane lanes overwritten by the value lanes and the values offset by 0x8000
+// so that SSE2's signed 16-bit min/max apply.
+typedef short S8 __attribute__((vector_size(16)));
+inline S8 splatShort(short v) { return S8{v, v, v, v, v, v, v, v}; }
+
+void windowRange(const FitWindow& window, unsigned& lo, unsigned& hi) {
+    const S8 valuesOnly = {0, 1, 0, 1, 4, 5, 4, 5};
+    const S8 bias = splatShort(-32768);
+    S8 mn = splatShort(32767), mx = splatShort(-32768);
+    for (int i = 0; i < kFitWindowVoxels; i += 2) {
+        S8 v;
+        std::memcpy(&v, &window.voxels[i], sizeof v);
+        v = __builtin_shuffle(v, valuesOnly) ^ bias;
+        mn = mn < v ? mn : v;
+        mx = mx > v ? mx : v;
+    }
+    int a = 32767, b = -32768;
+    for (int l = 0; l < 8; ++l) {
+        a = mn[l] < a ? mn[l] : a;
+        b = mx[l] > b ? mx[l] : b;
+    }
+    lo = unsigned(a + 32768);
+    hi = unsigned(b + 32768);
 }
 
 std::uint16_t roundStored(float v) {
@@ -155,177 +209,49 @@ std::uint16_t roundStored(float v) {
 // Mean value of the 2x2x2 footprint (split children by their volume fractions).
 float footprintMean(const FitWindow& window) {
     float sum = 0.f;
-    for (int k = 2; k < 4; ++k)
-        for (int j = 2; j < 4; ++j)
-            for (int i = 2; i < 4; ++i) {
-                const SplitVoxel& v = window.voxels[(k * kFitWindow + j) * kFitWindow + i];
-                if (v.uniform()) {
-                    sum += float(v.front);
-                } else {
-                    const float f = splitParts(v).frontFraction;
-                    sum += f * float(v.front) + (1.f - f) * float(v.back);
-                }
-            }
+    for (int index : kFootprint) {
+        const SplitVoxel& v = window.voxels[index];
+        if (v.uniform()) {
+            sum += float(v.front);
+        } else {
+            const float f = splitParts(v).frontFraction;
+            sum += f * float(v.front) + (1.f - f) * float(v.back);
+        }
+    }
     return sum * 0.125f;
 }
 
 // Weighted 1-D two-means by Lloyd iteration from (min, max): its fixed point is the threshold
 // of Otsu's criterion, t = (c_lo + c_hi) / 2. Returns false when one class is empty.
 bool twoMeans(const Samples& s, float lo, float hi, float& cLo, float& cHi) {
-    float totalW = 0.f, totalWV = 0.f;
-    for (int i = 0; i < s.count; ++i) {
-        totalW += s.w[i];
-        totalWV += s.w[i] * s.v[i];
+    F4 tw{}, twv{};
+    for (int i = 0; i < s.count; i += kLanes) {
+        const F4 w = load4(s.w + i);
+        tw += w;
+        twv += w * load4(s.v + i);
     }
+    const float totalW = sum4(tw), totalWV = sum4(twv);
     cLo = lo;
     cHi = hi;
     float t = 0.5f * (lo + hi);
-    for (int iteration = 0; iteration < 16; ++iteration) {
-        float w = 0.f, wv = 0.f;
-        for (int i = 0; i < s.count; ++i) {
-            const float above = s.v[i] > t ? s.w[i] : 0.f;
-            w += above;
-            wv += above * s.v[i];
+    for (int iteration = 0; iteration < 12; ++iteration) {
+        const F4 threshold = splat(t);
+        F4 aw{}, awv{};
+        for (int i = 0; i < s.count; i += kLanes) {
+            const F4 v = load4(s.v + i);
+            const F4 above = when(v > threshold, load4(s.w + i));
+            aw += above;
+            awv += above * v;
         }
-        const float wBelow = totalW - w;
-        if (w <= 0.f || wBelow <= 0.f) return false;
+        const float w = sum4(aw), wv = sum4(awv), wBelow = totalW - w;
+        if (w <= 0.f || wBelow <= 1e-6f * totalW) return false;
         cHi = wv / w;
         cLo = (totalWV - wv) / wBelow;
         const float next = 0.5f * (cLo + cHi);
-        if (std::fabs(next - t) < 1e-3f) break;
+        if (std::fabs(next - t) < 0.01f) break;
         t = next;
     }
     return true;
-}
-
-// Least-squares gradient of value over position. On the grid the normal matrix is the constant
-// diagonal kGrid.secondMoment (the positions are centred and symmetric), so g = sum w v p / m.
-Vec3 gradient(const Samples& s) {
-    if (s.grid) {
-        float bx = 0.f, by = 0.f, bz = 0.f;
-        for (int i = 0; i < kFitWindowVoxels; ++i) {
-            const float wv = kGrid.w[i] * s.v[i];
-            bx += wv * kGrid.x[i];
-            by += wv * kGrid.y[i];
-            bz += wv * kGrid.z[i];
-        }
-        return Vec3(bx, by, bz) / kGrid.secondMoment;
-    }
-    double sw = 0, sx = 0, sy = 0, sz = 0, sv = 0;
-    for (int i = 0; i < s.count; ++i) {
-        sw += s.w[i];
-        sx += s.w[i] * s.x[i];
-        sy += s.w[i] * s.y[i];
-        sz += s.w[i] * s.z[i];
-        sv += s.w[i] * s.v[i];
-    }
-    const double mx = sx / sw, my = sy / sw, mz = sz / sw, mv = sv / sw;
-    double a[6] = {0, 0, 0, 0, 0, 0}, b[3] = {0, 0, 0}; // xx xy xz yy yz zz
-    for (int i = 0; i < s.count; ++i) {
-        const double dx = s.x[i] - mx, dy = s.y[i] - my, dz = s.z[i] - mz;
-        const double w = s.w[i], wv = w * (s.v[i] - mv);
-        a[0] += w * dx * dx;
-        a[1] += w * dx * dy;
-        a[2] += w * dx * dz;
-        a[3] += w * dy * dy;
-        a[4] += w * dy * dz;
-        a[5] += w * dz * dz;
-        b[0] += wv * dx;
-        b[1] += wv * dy;
-        b[2] += wv * dz;
-    }
-    // Cramer's rule on the symmetric 3x3 system.
-    const double c00 = a[3] * a[5] - a[4] * a[4], c01 = a[2] * a[4] - a[1] * a[5],
-                 c02 = a[1] * a[4] - a[2] * a[3], c11 = a[0] * a[5] - a[2] * a[2],
-                 c12 = a[1] * a[2] - a[0] * a[4], c22 = a[0] * a[3] - a[1] * a[1];
-    const double det = a[0] * c00 + a[1] * c01 + a[2] * c02;
-    if (!(std::fabs(det) > 1e-12 * sw * sw * sw)) return Vec3();
-    return Vec3(float((c00 * b[0] + c01 * b[1] + c02 * b[2]) / det),
-                float((c01 * b[0] + c11 * b[1] + c12 * b[2]) / det),
-                float((c02 * b[0] + c12 * b[1] + c22 * b[2]) / det));
-}
-
-void project(const Samples& s, Vec3 n, float* proj) {
-    for (int i = 0; i < s.count; ++i) proj[i] = n.x * s.x[i] + n.y * s.y[i] + n.z * s.z[i];
-}
-
-// The plane position along n that maximises the summed gain of the samples in front of it
-// (gain > 0: the sample prefers the F side). Samples are binned along n (no sort); the optimum
-// is the middle of the first run of best bin boundaries, i.e. midway between the samples that
-// bracket it, to within a bin (3 sum|n| / 256 <= 0.02 voxel).
-float sweepOffset(const float* proj, const float* gain, int count, float range) {
-    float bins[kSweepBins];
-    std::memset(bins, 0, sizeof(bins));
-    const float scale = float(kSweepBins) / (2.f * range);
-    for (int i = 0; i < count; ++i) {
-        int b = int((proj[i] + range) * scale);
-        b = b < 0 ? 0 : (b >= kSweepBins ? kSweepBins - 1 : b);
-        bins[b] += gain[i];
-    }
-    // Boundary k lies below bin k; its front gain is the suffix sum from bin k.
-    float front = 0.f, best = -INFINITY;
-    int runStart = 0, runEnd = 0;
-    for (int k = kSweepBins; k >= 0; --k) {
-        if (k < kSweepBins) front += bins[k];
-        if (front > best) {
-            best = front;
-            runStart = runEnd = k;
-        } else if (front == best && runStart == k + 1) {
-            runStart = k;
-        }
-    }
-    return (0.5f * float(runStart + runEnd)) / scale - range;
-}
-
-// Means of the footprint samples wholly on each side of the plane (a child cube the plane
-// crosses holds a mix); falls back to the whole window, then keeps the previous value.
-void sideMeans(const Samples& s, const float* proj, float d, float cellHalf, float& front,
-               float& back) {
-    float fw[2] = {0.f, 0.f}, fwv[2] = {0.f, 0.f}, bw[2] = {0.f, 0.f}, bwv[2] = {0.f, 0.f};
-    for (int i = 0; i < s.count; ++i) {
-        const float margin = cellHalf * s.cell[i];
-        const float r = proj[i] - d;
-        const int foot = s.foot[i] ? 1 : 0;
-        if (r > margin) {
-            fw[foot] += s.w[i];
-            fwv[foot] += s.w[i] * s.v[i];
-        } else if (r < -margin) {
-            bw[foot] += s.w[i];
-            bwv[foot] += s.w[i] * s.v[i];
-        }
-    }
-    if (fw[1] > 0.f) front = fwv[1] / fw[1];
-    else if (fw[0] > 0.f) front = fwv[0] / fw[0];
-    if (bw[1] > 0.f) back = bwv[1] / bw[1];
-    else if (bw[0] > 0.f) back = bwv[0] / bw[0];
-}
-
-// Gauss-Newton on the offset with a partial-volume model: a child cube at signed distance r
-// from the plane holds the F fraction clamp(1/2 + A r / side), A the cube's central section
-// area for this normal (the true profile's slope at the plane). Cells on the ramp are the mixed
-// ones; a sharp window has none there and keeps the sweep's midpoint.
-float refineOffset(const Cells& cells, Vec3 n, float d, float front, float back) {
-    const float contrast = front - back;
-    const float slope = centralSectionArea(n) / kChildSide, halfRamp = 0.5f / slope;
-    float proj[kFitWindowVoxels];
-    for (int i = 0; i < kFitWindowVoxels; ++i)
-        proj[i] = n.x * kGrid.x[i] + n.y * kGrid.y[i] + n.z * kGrid.z[i];
-    for (int iteration = 0; iteration < 3; ++iteration) {
-        float jtj = 0.f, jtr = 0.f;
-        for (int i = 0; i < kFitWindowVoxels; ++i) {
-            const float r = proj[i] - d;
-            if (r <= -halfRamp || r >= halfRamp) continue;
-            const float residual = cells.v[i] - (back + contrast * (0.5f + slope * r));
-            jtj += cells.w[i];
-            jtr += cells.w[i] * residual;
-        }
-        if (!(jtj > 0.f)) break;
-        // d model / d d = -contrast slope for every cell on the ramp.
-        const float step = clampf(-jtr / (jtj * contrast * slope), -0.25f, 0.25f);
-        d += step;
-        if (std::fabs(step) < 1e-4f) break;
-    }
-    return d;
 }
 
 // Solves the symmetric 3x3 system a x = b (a packed xx xy xz yy yz zz); false if singular.
@@ -334,58 +260,180 @@ bool solve3(const double a[6], const double b[3], double x[3]) {
                  c02 = a[1] * a[4] - a[2] * a[3], c11 = a[0] * a[5] - a[2] * a[2],
                  c12 = a[1] * a[2] - a[0] * a[4], c22 = a[0] * a[3] - a[1] * a[1];
     const double det = a[0] * c00 + a[1] * c01 + a[2] * c02;
-    const double scale = a[0] * a[3] * a[5];
-    if (!(std::fabs(det) > 1e-9 * scale)) return false;
+    const double scale = std::fabs(a[0] * a[3] * a[5]);
+    if (!(std::fabs(det) > 1e-9 * scale) || !(scale > 0.0)) return false;
     x[0] = (c00 * b[0] + c01 * b[1] + c02 * b[2]) / det;
     x[1] = (c01 * b[0] + c11 * b[1] + c12 * b[2]) / det;
     x[2] = (c02 * b[0] + c12 * b[1] + c22 * b[2]) / det;
     return true;
 }
 
-// Gauss-Newton on normal and offset together with the same partial-volume ramp model. For a
-// partial-volume window it is the model's least-squares plane; for a sharp window the samples
-// inside the ramp push the plane away until it sits midway between the two classes, a soft
-// maximum margin, which is the best guess the data allow.
+// Least-squares gradient of value over position. On the grid the normal matrix is the constant
+// diagonal kGrid.secondMoment (the positions are centred and symmetric), so g = sum w v p / m.
+// Elsewhere the full weighted system, from raw moments of values taken relative to `reference`.
+Vec3 gradient(const Samples& s, float reference) {
+    if (s.grid) {
+        F4 bx{}, by{}, bz{};
+        for (int i = 0; i < kFitWindowVoxels; i += kLanes) {
+            const F4 wv = load4(kGrid.w + i) * load4(s.v + i);
+            bx += wv * load4(kGrid.x + i);
+            by += wv * load4(kGrid.y + i);
+            bz += wv * load4(kGrid.z + i);
+        }
+        return Vec3(sum4(bx), sum4(by), sum4(bz)) / kGrid.secondMoment;
+    }
+    // Moments: w, wx, wy, wz, wxx, wxy, wxz, wyy, wyz, wzz, wv, wvx, wvy, wvz.
+    F4 m[14] = {};
+    const F4 ref = splat(reference);
+    for (int i = 0; i < s.count; i += kLanes) {
+        const F4 w = load4(s.w + i), x = load4(s.x + i), y = load4(s.y + i), z = load4(s.z + i);
+        const F4 wx = w * x, wy = w * y, wz = w * z, wv = w * (load4(s.v + i) - ref);
+        m[0] += w;
+        m[1] += wx;
+        m[2] += wy;
+        m[3] += wz;
+        m[4] += wx * x;
+        m[5] += wx * y;
+        m[6] += wx * z;
+        m[7] += wy * y;
+        m[8] += wy * z;
+        m[9] += wz * z;
+        m[10] += wv;
+        m[11] += wv * x;
+        m[12] += wv * y;
+        m[13] += wv * z;
+    }
+    double sum[14];
+    for (int q = 0; q < 14; ++q) sum[q] = sum4(m[q]);
+    const double w = sum[0], mx = sum[1] / w, my = sum[2] / w, mz = sum[3] / w;
+    const double a[6] = {sum[4] - w * mx * mx, sum[5] - w * mx * my, sum[6] - w * mx * mz,
+                         sum[7] - w * my * my, sum[8] - w * my * mz, sum[9] - w * mz * mz};
+    const double b[3] = {sum[11] - sum[10] * mx, sum[12] - sum[10] * my, sum[13] - sum[10] * mz};
+    double g[3];
+    if (!solve3(a, b, g)) return Vec3();
+    return Vec3(float(g[0]), float(g[1]), float(g[2]));
+}
+
+void project(const Samples& s, Vec3 n, float* proj) {
+    const F4 nx = splat(n.x), ny = splat(n.y), nz = splat(n.z);
+    for (int i = 0; i < s.count; i += kLanes)
+        store4(proj + i, nx * load4(s.x + i) + ny * load4(s.y + i) + nz * load4(s.z + i));
+}
+
+// The plane position along n that maximises the summed gain of the samples in front of it
+// (gain > 0: the sample prefers the F side). Samples are binned along n over [-range, range]
+// (no sort; farther samples land in the end bins); the optimum is the middle of the first run
+// of best bin boundaries, i.e. midway between the samples that bracket it, to within a bin.
+float sweepOffset(const float* proj, const float* gain, int count, float range) {
+    float bins[kSweepBins + 1];
+    std::memset(bins, 0, sizeof(bins));
+    const float scale = float(kSweepBins) / (2.f * range);
+    for (int i = 0; i < count; ++i) {
+        int b = int((proj[i] + range) * scale + 0.5f); // boundary index just above the sample
+        b = b < 0 ? 0 : (b > kSweepBins ? kSweepBins : b);
+        bins[b] += gain[i];
+    }
+    // bins[k] holds the samples between boundaries k - 1/2 and k + 1/2; boundary k + 1/2 has the
+    // suffix sum from k + 1 in front of it. Boundaries are then at (k + 1/2) / scale - range.
+    float front = 0.f, best = -INFINITY;
+    int runStart = kSweepBins, runEnd = kSweepBins;
+    for (int k = kSweepBins; k >= 0; --k) {
+        if (front > best) {
+            best = front;
+            runStart = runEnd = k;
+        } else if (front == best && runStart == k + 1) {
+            runStart = k;
+        }
+        front += bins[k];
+    }
+    if (front > best) { // every sample in front: the plane lies below them all
+        best = front;
+        runStart = runEnd = -1;
+    }
+    return (0.5f * float(runStart + runEnd) + 0.5f) / scale - range;
+}
+
+// Means of the footprint samples wholly on each side of the plane (a child cube the plane
+// crosses holds a mix); falls back to the whole window, then keeps the previous value.
+void sideMeans(const Samples& s, const float* proj, float d, float cellHalf, float& front,
+               float& back) {
+    F4 fw{}, fwv{}, bw{}, bwv{}, wfw{}, wfwv{}, wbw{}, wbwv{};
+    const F4 half = splat(cellHalf), plane = splat(d);
+    for (int i = 0; i < s.count; i += kLanes) {
+        const F4 margin = half * load4(s.cell + i), r = load4(proj + i) - plane;
+        const F4 w = load4(s.w + i), v = load4(s.v + i), foot = load4(s.foot + i);
+        const F4 wf = when(r > margin, w), wb = when(r < -margin, w);
+        wfw += wf;
+        wfwv += wf * v;
+        wbw += wb;
+        wbwv += wb * v;
+        fw += wf * foot;
+        fwv += wf * foot * v;
+        bw += wb * foot;
+        bwv += wb * foot * v;
+    }
+    const float footFront = sum4(fw), footBack = sum4(bw);
+    const float winFront = sum4(wfw), winBack = sum4(wbw);
+    if (footFront > 0.f) front = sum4(fwv) / footFront;
+    else if (winFront > 0.f) front = sum4(wfwv) / winFront;
+    if (footBack > 0.f) back = sum4(bwv) / footBack;
+    else if (winBack > 0.f) back = sum4(wbwv) / winBack;
+}
+
+// Gauss-Newton on normal and offset with a partial-volume model: a child cube at signed
+// distance r from the plane holds the F fraction clamp(1/2 + A r / side), A the cube's central
+// section area for this normal (the true profile's slope at the plane). For a partial-volume
+// window this is the model's least-squares plane. In a sharp window the cells inside the ramp
+// hold pure values and push the plane away until it sits midway between the two classes, a
+// soft maximum margin, which is the best guess such data allow.
 void refinePlane(const Cells& cells, Vec3& n, float& d, float front, float back) {
     const float contrast = front - back;
     for (int iteration = 0; iteration < 3; ++iteration) {
         const float slope = centralSectionArea(n) / kChildSide;
         const float halfRamp = 0.5f / slope;
-        // Tangent basis of the current normal.
         const Vec3 helper = std::fabs(n.x) < 0.6f ? Vec3(1, 0, 0) : Vec3(0, 1, 0);
         const Vec3 e1 = normalize(cross(n, helper)), e2 = cross(n, e1);
-        double a[6] = {0, 0, 0, 0, 0, 0}, b[3] = {0, 0, 0};
-        int used = 0;
-        for (int i = 0; i < kFitWindowVoxels; ++i) {
-            const Vec3 p(kGrid.x[i], kGrid.y[i], kGrid.z[i]);
-            const float r = dot(n, p) - d;
-            if (r <= -halfRamp || r >= halfRamp || cells.w[i] == 0.f) continue;
-            const double res = cells.v[i] - (back + contrast * (0.5f + slope * r));
-            const double k = double(contrast) * slope, w = cells.w[i];
-            const double j0 = k * dot(e1, p), j1 = k * dot(e2, p), j2 = -k;
-            a[0] += w * j0 * j0;
-            a[1] += w * j0 * j1;
-            a[2] += w * j0 * j2;
-            a[3] += w * j1 * j1;
-            a[4] += w * j1 * j2;
-            a[5] += w * j2 * j2;
-            b[0] += w * j0 * res;
-            b[1] += w * j1 * res;
-            b[2] += w * j2 * res;
-            ++used;
+        // J = contrast slope (e1.p, e2.p, -1); the common factor is applied after the sums.
+        F4 m[10] = {};
+        const F4 nx = splat(n.x), ny = splat(n.y), nz = splat(n.z), plane = splat(d);
+        const F4 ux = splat(e1.x), uy = splat(e1.y), uz = splat(e1.z);
+        const F4 vx = splat(e2.x), vy = splat(e2.y), vz = splat(e2.z);
+        const F4 ramp = splat(halfRamp), one = splat(1.f);
+        const F4 offset = splat(back + 0.5f * contrast), gainR = splat(contrast * slope);
+        for (int i = 0; i < kFitWindowVoxels; i += kLanes) {
+            const F4 x = load4(kGrid.x + i), y = load4(kGrid.y + i), z = load4(kGrid.z + i);
+            const F4 r = nx * x + ny * y + nz * z - plane;
+            const I4 inside = (r > -ramp) & (r < ramp);
+            const F4 w = when(inside, load4(cells.w + i));
+            const F4 res = load4(cells.v + i) - (offset + gainR * r);
+            const F4 u = ux * x + uy * y + uz * z, v = vx * x + vy * y + vz * z;
+            const F4 wu = w * u, wv = w * v, wr = w * res;
+            m[0] += wu * u;
+            m[1] += wu * v;
+            m[2] -= wu;
+            m[3] += wv * v;
+            m[4] -= wv;
+            m[5] += w;
+            m[6] += wr * u;
+            m[7] += wr * v;
+            m[8] -= wr;
+            m[9] += when(inside & (w > F4{}), one);
         }
-        if (used < 3) return;
+        if (sum4(m[9]) < 3.f) return;
+        const double k = double(contrast) * slope;
+        double a[6], b[3], x[3];
+        for (int q = 0; q < 6; ++q) a[q] = sum4(m[q]) * k * k;
+        for (int q = 0; q < 3; ++q) b[q] = sum4(m[6 + q]) * k;
         const double damping = 1e-3 * (a[0] + a[3] + a[5]);
         a[0] += damping;
         a[3] += damping;
         a[5] += damping;
-        double x[3];
         if (!solve3(a, b, x)) return;
-        const double t0 = std::fmax(-0.1, std::fmin(0.1, x[0]));
-        const double t1 = std::fmax(-0.1, std::fmin(0.1, x[1]));
-        n = normalize(n + e1 * float(t0) + e2 * float(t1));
-        d += clampf(float(x[2]), -0.1f, 0.1f);
-        if (std::fabs(t0) + std::fabs(t1) < 1e-4 && std::fabs(x[2]) < 1e-4) return;
+        const float t0 = clampf(float(x[0]), -0.1f, 0.1f), t1 = clampf(float(x[1]), -0.1f, 0.1f);
+        const float step = clampf(float(x[2]), -0.1f, 0.1f);
+        n = normalize(n + e1 * t0 + e2 * t1);
+        d += step;
+        if (std::fabs(t0) + std::fabs(t1) < 1e-4f && std::fabs(step) < 1e-4f) return;
     }
 }
 
@@ -405,7 +453,8 @@ SplitVoxel finish(std::uint16_t front, std::uint16_t back, Vec3 n, float d) {
 }
 
 SplitVoxel fitScalar(const FitWindow& window, const FitParams& params) {
-    int lo, hi;
+    if (constantWindow(window)) return window.voxels[0];
+    unsigned lo, hi;
     windowRange(window, lo, hi);
     if (float(hi - lo) < params.threshold) return makeUniformVoxel(roundStored(footprintMean(window)));
 
@@ -416,32 +465,26 @@ SplitVoxel fitScalar(const FitWindow& window, const FitParams& params) {
     if (!twoMeans(s, float(lo), float(hi), cLo, cHi) || cHi - cLo < params.threshold)
         return makeUniformVoxel(roundStored(footprintMean(window)));
 
-    const Vec3 g = gradient(s);
+    const Vec3 g = gradient(s, 0.5f * (cLo + cHi));
     const float gl = length(g);
     // A real interface of contrast c has |g| ~ c / 3 over the window; symmetric data cancel.
     if (!(gl > 1e-3f * (cHi - cLo))) return makeUniformVoxel(roundStored(footprintMean(window)));
     Vec3 n = g / gl;
-    float l1 = std::fabs(n.x) + std::fabs(n.y) + std::fabs(n.z);
-    float cubeHalf = 0.5f * l1, cellHalf = 0.5f * kChildSide * l1;
 
-    float proj[kMaxSamples], gain[kMaxSamples];
+    alignas(32) float proj[kMaxSamples];
+    alignas(32) float gain[kMaxSamples];
     project(s, n, proj);
-    float front = cHi, back = cLo, d = 0.f;
-    for (int iteration = 0; iteration < 3; ++iteration) {
-        const float mid = 0.5f * (front + back);
-        for (int i = 0; i < s.count; ++i) gain[i] = s.w[i] * (s.v[i] - mid);
-        d = sweepOffset(proj, gain, s.count, 3.f * cubeHalf);
-        d = refineOffset(cells, n, d, front, back);
-        sideMeans(s, proj, d, cellHalf, front, back);
-    }
-    if (gRefine) {
-        refinePlane(cells, n, d, front, back);
-        project(s, n, proj);
-        l1 = std::fabs(n.x) + std::fabs(n.y) + std::fabs(n.z);
-        cubeHalf = 0.5f * l1;
-        cellHalf = 0.5f * kChildSide * l1;
-        sideMeans(s, proj, d, cellHalf, front, back);
-    }
+    const float mid = 0.5f * (cLo + cHi);
+    for (int i = 0; i < s.count; i += kLanes)
+        store4(gain + i, load4(s.w + i) * (load4(s.v + i) - splat(mid)));
+    float d = sweepOffset(proj, gain, s.count, std::fabs(n.x) + std::fabs(n.y) + std::fabs(n.z));
+    float front = cHi, back = cLo;
+    float cellHalf = 0.5f * kChildSide * (std::fabs(n.x) + std::fabs(n.y) + std::fabs(n.z));
+    sideMeans(s, proj, d, cellHalf, front, back);
+    refinePlane(cells, n, d, front, back);
+    project(s, n, proj);
+    cellHalf = 0.5f * kChildSide * (std::fabs(n.x) + std::fabs(n.y) + std::fabs(n.z));
+    sideMeans(s, proj, d, cellHalf, front, back);
     return finish(roundStored(front), roundStored(back), n, d);
 }
 
@@ -478,16 +521,12 @@ struct LabelWeights {
 std::uint16_t footprintMajority(const Samples& s) {
     LabelWeights foot;
     for (int i = 0; i < s.count; ++i)
-        if (s.foot[i]) foot.add(std::uint16_t(s.v[i]), s.w[i]);
+        if (s.foot[i] > 0.f && s.w[i] > 0.f) foot.add(std::uint16_t(s.v[i]), s.w[i]);
     return foot.label[foot.heaviest(-1)];
 }
 
 SplitVoxel fitLabel(const FitWindow& window, const FitParams& params) {
-    const std::uint16_t first = window.voxels[0].front;
-    bool single = true;
-    for (int i = 0; i < kFitWindowVoxels; ++i)
-        single &= (window.voxels[i].front == first) & (window.voxels[i].back == first);
-    if (single) return makeUniformVoxel(first);
+    if (constantWindow(window)) return window.voxels[0];
 
     Samples s;
     Cells cells;
@@ -495,6 +534,7 @@ SplitVoxel fitLabel(const FitWindow& window, const FitParams& params) {
     LabelWeights labels;
     float total = 0.f;
     for (int i = 0; i < s.count; ++i) {
+        if (!(s.w[i] > 0.f)) continue;
         labels.add(std::uint16_t(s.v[i]), s.w[i]);
         total += s.w[i];
     }
@@ -506,7 +546,7 @@ SplitVoxel fitLabel(const FitWindow& window, const FitParams& params) {
     // Fisher direction: from the B centroid to the F centroid.
     Vec3 cf, cb;
     float wf = 0.f, wb = 0.f;
-    float gain[kMaxSamples];
+    alignas(32) float gain[kMaxSamples];
     for (int i = 0; i < s.count; ++i) {
         const std::uint16_t l = std::uint16_t(s.v[i]);
         const Vec3 p(s.x[i], s.y[i], s.z[i]);
@@ -526,18 +566,17 @@ SplitVoxel fitLabel(const FitWindow& window, const FitParams& params) {
     if (!(al > 1e-4f)) return makeUniformVoxel(footprintMajority(s));
     Vec3 n = axis / al;
 
-    float proj[kMaxSamples];
+    alignas(32) float proj[kMaxSamples];
     project(s, n, proj);
-    float d = sweepOffset(proj, gain, s.count, 1.5f * (std::fabs(n.x) + std::fabs(n.y) + std::fabs(n.z)));
+    float d = sweepOffset(proj, gain, s.count, std::fabs(n.x) + std::fabs(n.y) + std::fabs(n.z));
 
     // The refinement sees each child's F membership (0 or 1, a split child's F fraction) and
     // ignores children of other labels.
     for (int i = 0; i < kFitWindowVoxels; ++i) {
         const SplitVoxel& v = window.voxels[i];
-        float fFront = 1.f;
-        if (!v.uniform()) fFront = splitParts(v).frontFraction;
-        const float inFront = (v.front == front ? fFront : 0.f) + (v.back == front ? 1.f - fFront : 0.f);
-        const float inBack = (v.front == back ? fFront : 0.f) + (v.back == back ? 1.f - fFront : 0.f);
+        const float f = cells.frontFraction[i];
+        const float inFront = (v.front == front ? f : 0.f) + (v.back == front ? 1.f - f : 0.f);
+        const float inBack = (v.front == back ? f : 0.f) + (v.back == back ? 1.f - f : 0.f);
         const float both = inFront + inBack;
         cells.ownW[i] = kGrid.w[i] * both;
         cells.ownV[i] = both > 0.f ? inFront / both : 0.f;
@@ -545,7 +584,6 @@ SplitVoxel fitLabel(const FitWindow& window, const FitParams& params) {
     cells.v = cells.ownV;
     cells.w = cells.ownW;
     refinePlane(cells, n, d, 1.f, 0.f);
-
     return finish(front, back, n, d);
 }
 
@@ -566,4 +604,3 @@ SplitParts splitParts(const SplitVoxel& voxel) {
 }
 
 } // namespace svr
-
