@@ -16,6 +16,9 @@ namespace {
 
 constexpr double kMinComponent = 5e-5;
 
+inline double maxd(double a, double b) { return a > b ? a : b; }
+inline double mind(double a, double b) { return a < b ? a : b; }
+
 struct Mirrored {
     double a[3];
     double sign[3];
@@ -23,15 +26,15 @@ struct Mirrored {
     double product;
 };
 
+// n must be unit length (callers normalise).
 Mirrored mirror(Vec3 n) {
-    const double len = std::sqrt(double(n.x) * n.x + double(n.y) * n.y + double(n.z) * n.z);
     Mirrored m{};
     m.sum = 0.0;
     m.product = 1.0;
     for (int k = 0; k < 3; ++k) {
-        const double c = double(n[k]) / len;
+        const double c = double(n[k]);
         m.sign[k] = c >= 0.0 ? 1.0 : -1.0;
-        m.a[k] = std::fmax(std::fabs(c), kMinComponent);
+        m.a[k] = maxd(c >= 0.0 ? c : -c, kMinComponent);
         m.sum += m.a[k];
         m.product *= m.a[k];
     }
@@ -40,34 +43,41 @@ Mirrored mirror(Vec3 n) {
 
 inline double cube(double x) { return x * x * x; }
 
-// Volume and moments (in q) of { a.q <= t } for 0 <= t <= sum / 2.
+// Volume and moments (in q) of { a.q <= t } for 0 <= t <= sum / 2. Branch-free over the
+// corners; 1 / (24 Pi a_k) is written as a_i a_j / (24 Pi^2) to need one division.
 void lowerRegion(const Mirrored& m, double t, double& volume, double moment[3]) {
     double v3 = 0.0, v4 = 0.0, vk[3] = {0.0, 0.0, 0.0};
     for (int corner = 0; corner < 8; ++corner) {
         const int b0 = corner & 1, b1 = (corner >> 1) & 1, b2 = (corner >> 2) & 1;
-        const double r = t - (b0 * m.a[0] + b1 * m.a[1] + b2 * m.a[2]);
-        if (r <= 0.0) continue;
-        const double sign = ((b0 + b1 + b2) & 1) ? -1.0 : 1.0;
-        const double r3 = sign * cube(r);
+        const double r = maxd(t - (b0 * m.a[0] + b1 * m.a[1] + b2 * m.a[2]), 0.0);
+        const double r3 = (((b0 + b1 + b2) & 1) ? -1.0 : 1.0) * cube(r);
         v3 += r3;
         v4 += r3 * r;
-        if (b0) vk[0] += r3;
-        if (b1) vk[1] += r3;
-        if (b2) vk[2] += r3;
+        vk[0] += b0 ? r3 : 0.0;
+        vk[1] += b1 ? r3 : 0.0;
+        vk[2] += b2 ? r3 : 0.0;
     }
-    volume = v3 / (6.0 * m.product);
-    for (int k = 0; k < 3; ++k)
-        moment[k] = v4 / (24.0 * m.product * m.a[k]) + vk[k] / (6.0 * m.product);
+    const double inv = 1.0 / (6.0 * m.product);
+    volume = v3 * inv;
+    const double quarter = 0.25 * v4 * inv / m.product;
+    moment[0] = quarter * m.a[1] * m.a[2] + vk[0] * inv;
+    moment[1] = quarter * m.a[0] * m.a[2] + vk[1] * inv;
+    moment[2] = quarter * m.a[0] * m.a[1] + vk[2] * inv;
 }
 
 } // namespace
 
 CubeCut cutUnitCube(Vec3 n, float d) {
     CubeCut cut;
-    if (!(dot(n, n) > 0.f)) return cut;
+    const float len2 = dot(n, n);
+    if (!(len2 > 0.f)) return cut;
+    if (std::fabs(len2 - 1.f) > 1e-6f) { // scale the plane to a unit normal
+        const float len = std::sqrt(len2);
+        n = n / len;
+        d /= len;
+    }
     const Mirrored m = mirror(n);
-    const double len = std::sqrt(double(dot(n, n)));
-    const double t = double(d) / len + 0.5 * m.sum; // front side: a.q > t
+    const double t = double(d) + 0.5 * m.sum; // front side: a.q > t
     if (t <= 0.0) return cut;
     if (t >= m.sum) {
         cut.frontVolume = 0.0;
@@ -90,26 +100,27 @@ CubeCut cutUnitCube(Vec3 n, float d) {
             backMoment[k] = 0.5 - frontMoment[k];
         }
     }
+    // Centroids in p; a vanishing part keeps a finite centroid clamped into the cube.
     const double frontVolume = cut.frontVolume, backVolume = 1.0 - frontVolume;
+    const double invFront = frontVolume > 1e-12 ? 1.0 / frontVolume : 0.0;
+    const double invBack = backVolume > 1e-12 ? 1.0 / backVolume : 0.0;
     for (int k = 0; k < 3; ++k) {
-        // Centroids in p; a vanishing part keeps a finite centroid clamped into the cube.
-        const double cf = frontVolume > 1e-12 ? frontMoment[k] / frontVolume : 0.5;
-        const double cb = backVolume > 1e-12 ? backMoment[k] / backVolume : 0.5;
-        cut.frontCentroid[k] = float(m.sign[k] * (std::fmin(std::fmax(cf, 0.0), 1.0) - 0.5));
-        cut.backCentroid[k] = float(m.sign[k] * (std::fmin(std::fmax(cb, 0.0), 1.0) - 0.5));
+        const double cf = frontVolume > 1e-12 ? frontMoment[k] * invFront : 0.5;
+        const double cb = backVolume > 1e-12 ? backMoment[k] * invBack : 0.5;
+        cut.frontCentroid[k] = float(m.sign[k] * (mind(maxd(cf, 0.0), 1.0) - 0.5));
+        cut.backCentroid[k] = float(m.sign[k] * (mind(maxd(cb, 0.0), 1.0) - 0.5));
     }
     return cut;
 }
 
 float centralSectionArea(Vec3 n) {
     if (!(dot(n, n) > 0.f)) return 1.f;
-    const Mirrored m = mirror(n);
+    const Mirrored m = mirror(normalize(n));
     const double t = 0.5 * m.sum;
     double sum = 0.0;
     for (int corner = 0; corner < 8; ++corner) {
         const int b0 = corner & 1, b1 = (corner >> 1) & 1, b2 = (corner >> 2) & 1;
-        const double r = t - (b0 * m.a[0] + b1 * m.a[1] + b2 * m.a[2]);
-        if (r <= 0.0) continue;
+        const double r = maxd(t - (b0 * m.a[0] + b1 * m.a[1] + b2 * m.a[2]), 0.0);
         sum += (((b0 + b1 + b2) & 1) ? -1.0 : 1.0) * r * r;
     }
     return float(sum / (2.0 * m.product));

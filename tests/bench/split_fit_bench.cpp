@@ -44,7 +44,7 @@ FitWindow planeWindow(std::mt19937& rng, bool split, bool label) {
             for (int i = 0; i < 6; ++i) {
                 const float local = (d - dot(n, childCentre(i, j, k))) * 2.f;
                 SplitVoxel& v = w.voxels[(k * 6 + j) * 6 + i];
-                if (local <= -2.f * half || local >= 2.f * half) {
+                if (local <= -half || local >= half) { // the child cube misses the plane
                     v = makeUniformVoxel(local < 0.f ? front : back);
                 } else if (split) {
                     v = makeSplitVoxel(front, back, n, local);
