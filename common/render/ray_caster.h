@@ -60,6 +60,8 @@ struct VoxelDda {
     int step[3];
     int lo[3], hi[3]; // cell range of the leaf box in the data grid, hi exclusive
     float t, tEnd;
+    float tMax[3];    // t of the next face crossing per axis (kInfinity on zero axes)
+    float tDelta[3];  // t across one voxel per axis
     Vec3 origin;      // data grid origin, level-0 index space
     float size;       // data voxel side, level-0 voxels
     bool done;
@@ -81,23 +83,28 @@ struct VoxelDda {
             int c = int(floorf((pa - origin[a]) * inv));
             cell[a] = c < lo[a] ? lo[a] : (c >= hi[a] ? hi[a] - 1 : c);
             step[a] = ray.zeroAxis(a) ? 0 : ((ray.signMask >> a) & 1 ? -1 : 1);
+            if (step[a] == 0) {
+                tMax[a] = kInfinity;
+                tDelta[a] = kInfinity;
+            } else {
+                float face = origin[a] + float(cell[a] + (step[a] > 0 ? 1 : 0)) * size;
+                tMax[a] = crossing(ray, a, face);
+                tDelta[a] = fabsf(size * ray.invD[a]);
+            }
         }
         if (lo[0] >= hi[0] || lo[1] >= hi[1] || lo[2] >= hi[2]) done = true;
     }
 
     // Next voxel with a non-empty segment; false when the leaf is finished.
-    SVR_HOSTDEV bool next(const IndexRay& ray, int* outCell, float& ta, float& tb) {
+    SVR_HOSTDEV bool next(const IndexRay&, int* outCell, float& ta, float& tb) {
         while (!done) {
-            float tn = tEnd;
-            int axis = -1;
-            for (int a = 0; a < 3; ++a) {
-                if (step[a] == 0) continue;
-                float face = origin[a] + float(cell[a] + (step[a] > 0 ? 1 : 0)) * size;
-                float tc = crossing(ray, a, face);
-                if (tc < tn) {
-                    tn = tc;
-                    axis = a;
-                }
+            // The nearest face crossing; tMax advances by tDelta (the leaf's own end stays the
+            // exact box crossing, so leaves still meet without gaps or overlaps).
+            int axis = tMax[0] < tMax[1] ? (tMax[0] < tMax[2] ? 0 : 2) : (tMax[1] < tMax[2] ? 1 : 2);
+            float tn = tMax[axis];
+            if (!(tn < tEnd)) {
+                tn = tEnd;
+                axis = -1;
             }
             ta = t;
             tb = tn > t ? tn : t;
@@ -109,6 +116,7 @@ struct VoxelDda {
                 done = true;
             } else {
                 cell[axis] += step[axis];
+                tMax[axis] += tDelta[axis];
                 if (cell[axis] < lo[axis] || cell[axis] >= hi[axis]) done = true;
             }
             if (tb > ta) return true;

@@ -1,0 +1,75 @@
+// svr-render: renders one frame of a dataset to a PNG and prints the frame's statistics as JSON.
+//
+//   svr-render DATASET_DIR [--view VIEW.json] -o OUT.png [--method split|nearest|linear]
+//              [--tolerance T] [--size WxH] [--backend cpu|cuda] [--threads N]
+//
+// Without --view the default view frames the whole volume with a preset suited to its kind.
+// Options given on the command line override the view file.
+#include <cstdio>
+#include <fstream>
+#include <iostream>
+#include <sstream>
+
+#include "core/args.h"
+#include "core/error.h"
+#include "image/image.h"
+#include "render/renderer.h"
+#include "render/view_json.h"
+#include "store/brick_store.h"
+
+namespace {
+
+const char* kUsage =
+    "usage: svr-render DATASET_DIR [--view VIEW.json] -o OUT.png [--method split|nearest|linear]\n"
+    "                  [--tolerance T] [--size WxH] [--backend cpu|cuda] [--threads N]\n";
+
+std::string readFile(const std::string& path) {
+    std::ifstream f(path, std::ios::binary);
+    if (!f) throw svr::fileError(path, "cannot open: " + svr::errnoText());
+    std::ostringstream s;
+    s << f.rdbuf();
+    return s.str();
+}
+
+int run(int argc, char** argv) {
+    svr::Args args(argc, argv, {"help"});
+    if (args.flag("help")) {
+        std::cout << kUsage;
+        return 0;
+    }
+    args.allowOnly({"help", "view", "o", "output", "method", "tolerance", "size", "backend", "threads"});
+    if (args.positionals().size() != 1) throw svr::Error(std::string("expected one DATASET_DIR\n") + kUsage);
+    std::string output = args.has("o") ? args.required("o") : args.required("output");
+
+    auto store = svr::BrickStore::open(args.positionals()[0]);
+    svr::View view = svr::defaultView(store->volume());
+    if (auto path = args.optionalStr("view")) view = svr::parseViewText(readFile(*path), view, *path);
+    if (auto m = args.optionalStr("method")) view.method = svr::parseMethod(m->c_str());
+    if (args.has("tolerance")) view.tolerance = float(args.number("tolerance", 8.0));
+    if (auto size = args.optionalStr("size")) {
+        auto wh = svr::parseIntList(*size, 2, "--size");
+        if (wh[0] < 1 || wh[1] < 1 || wh[0] > svr::kMaxImageSide || wh[1] > svr::kMaxImageSide)
+            throw svr::Error("--size must be between 1x1 and 4096x4096");
+        view.width = int(wh[0]);
+        view.height = int(wh[1]);
+    }
+    svr::validate(view, "command line");
+    std::int64_t threads = args.integer("threads", 0);
+    if (threads < 0 || threads > 1024) throw svr::Error("--threads must be 0..1024");
+    auto renderer = svr::makeRenderer(args.str("backend", "cpu"), unsigned(threads));
+    svr::RenderResult result = renderer->render(*store, view);
+    svr::writePng(output, result.image.rgba.data(), result.image.width, result.image.height);
+    std::cout << svr::statsToJson(result.stats) << "\n";
+    return 0;
+}
+
+} // namespace
+
+int main(int argc, char** argv) {
+    try {
+        return run(argc, argv);
+    } catch (const std::exception& e) {
+        std::cerr << "svr-render: " << e.what() << "\n";
+        return 1;
+    }
+}

@@ -1,0 +1,128 @@
+// render_bench: CPU backend frame time at 800x600 for split, nearest and linear at
+// tau = 1, 2, 4, 8, 16, median over orbit views after a warm-up. Builds an in-memory CT-like
+// volume (air, soft tissue, a bone shell, noise), or opens a dataset given as the argument.
+//
+//   render_bench [DATASET_DIR] [--size N] [--repeats R] [--threads T] [--width W] [--height H]
+#include <algorithm>
+#include <chrono>
+#include <cmath>
+#include <cstdio>
+#include <iostream>
+#include <memory>
+
+#include "core/args.h"
+#include "core/error.h"
+#include "memory_provider.h"
+#include "render/cpu_renderer.h"
+#include "render/presets.h"
+#if defined(SVR_BENCH_WITH_STORE)
+#include "store/brick_store.h"
+#endif
+
+namespace {
+
+using namespace svr;
+
+std::unique_ptr<test::MemoryProvider> ctPhantom(int n) {
+    test::MemoryVolume v;
+    v.info.dims = {n, n, n * 3 / 4};
+    v.info.spacing = {0.9, 0.9, 1.2};
+    v.info.storedBits = 16;
+    v.info.mapping.intercept = -32768;
+    v.info.mapping.unit = "HU";
+    v.brickEdge = 32;
+    Vec3 c(float(n) * 0.5f, float(n) * 0.5f, float(n) * 0.375f);
+    v.value = [c, n](int i, int j, int k) {
+        Vec3 p = (Vec3(float(i), float(j), float(k)) - c) / (float(n) * 0.5f);
+        p.z *= 1.3f;
+        float r = length(p);
+        std::uint32_t h = std::uint32_t(i * 73856093) ^ std::uint32_t(j * 19349663) ^
+                          std::uint32_t(k * 83492791);
+        float noise = float((h >> 8) % 41) - 20.f;
+        float hu = r > 0.9f ? -1000.f : (r > 0.8f ? 40.f : (r > 0.7f ? 900.f : 30.f));
+        return std::uint16_t(std::lround(hu + noise + 32768.f));
+    };
+    return std::make_unique<test::MemoryProvider>(v);
+}
+
+View orbit(const VolumeInfo& info, int index, int count, int w, int h) {
+    View v = defaultView(info);
+    Vec3 centre = v.camera.focalPoint;
+    float distance = length(v.camera.position - centre);
+    float angle = 2.f * float(M_PI) * float(index) / float(count);
+    v.camera.position = centre + Vec3(std::cos(angle), std::sin(angle), 0.35f) * (distance * 0.95f);
+    v.width = w;
+    v.height = h;
+    return v;
+}
+
+int run(int argc, char** argv) {
+    Args args(argc, argv);
+    args.allowOnly({"size", "repeats", "threads", "width", "height"});
+    int n = int(args.integer("size", 256));
+    int repeats = int(args.integer("repeats", 3));
+    int w = int(args.integer("width", 800)), h = int(args.integer("height", 600));
+    std::shared_ptr<BrickProvider> provider;
+    std::string name;
+    if (!args.positionals().empty()) {
+#if defined(SVR_BENCH_WITH_STORE)
+        provider = BrickStore::open(args.positionals()[0]);
+        name = args.positionals()[0];
+#else
+        throw Error("this build has no store: run without a dataset");
+#endif
+    } else {
+        auto start = std::chrono::steady_clock::now();
+        provider = ctPhantom(n);
+        name = "in-memory CT phantom " + std::to_string(n) + "x" + std::to_string(n) + "x" +
+               std::to_string(n * 3 / 4) + " (16-bit, spacing 0.9x0.9x1.2)";
+        std::printf("# built %s in %.1f s\n", name.c_str(),
+                    std::chrono::duration<double>(std::chrono::steady_clock::now() - start).count());
+    }
+    CpuRenderer renderer(unsigned(args.integer("threads", 0)));
+    const int views = 4;
+    std::printf("# %s, %dx%d, CPU backend, %d orbit views x %d repeats, median\n", name.c_str(), w,
+                h, views, repeats);
+    std::printf("%-8s %5s %9s %9s %8s %9s %9s\n", "method", "tau", "ms", "trace_ms", "bricks",
+                "cut_nodes", "cut_MB");
+    for (Method m : {Method::Split, Method::Nearest, Method::Linear}) {
+        for (float tau : {1.f, 2.f, 4.f, 8.f, 16.f}) {
+            std::vector<double> times, traces;
+            double bricks = 0, nodes = 0, bytes = 0;
+            for (int vi = 0; vi < views; ++vi) {
+                View v = orbit(provider->volume(), vi, views, w, h);
+                v.method = m;
+                v.tolerance = tau;
+                renderer.render(*provider, v); // warm-up: bricks fetched, caches warm
+                for (int r = 0; r < repeats; ++r) {
+                    RenderResult res = renderer.render(*provider, v);
+                    times.push_back(res.stats.timeMs);
+                    traces.push_back(res.stats.traceMs);
+                    bricks += double(res.stats.bricksUsed);
+                    nodes += double(res.stats.cutNodes);
+                    bytes += double(res.stats.cutBytes);
+                }
+            }
+            auto median = [](std::vector<double> x) {
+                std::sort(x.begin(), x.end());
+                return x[x.size() / 2];
+            };
+            double k = double(times.size());
+            std::printf("%-8s %5.0f %9.1f %9.1f %8.0f %9.0f %9.2f\n", toString(m), double(tau),
+                        median(times), median(traces), bricks / k, nodes / k, bytes / k / 1e6);
+            std::fflush(stdout);
+        }
+    }
+    return 0;
+}
+
+} // namespace
+
+int main(int argc, char** argv) {
+    try {
+        return run(argc, argv);
+    } catch (const std::exception& e) {
+        std::cerr << "render_bench: " << e.what() << "\n";
+        return 1;
+    }
+}
