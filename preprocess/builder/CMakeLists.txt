@@ -1,7 +1,9 @@
 # The octree builder: split-voxel fitting, baseline downsampling, the streaming level pipeline.
 add_library(svr_builder STATIC
+    data_accuracy.cpp
+    octree_builder.cpp
     split_fit.cpp
     split_fit_geometry.cpp)
 add_library(svr::builder ALIAS svr_builder)
 target_include_directories(svr_builder PUBLIC ${PROJECT_SOURCE_DIR}/preprocess)
-target_link_libraries(svr_builder PUBLIC svr::volume svr::octree PRIVATE svr::warnings)
+target_link_libraries(svr_builder PUBLIC svr::volume svr::octree svr::store PRIVATE svr::warnings)

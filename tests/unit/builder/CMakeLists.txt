@@ -1,5 +1,7 @@
 svr_test(builder_test
     SOURCES
+        build_atomicity_test.cpp
+        build_pipeline_test.cpp
         split_fit_test.cpp
         split_parts_test.cpp
     LIBS svr::builder)

@@ -1,0 +1,535 @@
+#include "builder/octree_builder.h"
+
+#include <sys/resource.h>
+
+#include <algorithm>
+#include <chrono>
+#include <cmath>
+#include <filesystem>
+#include <future>
+#include <map>
+#include <memory>
+#include <vector>
+
+#include "builder/downsample.h"
+#include "builder/split_fit.h"
+#include "core/error.h"
+#include "core/progress.h"
+#include "core/thread_pool.h"
+#include "octree/level_geometry.h"
+#include "store/brick_store.h"
+#include "volume/volume_stats.h"
+
+namespace svr {
+
+namespace {
+
+// Slices a level retains: a brick row plus the linear apron on both sides, which also covers
+// the 6-slice window of the split fit.
+int retainedSlices(int brickEdge) { return std::max(brickEdge + 2, kFitWindow) + 1; }
+
+template <typename T>
+using SlicePtr = std::shared_ptr<const std::vector<T>>;
+
+// What a level retains, by z, for as long as some consumer still needs it.
+template <typename Item>
+class ZWindow {
+public:
+    void put(std::int64_t z, std::shared_ptr<const Item> item) { mItems[z] = std::move(item); }
+    // z must be within [0, depth) and still retained; callers clamp first.
+    const Item& item(std::int64_t z) const { return *mItems.at(z); }
+    void dropBelow(std::int64_t z) { mItems.erase(mItems.begin(), mItems.lower_bound(z)); }
+
+private:
+    std::map<std::int64_t, std::shared_ptr<const Item>> mItems;
+};
+
+template <typename T>
+class SliceWindow : public ZWindow<std::vector<T>> {
+public:
+    const T* at(std::int64_t z) const { return this->item(z).data(); }
+};
+
+std::int64_t clampIndex(std::int64_t v, std::int64_t size) {
+    return v < 0 ? 0 : (v >= size ? size - 1 : v);
+}
+
+// Per-slice min/max of the split-fit window in x and y (indices of the next level), so the
+// common case, a window whose values differ by less than the threshold, is decided without
+// gathering the 216 voxels.
+struct RangeSlice {
+    std::vector<std::uint16_t> lo, hi; // (W' x H'), W' = ceil(W / 2)
+};
+
+template <typename Voxel>
+std::uint16_t voxelLow(const Voxel& v);
+template <typename Voxel>
+std::uint16_t voxelHigh(const Voxel& v);
+template <>
+std::uint16_t voxelLow(const std::uint16_t& v) { return v; }
+template <>
+std::uint16_t voxelHigh(const std::uint16_t& v) { return v; }
+template <>
+std::uint16_t voxelLow(const SplitVoxel& v) { return std::min(v.front, v.back); }
+template <>
+std::uint16_t voxelHigh(const SplitVoxel& v) { return std::max(v.front, v.back); }
+
+SplitVoxel asSplit(const std::uint16_t& v) { return makeUniformVoxel(v); }
+SplitVoxel asSplit(const SplitVoxel& v) { return v; }
+
+struct LevelStats {
+    std::int64_t voxels = 0;
+    std::int64_t splitVoxels = 0;
+};
+
+class Pipeline {
+public:
+    Pipeline(const VolumeInfo& info, const LevelGeometry& geometry, const FitParams& fit,
+             DatasetWriter& writer, ThreadPool& pool)
+        : mInfo(info), mGeometry(geometry), mFit(fit), mWriter(writer), mPool(pool),
+          mStages(std::size_t(geometry.levelCount)), mStats(std::size_t(geometry.levelCount)) {
+        for (int level = 0; level < geometry.levelCount; ++level) mStages[std::size_t(level)].level = level;
+    }
+
+    // Level-0 slice z (stored values).
+    void pushSource(std::int64_t z, SlicePtr<std::uint16_t> values) {
+        Stage& s = mStages[0];
+        s.values.put(z, values);
+        s.ranges.put(z, makeRanges(0, values->data()));
+        s.received = z + 1;
+        process(0);
+    }
+
+    const std::vector<LevelStats>& stats() const { return mStats; }
+
+private:
+    struct Stage {
+        int level = 0;
+        SliceWindow<std::uint16_t> values;  // level 0: the data, shared by all three methods
+        SliceWindow<SplitVoxel> split;      // levels >= 1
+        SliceWindow<std::uint16_t> nearest; // levels >= 1
+        SliceWindow<std::uint16_t> linear;  // levels >= 1
+        ZWindow<RangeSlice> ranges;         // split-fit window ranges, per slice of this level
+        std::int64_t received = 0;          // slices received so far
+        std::int64_t nextRow = 0;           // next brick row (z) of Split/Nearest to write
+        std::int64_t nextLinearRow = 0;     // linear rows wait one slice longer (apron)
+        std::int64_t nextChild = 0;         // next slice of the next level to produce
+    };
+
+    std::int64_t dim(int level, int axis) const { return mGeometry.voxels[std::size_t(level)][std::size_t(axis)]; }
+
+    // Called after each slice arrives at `level`: writes finished brick rows, produces the
+    // next level's slices whose window is complete, and forgets slices nobody needs.
+    void process(int level) {
+        Stage& s = mStages[std::size_t(level)];
+        const std::int64_t depth = dim(level, 2), edge = mGeometry.brickEdge;
+        const std::int64_t last = s.received - 1;
+        const std::int64_t rows = mGeometry.bricks[std::size_t(level)][2];
+        while (s.nextRow < rows && std::min((s.nextRow + 1) * edge - 1, depth - 1) <= last) {
+            writeRow(level, s.nextRow, false);
+            ++s.nextRow;
+        }
+        while (s.nextLinearRow < rows && std::min((s.nextLinearRow + 1) * edge, depth - 1) <= last) {
+            writeRow(level, s.nextLinearRow, true);
+            ++s.nextLinearRow;
+        }
+        if (level + 1 < mGeometry.levelCount) {
+            while (s.nextChild < dim(level + 1, 2) &&
+                   std::min(2 * s.nextChild + 3, depth - 1) <= last) {
+                produceChildSlice(level, s.nextChild);
+                ++s.nextChild;
+            }
+        }
+        std::int64_t keep = std::min({s.nextRow * edge, s.nextLinearRow * edge - 1, 2 * s.nextChild - 2});
+        if (level + 1 >= mGeometry.levelCount) keep = std::min(s.nextRow * edge, s.nextLinearRow * edge - 1);
+        keep = std::max<std::int64_t>(0, keep);
+        s.values.dropBelow(keep);
+        s.split.dropBelow(keep);
+        s.nearest.dropBelow(keep);
+        s.linear.dropBelow(keep);
+        s.ranges.dropBelow(keep);
+    }
+
+    template <typename Voxel>
+    std::shared_ptr<RangeSlice> makeRangesOf(int level, const Voxel* slice) {
+        const std::int64_t w = dim(level, 0), h = dim(level, 1);
+        const std::int64_t w2 = (w + 1) / 2, h2 = (h + 1) / 2;
+        auto out = std::make_shared<RangeSlice>();
+        out->lo.assign(std::size_t(w2 * h2), 0xffff);
+        out->hi.assign(std::size_t(w2 * h2), 0);
+        std::vector<std::uint16_t> rowLo(std::size_t(w2 * h)), rowHi(std::size_t(w2 * h));
+        mPool.parallelFor(h, [&](std::int64_t y) {
+            const Voxel* row = slice + y * w;
+            for (std::int64_t x2 = 0; x2 < w2; ++x2) {
+                std::uint16_t lo = 0xffff, hi = 0;
+                for (std::int64_t x = 2 * x2 - 2; x < 2 * x2 + 4; ++x) {
+                    const Voxel& v = row[clampIndex(x, w)];
+                    lo = std::min(lo, voxelLow(v));
+                    hi = std::max(hi, voxelHigh(v));
+                }
+                rowLo[std::size_t(y * w2 + x2)] = lo;
+                rowHi[std::size_t(y * w2 + x2)] = hi;
+            }
+        }, 16);
+        mPool.parallelFor(h2, [&](std::int64_t y2) {
+            for (std::int64_t y = 2 * y2 - 2; y < 2 * y2 + 4; ++y) {
+                const std::int64_t yc = clampIndex(y, h);
+                for (std::int64_t x2 = 0; x2 < w2; ++x2) {
+                    std::size_t o = std::size_t(y2 * w2 + x2), i = std::size_t(yc * w2 + x2);
+                    out->lo[o] = std::min(out->lo[o], rowLo[i]);
+                    out->hi[o] = std::max(out->hi[o], rowHi[i]);
+                }
+            }
+        }, 8);
+        return out;
+    }
+
+    std::shared_ptr<const RangeSlice> makeRanges(int level, const std::uint16_t* slice) {
+        if (level + 1 >= mGeometry.levelCount) return std::make_shared<RangeSlice>();
+        return makeRangesOf(level, slice);
+    }
+    std::shared_ptr<const RangeSlice> makeRanges(int level, const SplitVoxel* slice) {
+        if (level + 1 >= mGeometry.levelCount) return std::make_shared<RangeSlice>();
+        return makeRangesOf(level, slice);
+    }
+
+    // Slice k of level+1 from level's slices 2k-2 .. 2k+3 (clamped).
+    void produceChildSlice(int level, std::int64_t k) {
+        Stage& s = mStages[std::size_t(level)];
+        const std::int64_t w = dim(level, 0), h = dim(level, 1), d = dim(level, 2);
+        const std::int64_t w2 = dim(level + 1, 0), h2 = dim(level + 1, 1);
+        auto split = std::make_shared<std::vector<SplitVoxel>>(std::size_t(w2 * h2));
+        auto nearest = std::make_shared<std::vector<std::uint16_t>>(std::size_t(w2 * h2));
+        auto linear = std::make_shared<std::vector<std::uint16_t>>(std::size_t(w2 * h2));
+
+        const RangeSlice* ranges[kFitWindow];
+        for (int dz = 0; dz < kFitWindow; ++dz)
+            ranges[dz] = &s.ranges.item(clampIndex(2 * k - 2 + dz, d));
+
+        const bool levelZero = level == 0;
+        const std::uint16_t* values[kFitWindow] = {};
+        const SplitVoxel* splits[kFitWindow] = {};
+        for (int dz = 0; dz < kFitWindow; ++dz) {
+            std::int64_t z = clampIndex(2 * k - 2 + dz, d);
+            if (levelZero) values[dz] = s.values.at(z);
+            else splits[dz] = s.split.at(z);
+        }
+        const std::uint16_t* nearestIn[2];
+        const std::uint16_t* linearIn[2];
+        for (int dz = 0; dz < 2; ++dz) {
+            std::int64_t z = clampIndex(2 * k + dz, d);
+            nearestIn[dz] = levelZero ? s.values.at(z) : s.nearest.at(z);
+            linearIn[dz] = levelZero ? s.values.at(z) : s.linear.at(z);
+        }
+
+        std::vector<std::int64_t> splitCounts(std::size_t(h2), 0);
+        const bool label = mFit.label;
+        const float threshold = mFit.threshold;
+        mPool.parallelFor(h2, [&](std::int64_t y2) {
+            std::int64_t splitCount = 0;
+            FitWindow window;
+            for (std::int64_t x2 = 0; x2 < w2; ++x2) {
+                const std::size_t o = std::size_t(y2 * w2 + x2);
+                // Baselines: the 8 children.
+                std::uint16_t nc[8], lc[8];
+                for (int c = 0; c < 8; ++c) {
+                    std::int64_t x = clampIndex(2 * x2 + (c & 1), w);
+                    std::int64_t y = clampIndex(2 * y2 + ((c >> 1) & 1), h);
+                    nc[c] = nearestIn[c >> 2][y * w + x];
+                    lc[c] = linearIn[c >> 2][y * w + x];
+                }
+                (*nearest)[o] = label ? majorityOf8(nc) : medianOf8(nc);
+                (*linear)[o] = averageOf8(lc);
+
+                // Split: decide the uniform case from the precomputed window range.
+                std::uint16_t lo = 0xffff, hi = 0;
+                for (int dz = 0; dz < kFitWindow; ++dz) {
+                    lo = std::min(lo, ranges[dz]->lo[o]);
+                    hi = std::max(hi, ranges[dz]->hi[o]);
+                }
+                const bool flat = label ? lo == hi : float(hi - lo) < threshold;
+                if (flat && levelZero) {
+                    (*split)[o] = makeUniformVoxel(label ? lo : averageOf8(nc));
+                    continue;
+                }
+                if (flat && label) {
+                    (*split)[o] = makeUniformVoxel(lo);
+                    continue;
+                }
+                if (flat) { // uniform children: the footprint mean, as fitSplitVoxel would give
+                    bool allUniform = true;
+                    std::uint32_t sum = 4;
+                    for (int c = 0; c < 8 && allUniform; ++c) {
+                        std::int64_t x = clampIndex(2 * x2 + (c & 1), w);
+                        std::int64_t y = clampIndex(2 * y2 + ((c >> 1) & 1), h);
+                        const SplitVoxel& child = splits[2 + (c >> 2)][y * w + x];
+                        allUniform = child.uniform();
+                        sum += child.front;
+                    }
+                    if (allUniform) {
+                        (*split)[o] = makeUniformVoxel(std::uint16_t(sum / 8));
+                        continue;
+                    }
+                }
+                for (int dz = 0; dz < kFitWindow; ++dz) {
+                    for (int dy = 0; dy < kFitWindow; ++dy) {
+                        std::int64_t y = clampIndex(2 * y2 - 2 + dy, h);
+                        for (int dx = 0; dx < kFitWindow; ++dx) {
+                            std::int64_t x = clampIndex(2 * x2 - 2 + dx, w);
+                            window.voxels[(dz * kFitWindow + dy) * kFitWindow + dx] =
+                                levelZero ? asSplit(values[dz][y * w + x]) : asSplit(splits[dz][y * w + x]);
+                        }
+                    }
+                }
+                SplitVoxel v = fitSplitVoxel(window, mFit);
+                (*split)[o] = v;
+                splitCount += !v.uniform();
+            }
+            splitCounts[std::size_t(y2)] = splitCount;
+        }, 1);
+
+        LevelStats& st = mStats[std::size_t(level + 1)];
+        st.voxels += w2 * h2;
+        for (auto c : splitCounts) st.splitVoxels += c;
+
+        Stage& child = mStages[std::size_t(level + 1)];
+        child.split.put(k, split);
+        child.nearest.put(k, nearest);
+        child.linear.put(k, linear);
+        child.ranges.put(k, makeRanges(level + 1, split->data()));
+        child.received = k + 1;
+        process(level + 1);
+    }
+
+    // Writes brick row `bz` of `level`: Split and Nearest (linear=false) or Linear (apron 1).
+    void writeRow(int level, std::int64_t bz, bool linearRow) {
+        Stage& s = mStages[std::size_t(level)];
+        const std::int64_t bx = mGeometry.bricks[std::size_t(level)][0];
+        const std::int64_t by = mGeometry.bricks[std::size_t(level)][1];
+        std::vector<Method> methods;
+        if (linearRow) methods = {Method::Linear};
+        else if (level == 0) methods = {Method::Nearest}; // Split level 0 is Nearest level 0
+        else methods = {Method::Split, Method::Nearest};
+        for (Method method : methods) {
+            mPool.parallelFor(bx * by, [&](std::int64_t index) {
+                BrickKey key{method, std::uint8_t(level), std::uint32_t(index % bx),
+                             std::uint32_t(index / bx), std::uint32_t(bz)};
+                mWriter.putBrick(extractBrick(s, key));
+            }, 1);
+        }
+    }
+
+    Brick extractBrick(const Stage& s, const BrickKey& key) const {
+        const int level = key.level;
+        const std::int64_t w = dim(level, 0), h = dim(level, 1), d = dim(level, 2);
+        Brick b;
+        b.key = key;
+        b.edge = mGeometry.brickEdge;
+        b.apron = key.method == Method::Linear ? 1 : 0;
+        const int stride = b.stride();
+        const std::int64_t x0 = std::int64_t(key.x) * b.edge - b.apron;
+        const std::int64_t y0 = std::int64_t(key.y) * b.edge - b.apron;
+        const std::int64_t z0 = std::int64_t(key.z) * b.edge - b.apron;
+        const bool useSplit = key.method == Method::Split;
+        if (useSplit) b.split.resize(b.voxelCount());
+        else b.values.resize(b.voxelCount());
+        std::uint16_t lo = 0xffff, hi = 0;
+        for (int k = 0; k < stride; ++k) {
+            const std::int64_t z = clampIndex(z0 + k, d);
+            const std::uint16_t* values = nullptr;
+            const SplitVoxel* splits = nullptr;
+            if (useSplit) splits = s.split.at(z);
+            else if (level == 0) values = s.values.at(z);
+            else values = key.method == Method::Nearest ? s.nearest.at(z) : s.linear.at(z);
+            for (int j = 0; j < stride; ++j) {
+                const std::int64_t y = clampIndex(y0 + j, h);
+                std::size_t out = (std::size_t(k) * std::size_t(stride) + std::size_t(j)) * std::size_t(stride);
+                for (int i = 0; i < stride; ++i, ++out) {
+                    const std::int64_t x = clampIndex(x0 + i, w);
+                    if (useSplit) {
+                        const SplitVoxel& v = splits[y * w + x];
+                        b.split[out] = v;
+                        lo = std::min(lo, voxelLow(v));
+                        hi = std::max(hi, voxelHigh(v));
+                    } else {
+                        std::uint16_t v = values[y * w + x];
+                        b.values[out] = v;
+                        lo = std::min(lo, v);
+                        hi = std::max(hi, v);
+                    }
+                }
+            }
+        }
+        b.minValue = lo;
+        b.maxValue = hi;
+        if (lo == hi) {
+            b.uniform = true;
+            b.uniformValue = lo;
+            b.split.clear();
+            b.values.clear();
+        }
+        return b;
+    }
+
+    const VolumeInfo& mInfo;
+    const LevelGeometry& mGeometry;
+    FitParams mFit;
+    DatasetWriter& mWriter;
+    ThreadPool& mPool;
+    std::vector<Stage> mStages;
+    std::vector<LevelStats> mStats;
+};
+
+std::uint64_t peakResidentBytes() {
+    struct rusage usage {};
+    getrusage(RUSAGE_SELF, &usage);
+    return std::uint64_t(usage.ru_maxrss) * 1024u;
+}
+
+std::uint64_t directorySize(const std::string& dir) {
+    std::uint64_t total = 0;
+    std::error_code ec;
+    for (auto& entry : std::filesystem::recursive_directory_iterator(dir, ec))
+        if (entry.is_regular_file(ec)) total += entry.file_size(ec);
+    return total;
+}
+
+} // namespace
+
+std::uint64_t estimateBuildMemory(const std::array<std::int64_t, 3>& dims, int brickEdge) {
+    LevelGeometry g = makeLevelGeometry(dims, brickEdge);
+    const std::uint64_t slices = std::uint64_t(retainedSlices(brickEdge));
+    std::uint64_t total = 0;
+    for (int level = 0; level < g.levelCount; ++level) {
+        std::uint64_t area = std::uint64_t(g.voxels[std::size_t(level)][0] * g.voxels[std::size_t(level)][1]);
+        // level 0 holds values only; coarser levels hold split + nearest + linear slices.
+        std::uint64_t perVoxel = level == 0 ? sizeof(std::uint16_t)
+                                            : sizeof(SplitVoxel) + 2 * sizeof(std::uint16_t);
+        total += area * slices * perVoxel + area; // + the window ranges (a quarter, lo+hi)
+    }
+    // Bricks in flight (one row being encoded per thread) and the reader's two slabs are small
+    // next to this; the Berkeley DB cache is fixed.
+    return total + (64ull << 20);
+}
+
+float defaultThreshold(const VolumeInfo& info, std::uint32_t minStored, std::uint32_t maxStored) {
+    if (info.storedBits == 8) return 10.f;
+    return std::max(1.f, 10.f / 255.f * float(maxStored - minStored));
+}
+
+BuildReport buildDataset(VolumeSource& source, const std::string& outputDir, const BuildOptions& options) {
+    auto start = std::chrono::steady_clock::now();
+    VolumeInfo info = source.info();
+    if (options.kind) info.kind = *options.kind;
+    validate(info, options.sourceName.empty() ? "input" : options.sourceName);
+    if (options.brickEdge < 8 || options.brickEdge > 128 || (options.brickEdge & (options.brickEdge - 1)))
+        throw Error("--brick must be a power of two from 8 to 128, got " + std::to_string(options.brickEdge));
+
+    BuildReport report;
+    report.estimatedMemoryBytes = estimateBuildMemory(info.dims, options.brickEdge);
+    if (options.memoryLimitMB > 0 &&
+        report.estimatedMemoryBytes > std::uint64_t(options.memoryLimitMB) << 20)
+        throw Error("building a " + std::to_string(info.dims[0]) + "x" + std::to_string(info.dims[1]) +
+                    "x" + std::to_string(info.dims[2]) + " volume needs about " +
+                    std::to_string(report.estimatedMemoryBytes >> 20) + " MB, above --memory-limit " +
+                    std::to_string(options.memoryLimitMB) + " (raise it, or use a smaller --brick)");
+
+    const LevelGeometry geometry = makeLevelGeometry(info.dims, options.brickEdge);
+    FitParams fit;
+    fit.label = info.kind == VolumeKind::Label;
+    std::uint32_t preMin = 0, preMax = info.maxStored();
+    if (options.threshold) {
+        if (!(*options.threshold > 0.f) || !std::isfinite(*options.threshold))
+            throw Error("--threshold must be a positive number");
+        fit.threshold = *options.threshold;
+    } else if (!fit.label && info.storedBits == 16) {
+        VolumeStats pre = computeStats(source, options.showProgress); // the range sets the threshold
+        preMin = pre.minStored;
+        preMax = pre.maxStored;
+        fit.threshold = defaultThreshold(info, preMin, preMax);
+    } else {
+        fit.threshold = defaultThreshold(info, preMin, preMax);
+    }
+
+    ThreadPool pool(options.threads);
+    DatasetWriter writer(outputDir, options.overwrite);
+    Pipeline pipeline(info, geometry, fit, writer, pool);
+
+    // Stream the source in slabs; the next slab is read while the current one is processed.
+    const std::int64_t sliceVoxels = info.sliceVoxels();
+    const std::int64_t slab = std::max<std::int64_t>(1, std::min<std::int64_t>(16, (64 << 20) / (2 * sliceVoxels)));
+    const std::uint64_t sourceVoxelBytes = std::uint64_t(info.voxelCount()) * std::uint64_t(bytesPerVoxel(info.sourceType));
+    std::vector<std::uint64_t> histogram(info.storedBits == 8 ? 256 : 65536, 0);
+    std::unique_ptr<ProgressBar> bar;
+    if (options.showProgress) bar = std::make_unique<ProgressBar>("build", sourceVoxelBytes, "MB", 1e6);
+
+    source.rewind();
+    auto readSlab = [&](std::int64_t z0) {
+        std::int64_t count = std::min(slab, info.dims[2] - z0);
+        auto buffer = std::make_shared<std::vector<std::uint16_t>>(std::size_t(count * sliceVoxels));
+        source.readSlices(z0, count, buffer->data());
+        return buffer;
+    };
+    std::future<std::shared_ptr<std::vector<std::uint16_t>>> next = std::async(std::launch::async, readSlab, 0);
+    for (std::int64_t z0 = 0; z0 < info.dims[2]; z0 += slab) {
+        auto buffer = next.get();
+        if (z0 + slab < info.dims[2]) next = std::async(std::launch::async, readSlab, z0 + slab);
+        const std::int64_t count = std::int64_t(buffer->size()) / sliceVoxels;
+        for (std::uint16_t v : *buffer) ++histogram[std::min<std::size_t>(v, histogram.size() - 1)];
+        for (std::int64_t i = 0; i < count; ++i) {
+            auto slice = std::make_shared<std::vector<std::uint16_t>>(
+                buffer->begin() + i * sliceVoxels, buffer->begin() + (i + 1) * sliceVoxels);
+            pipeline.pushSource(z0 + i, slice);
+        }
+        if (bar) bar->add(std::uint64_t(count * sliceVoxels) * std::uint64_t(bytesPerVoxel(info.sourceType)));
+    }
+    if (bar) bar->finish();
+
+    DatasetMetadata meta;
+    meta.volume = info;
+    meta.geometry = geometry;
+    bool seen = false;
+    for (std::size_t v = 0; v < histogram.size(); ++v) {
+        if (!histogram[v]) continue;
+        if (!seen) meta.minStored = std::uint32_t(v);
+        seen = true;
+        meta.maxStored = std::uint32_t(v);
+    }
+    VolumeStats stats;
+    stats.histogram = histogram;
+    stats.minStored = meta.minStored;
+    stats.maxStored = meta.maxStored;
+    meta.histogram = binHistogram(stats, 256);
+    meta.levels.resize(std::size_t(geometry.levelCount));
+    std::int64_t allVoxels = 0, allSplit = 0;
+    for (int level = 0; level < geometry.levelCount; ++level) {
+        const LevelStats& ls = pipeline.stats()[std::size_t(level)];
+        LevelSummary& summary = meta.levels[std::size_t(level)];
+        summary.bricks = geometry.brickCount(level);
+        summary.splitFraction = ls.voxels ? double(ls.splitVoxels) / double(ls.voxels) : 0.0;
+        allVoxels += ls.voxels;
+        allSplit += ls.splitVoxels;
+    }
+    double seconds = std::chrono::duration<double>(std::chrono::steady_clock::now() - start).count();
+    meta.build = {
+        {"source", options.sourceName},
+        {"threshold", fit.threshold},
+        {"brickEdge", options.brickEdge},
+        {"threads", pool.size()},
+        {"memoryLimitMB", options.memoryLimitMB},
+        {"secondsBeforeCommit", seconds},
+        {"sourceBytes", sourceVoxelBytes},
+    };
+    writer.commit(meta);
+
+    report.seconds = std::chrono::duration<double>(std::chrono::steady_clock::now() - start).count();
+    report.sourceBytes = sourceVoxelBytes;
+    report.databaseBytes = writer.bytesWritten();
+    report.directoryBytes = directorySize(outputDir);
+    report.peakMemoryBytes = peakResidentBytes();
+    report.splitPercent = allVoxels ? 100.0 * double(allSplit) / double(allVoxels) : 0.0;
+    report.metadata = std::move(meta);
+    return report;
+}
+
+} // namespace svr

@@ -1,0 +1,79 @@
+#include "commands/dataset_info.h"
+
+#include <cstdio>
+#include <filesystem>
+#include <iostream>
+
+#include <nlohmann/json.hpp>
+
+#include "builder/data_accuracy.h"
+#include "commands/input.h"
+#include "core/error.h"
+#include "store/brick_store.h"
+
+namespace svr::preprocess {
+
+namespace {
+
+std::uint64_t directoryBytes(const std::string& dir) {
+    std::uint64_t total = 0;
+    std::error_code ec;
+    for (auto& e : std::filesystem::recursive_directory_iterator(dir, ec))
+        if (e.is_regular_file(ec)) total += e.file_size(ec);
+    return total;
+}
+
+nlohmann::json accuracyJson(BrickStore& store, const std::string& sourcePath, const Args& args) {
+    VolumeSourcePtr source = openInput(sourcePath, args);
+    const int stride = int(args.integer("accuracy-stride", 1));
+    auto rows = measureAccuracy(store, *source, stride, 0, !args.flag("quiet"));
+    const bool label = store.volume().kind == VolumeKind::Label;
+    nlohmann::json out = nlohmann::json::array();
+    std::fprintf(stderr, "%-6s %-8s %14s %14s\n", "level", "method", label ? "misclassified" : "rmse",
+                 label ? "" : "differs");
+    for (const auto& r : rows) {
+        out.push_back({{"level", r.level}, {"method", toString(r.method)}, {"samples", r.samples},
+                       {"rmse", r.rmse}, {"misclassified", r.misclassified}});
+        if (label)
+            std::fprintf(stderr, "%-6d %-8s %13.4f%%\n", r.level, toString(r.method), 100.0 * r.misclassified);
+        else
+            std::fprintf(stderr, "%-6d %-8s %14.3f %13.2f%%\n", r.level, toString(r.method), r.rmse,
+                         100.0 * r.misclassified);
+    }
+    return out;
+}
+
+} // namespace
+
+int datasetInfo(const std::string& dir, const Args& args) {
+    auto store = BrickStore::open(dir);
+    const DatasetMetadata& meta = store->metadata();
+    nlohmann::json j = meta.toJson();
+    j["path"] = dir;
+    j["directoryBytes"] = directoryBytes(dir);
+    std::uint64_t sourceBytes = meta.build.value("sourceBytes", std::uint64_t(0));
+    if (sourceBytes) j["ratio"] = double(directoryBytes(dir)) / double(sourceBytes);
+    nlohmann::json levels = nlohmann::json::array();
+    for (int level = 0; level < meta.geometry.levelCount; ++level) {
+        const LevelSummary& s = meta.levels[std::size_t(level)];
+        const auto& v = meta.geometry.voxels[std::size_t(level)];
+        levels.push_back({{"level", level},
+                          {"voxels", {v[0], v[1], v[2]}},
+                          {"bricks", s.bricks},
+                          {"uniformBricks", s.uniformBricks},
+                          {"splitFraction", s.splitFraction},
+                          {"storedBytes", {{"split", s.storedBytes[0]}, {"nearest", s.storedBytes[1]},
+                                           {"linear", s.storedBytes[2]}}}});
+    }
+    j["levelSummary"] = levels;
+    if (args.flag("accuracy")) {
+        std::string source = args.str("source", meta.build.value("source", std::string()));
+        if (source.empty())
+            throw Error(dir + ": --accuracy needs the original volume (--source FILE)");
+        j["accuracy"] = accuracyJson(*store, source, args);
+    }
+    std::cout << j.dump(2) << "\n";
+    return 0;
+}
+
+} // namespace svr::preprocess

@@ -1,0 +1,16 @@
+// What a subcommand reads: a volume file (with the shared --raw-* / --kind / --unit options)
+// or a phantom spec "phantom:NAME:WxHxD[:SEED]", so data can be made where it is used.
+#pragma once
+
+#include <set>
+#include <string>
+
+#include "core/args.h"
+#include "volume/volume_source.h"
+
+namespace svr::preprocess {
+
+VolumeSourcePtr openInput(const std::string& input, const Args& args);
+const std::set<std::string>& inputOptionNames();
+
+} // namespace svr::preprocess
