@@ -26,7 +26,7 @@ public:
 // of the same `dir` removes. An existing `dir` is replaced only with overwrite, and only at the
 // rename, so an interrupted rebuild keeps the previous dataset.
 struct WriterOptions {
-    std::uint32_t pageSize = 8192;        // Berkeley DB page size (docs/FORMAT.md says why)
+    std::uint32_t pageSize = 4096;        // Berkeley DB page size (docs/FORMAT.md says why)
     std::uint64_t dbCacheBytes = 64ull << 20; // Berkeley DB cache while building
     bool verify = true;                   // commit() re-reads and decodes every record
 };

@@ -130,7 +130,7 @@ TEST_F(StoreCorruption, RandomByteFlips) {
 }
 
 TEST_F(StoreCorruption, ZeroedAndSwappedPages) {
-    constexpr std::size_t page = 8192; // WriterOptions::pageSize
+    const std::size_t page = WriterOptions{}.pageSize;
     const std::size_t pages = sOriginal->size() / page;
     ASSERT_GE(pages, 4u);
     for (std::size_t p = 0; p < pages; ++p) {
@@ -163,7 +163,7 @@ TEST_F(StoreCorruption, TruncatedFileIsAnErrorNotAHang) {
 // all-zero page and can loop in the btree search: the watchdog turns that into a StoreError.
 // Stops at the first hang, since each leaves one abandoned (idle-priority) thread behind.
 TEST_F(StoreCorruption, WatchdogCutsOffARealHang) {
-    constexpr std::size_t page = 8192;
+    const std::size_t page = WriterOptions{}.pageSize;
     bool hung = false;
     for (std::size_t p = 1; p < sOriginal->size() / page && !hung; ++p) {
         std::vector<char> d = *sOriginal;
