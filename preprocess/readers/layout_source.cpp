@@ -203,10 +203,29 @@ public:
                                               std::to_string(mInfo.dims[2]) + ")");
         std::uint64_t first = std::uint64_t(z0 * mInfo.sliceVoxels());
         std::uint64_t total = std::uint64_t(count * mInfo.sliceVoxels());
+        if (mLayout.type == FileType::UInt16 || mLayout.type == FileType::Int16)
+            return readWide(first, std::size_t(total), out);
         forEachChunk(first, total,
                      [&](const unsigned char* bytes, std::uint64_t index, std::size_t n) {
                          convert(bytes, index, n, out + (index - first));
                      });
+    }
+
+    // 16-bit data needs no second buffer: read straight into `out` and fix it up in place
+    // (int16 + 32768 is the sign bit flipped).
+    void readWide(std::uint64_t first, std::size_t total, std::uint16_t* out) {
+        mStream->read(first * 2, reinterpret_cast<unsigned char*>(out), total * 2);
+        if ((mLayout.order == ByteOrder::Little) != kHostLittle)
+            for (std::size_t k = 0; k < total; ++k)
+                out[k] = __builtin_bswap16(out[k]);
+        if (mLayout.type == FileType::UInt16) return;
+        if (mInfo.kind == VolumeKind::Scalar) {
+            for (std::size_t k = 0; k < total; ++k)
+                out[k] ^= 0x8000u;
+            return;
+        }
+        for (std::size_t k = 0; k < total; ++k)
+            if (out[k] & 0x8000u) badLabel(double(std::int16_t(out[k])), first + k);
     }
 
     void rewind() override {} // positions are explicit: the stream reopens itself to go back
