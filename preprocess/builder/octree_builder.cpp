@@ -319,6 +319,9 @@ private:
         }
     }
 
+    // The brick's voxels, aprons included, copied row by row from the retained slices; voxels
+    // past the volume's border repeat the border (clamp). The writer finds uniform bricks and
+    // the value range itself.
     Brick extractBrick(const Stage& s, const BrickKey& key) const {
         const int level = key.level;
         const std::int64_t w = dim(level, 0), h = dim(level, 1), d = dim(level, 2);
@@ -326,47 +329,32 @@ private:
         b.key = key;
         b.edge = mGeometry.brickEdge;
         b.apron = key.method == Method::Linear ? 1 : 0;
-        const int stride = b.stride();
+        const std::int64_t stride = b.stride();
         const std::int64_t x0 = std::int64_t(key.x) * b.edge - b.apron;
         const std::int64_t y0 = std::int64_t(key.y) * b.edge - b.apron;
         const std::int64_t z0 = std::int64_t(key.z) * b.edge - b.apron;
-        const bool useSplit = key.method == Method::Split;
-        if (useSplit) b.split.resize(b.voxelCount());
-        else b.values.resize(b.voxelCount());
-        std::uint16_t lo = 0xffff, hi = 0;
-        for (int k = 0; k < stride; ++k) {
-            const std::int64_t z = clampIndex(z0 + k, d);
-            const std::uint16_t* values = nullptr;
-            const SplitVoxel* splits = nullptr;
-            if (useSplit) splits = s.split.at(z);
-            else if (level == 0) values = s.values.at(z);
-            else values = key.method == Method::Nearest ? s.nearest.at(z) : s.linear.at(z);
-            for (int j = 0; j < stride; ++j) {
-                const std::int64_t y = clampIndex(y0 + j, h);
-                std::size_t out = (std::size_t(k) * std::size_t(stride) + std::size_t(j)) * std::size_t(stride);
-                for (int i = 0; i < stride; ++i, ++out) {
-                    const std::int64_t x = clampIndex(x0 + i, w);
-                    if (useSplit) {
-                        const SplitVoxel& v = splits[y * w + x];
-                        b.split[out] = v;
-                        lo = std::min(lo, voxelLow(v));
-                        hi = std::max(hi, voxelHigh(v));
-                    } else {
-                        std::uint16_t v = values[y * w + x];
-                        b.values[out] = v;
-                        lo = std::min(lo, v);
-                        hi = std::max(hi, v);
-                    }
+        // The run of x inside the volume, and the clamped voxels on either side of it.
+        const std::int64_t inLo = std::max<std::int64_t>(0, -x0);
+        const std::int64_t inHi = std::min(stride, w - x0);
+        auto copyRows = [&](auto* out, auto slice) {
+            for (std::int64_t k = 0; k < stride; ++k) {
+                const auto* plane = slice(clampIndex(z0 + k, d));
+                for (std::int64_t j = 0; j < stride; ++j, out += stride) {
+                    const auto* row = plane + clampIndex(y0 + j, h) * w;
+                    for (std::int64_t i = 0; i < inLo; ++i) out[i] = row[0];
+                    std::copy(row + x0 + inLo, row + x0 + inHi, out + inLo);
+                    for (std::int64_t i = inHi; i < stride; ++i) out[i] = row[w - 1];
                 }
             }
-        }
-        b.minValue = lo;
-        b.maxValue = hi;
-        if (lo == hi) {
-            b.uniform = true;
-            b.uniformValue = lo;
-            b.split.clear();
-            b.values.clear();
+        };
+        if (key.method == Method::Split) {
+            b.split.resize(b.voxelCount());
+            copyRows(b.split.data(), [&](std::int64_t z) { return s.split.at(z); });
+        } else {
+            b.values.resize(b.voxelCount());
+            const SliceWindow<std::uint16_t>& window =
+                level == 0 ? s.values : (key.method == Method::Nearest ? s.nearest : s.linear);
+            copyRows(b.values.data(), [&](std::int64_t z) { return window.at(z); });
         }
         return b;
     }
@@ -520,7 +508,9 @@ BuildReport buildDataset(VolumeSource& source, const std::string& outputDir, con
         {"secondsBeforeCommit", seconds},
         {"sourceBytes", sourceVoxelBytes},
     };
+    auto commitStart = std::chrono::steady_clock::now();
     writer.commit(meta);
+    report.commitSeconds = std::chrono::duration<double>(std::chrono::steady_clock::now() - commitStart).count();
 
     report.seconds = std::chrono::duration<double>(std::chrono::steady_clock::now() - start).count();
     report.sourceBytes = sourceVoxelBytes;

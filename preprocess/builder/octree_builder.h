@@ -26,6 +26,7 @@ struct BuildOptions {
 
 struct BuildReport {
     double seconds = 0.0;
+    double commitSeconds = 0.0;        // verify + fsync + rename, included in seconds
     std::uint64_t sourceBytes = 0;
     std::uint64_t databaseBytes = 0;   // compressed payload bytes
     std::uint64_t directoryBytes = 0;  // the dataset directory on disk

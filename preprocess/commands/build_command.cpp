@@ -83,11 +83,11 @@ int buildCommand(int argc, const char* const* argv) {
                 (long long)r.metadata.volume.dims[2], toString(r.metadata.volume.sourceType),
                 toString(r.metadata.volume.kind), r.metadata.geometry.levelCount);
     std::printf("source %s, database %s (ratio %.3f), split voxels %.1f%%, %.2f s, %.1f MB/s, "
-                "peak memory %s (estimate %s)\n",
+                "peak memory %s (estimate %s), commit %.2f s\n",
                 humanBytes(r.sourceBytes).c_str(), humanBytes(r.directoryBytes).c_str(),
                 r.sourceBytes ? double(r.directoryBytes) / double(r.sourceBytes) : 0.0, r.splitPercent,
                 r.seconds, r.seconds > 0 ? mb / r.seconds : 0.0, humanBytes(r.peakMemoryBytes).c_str(),
-                humanBytes(r.estimatedMemoryBytes).c_str());
+                humanBytes(r.estimatedMemoryBytes).c_str(), r.commitSeconds);
     return 0;
 }
 

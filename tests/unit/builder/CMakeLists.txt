@@ -5,3 +5,4 @@ svr_test(builder_test
         split_fit_test.cpp
         split_parts_test.cpp
     LIBS svr::builder)
+add_dependencies(builder_test svr-preprocess) # the atomicity test runs the tool
