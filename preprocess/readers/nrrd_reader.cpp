@@ -4,6 +4,7 @@
 #include <cmath>
 #include <cstdlib>
 #include <map>
+#include <set>
 #include <vector>
 
 #include "core/error.h"
@@ -233,14 +234,56 @@ void parseKeyValue(const std::string& key, const std::string& value, NrrdHeader&
 
 } // namespace
 
-NrrdHeader parseNrrdHeader(std::string_view text, const std::string& path) {
-    Parser p(path);
-    NrrdHeader h;
-    if (text.size() < 8 || text.substr(0, 7) != "NRRD000" || text[7] < '1' || text[7] > '5')
-        p.fail("not an NRRD file (it does not start with NRRD0001..NRRD0005)");
-    h.version = text[7] - '0';
+namespace {
 
-    std::map<std::string, std::string> fields;
+// The "field: value" lines of a header, under their canonical names.
+class Fields {
+public:
+    explicit Fields(const Parser& p) : mP(p) {}
+
+    void add(std::string name, std::string value) {
+        // Old spellings without the space (NRRD0001..3) and "space dimension" for "space".
+        static const std::map<std::string, std::string> aliases = {
+            {"datafile", "data file"},   {"byteskip", "byte skip"},
+            {"lineskip", "line skip"},   {"axismins", "axis mins"},
+            {"axismaxs", "axis maxs"},   {"sampleunits", "sample units"},
+            {"blocksize", "block size"}, {"space dimension", "space"}};
+        auto alias = aliases.find(name);
+        if (alias != aliases.end()) name = alias->second;
+        if (!kUnderstood.count(name) && !kIgnored.count(name))
+            mP.fail("unknown header field '" + name + "'");
+        if (mValues.count(name)) mP.fail("field '" + name + "' appears twice");
+        mValues[name] = std::move(value);
+    }
+    bool has(const char* name) const { return mValues.count(name) != 0; }
+    const std::string& get(const char* name) const {
+        auto it = mValues.find(name);
+        if (it == mValues.end()) mP.fail(std::string("required field '") + name + "' is missing");
+        return it->second;
+    }
+
+private:
+    static inline const std::set<std::string> kUnderstood = {
+        "type",      "dimension",        "sizes",        "endian", "encoding",
+        "spacings",  "space directions", "space origin", "space",  "byte skip",
+        "line skip", "data file"};
+    // Valid NRRD fields that do not change how svr reads the voxels.
+    static inline const std::set<std::string> kIgnored = {"kinds",       "content",
+                                                          "min",         "max",
+                                                          "old min",     "old max",
+                                                          "units",       "labels",
+                                                          "centers",     "centerings",
+                                                          "thicknesses", "axis mins",
+                                                          "axis maxs",   "measurement frame",
+                                                          "space units", "sample units",
+                                                          "block size",  "number"};
+
+    const Parser& mP;
+    std::map<std::string, std::string> mValues;
+};
+
+// Splits the header into fields and key/values; stops at the blank line before attached data.
+void readLines(std::string_view text, NrrdHeader& h, Fields& fields, const Parser& p) {
     std::size_t pos = 0;
     bool firstLine = true;
     while (pos < text.size()) {
@@ -261,72 +304,29 @@ NrrdHeader parseNrrdHeader(std::string_view text, const std::string& path) {
         }
         for (char c : line)
             if (static_cast<unsigned char>(c) < 0x20 && c != '\t')
-                p.fail(
-                    "binary bytes inside the header (is the blank line before the data missing?)");
+                p.fail("binary bytes inside the header (is the blank line before the data "
+                       "missing?)");
         if (line[0] == '#') continue;
         std::size_t colon = line.find(':');
         if (colon == std::string_view::npos || colon == 0)
             p.fail("header line '" + std::string(line.substr(0, 60)) +
                    "' is neither 'field: value' nor 'key:=value'");
-        if (colon + 1 < line.size() && line[colon + 1] == '=') {
+        if (colon + 1 < line.size() && line[colon + 1] == '=')
             parseKeyValue(std::string(line.substr(0, colon)), std::string(line.substr(colon + 2)),
                           h, p);
-            continue;
-        }
-        std::string field = lowerCase(trim(line.substr(0, colon)));
-        if (field == "datafile") field = "data file";
-        if (field == "space dimension") field = "space";
-        if (fields.count(field)) p.fail("field '" + field + "' appears twice");
-        fields[field] = trim(line.substr(colon + 1));
+        else
+            fields.add(lowerCase(trim(line.substr(0, colon))), trim(line.substr(colon + 1)));
     }
     h.headerBytes = pos;
+}
 
-    static const char* ignored[] = {"kinds",
-                                    "content",
-                                    "min",
-                                    "max",
-                                    "old min",
-                                    "old max",
-                                    "units",
-                                    "labels",
-                                    "centers",
-                                    "centerings",
-                                    "thicknesses",
-                                    "axis mins",
-                                    "axismins",
-                                    "axis maxs",
-                                    "axismaxs",
-                                    "measurement frame",
-                                    "space units",
-                                    "sample units",
-                                    "sampleunits",
-                                    "block size",
-                                    "blocksize",
-                                    "number",
-                                    "space dimension"};
-    for (const auto& [field, value] : fields) {
-        bool known = field == "type" || field == "dimension" || field == "sizes" ||
-                     field == "endian" || field == "encoding" || field == "spacings" ||
-                     field == "space directions" || field == "space origin" || field == "space" ||
-                     field == "byte skip" || field == "byteskip" || field == "line skip" ||
-                     field == "lineskip" || field == "data file";
-        for (const char* name : ignored)
-            known = known || field == name;
-        if (!known) p.fail("unknown header field '" + field + "'");
-    }
-    auto need = [&](const char* field) -> const std::string& {
-        auto it = fields.find(field);
-        if (it == fields.end()) p.fail(std::string("required field '") + field + "' is missing");
-        return it->second;
-    };
-    auto has = [&](const char* field) { return fields.count(field) != 0; };
-
-    h.type = nrrdType(need("type"), p);
-    const std::int64_t dimension = p.integer(need("dimension"), "dimension");
+// Dims, spacing, directions and origin.
+void parseGeometry(const Fields& f, NrrdHeader& h, const Parser& p) {
+    const std::int64_t dimension = p.integer(f.get("dimension"), "dimension");
     if (dimension != 3 && dimension != 4)
         p.fail("dimension " + std::to_string(dimension) +
                " is not supported (3, or 4 with one size-1 axis)");
-    std::vector<std::string> sizes = words(need("sizes"));
+    std::vector<std::string> sizes = words(f.get("sizes"));
     if (std::int64_t(sizes.size()) != dimension)
         p.fail("'sizes' has " + std::to_string(sizes.size()) + " values for dimension " +
                std::to_string(dimension));
@@ -336,63 +336,60 @@ NrrdHeader parseNrrdHeader(std::string_view text, const std::string& path) {
         if (size.back() < 1) p.fail("'sizes' must be positive, got " + s);
     }
     // The three spatial axes among the file's axes.
-    int firstAxis = 0;
+    std::size_t first = 0;
     if (dimension == 4) {
         if (size[0] == 1)
-            firstAxis = 1;
+            first = 1;
         else if (size[3] != 1)
             p.fail("4-dimensional data is supported only with a size-1 first or last axis");
     }
-    for (int a = 0; a < 3; ++a)
-        h.dims[a] = size[std::size_t(firstAxis + a)];
+    for (std::size_t a = 0; a < 3; ++a)
+        h.dims[a] = size[first + a];
 
-    if (has("spacings")) {
-        std::vector<std::string> sp = words(fields["spacings"]);
+    if (f.has("spacings")) {
+        std::vector<std::string> sp = words(f.get("spacings"));
         if (std::int64_t(sp.size()) != dimension)
             p.fail("'spacings' needs " + std::to_string(dimension) + " values");
-        for (int a = 0; a < 3; ++a) {
-            double v = p.number(sp[std::size_t(firstAxis + a)], "spacings");
+        for (std::size_t a = 0; a < 3; ++a) {
+            double v = p.number(sp[first + a], "spacings");
             if (std::isnan(v)) v = 1.0; // unknown
             if (!std::isfinite(v) || v == 0) p.fail("'spacings' must be finite and non-zero");
             h.spacing[a] = std::fabs(v);
         }
     }
-    if (has("space directions")) {
-        std::vector<std::string> dirs =
-            p.vectorList(fields["space directions"], "space directions");
+    if (f.has("space directions")) {
+        std::vector<std::string> dirs = p.vectorList(f.get("space directions"), "space directions");
         if (std::int64_t(dirs.size()) != dimension)
             p.fail("'space directions' needs " + std::to_string(dimension) + " entries");
-        for (int a = 0; a < 3; ++a) {
-            const std::string& d = dirs[std::size_t(firstAxis + a)];
+        for (std::size_t a = 0; a < 3; ++a) {
+            const std::string& d = dirs[first + a];
             if (d == "none") p.fail("'space directions' is none for a spatial axis");
             std::array<double, 3> v = p.vector3(d, "space directions");
             double norm = std::sqrt(v[0] * v[0] + v[1] * v[1] + v[2] * v[2]);
             if (!(norm > 0) || !std::isfinite(norm))
                 p.fail("'space directions' has a zero or infinite vector");
             h.spacing[a] = norm;
-            for (int k = 0; k < 3; ++k)
+            for (std::size_t k = 0; k < 3; ++k)
                 h.directions[a][k] = v[k] / norm;
         }
     }
-    if (has("space origin")) h.origin = p.vector3(fields["space origin"], "space origin");
-    if (has("space")) {
-        const std::string& space = fields["space"];
-        if (space != "3") toLps(space, h, p);
-    }
+    if (f.has("space origin")) h.origin = p.vector3(f.get("space origin"), "space origin");
+    if (f.has("space") && f.get("space") != "3") toLps(f.get("space"), h, p);
+}
 
-    if (has("endian")) {
-        std::string e = lowerCase(fields["endian"]);
-        if (e == "little")
-            h.order = ByteOrder::Little;
-        else if (e == "big")
-            h.order = ByteOrder::Big;
-        else
-            p.fail("'endian' must be little or big, got '" + fields["endian"] + "'");
+// Type, byte order, encoding, skips and the data file.
+void parseStorage(const Fields& f, NrrdHeader& h, const Parser& p) {
+    h.type = nrrdType(f.get("type"), p);
+    if (f.has("endian")) {
+        std::string e = lowerCase(f.get("endian"));
+        if (e != "little" && e != "big")
+            p.fail("'endian' must be little or big, got '" + f.get("endian") + "'");
+        h.order = e == "big" ? ByteOrder::Big : ByteOrder::Little;
         h.hasEndian = true;
     } else if (bytesPerVoxel(h.type) > 1) {
         p.fail("field 'endian' is missing (needed for " + std::string(toString(h.type)) + " data)");
     }
-    std::string encoding = lowerCase(need("encoding"));
+    std::string encoding = lowerCase(f.get("encoding"));
     if (encoding == "raw")
         h.encoding = Encoding::Raw;
     else if (encoding == "gzip" || encoding == "gz")
@@ -400,21 +397,32 @@ NrrdHeader parseNrrdHeader(std::string_view text, const std::string& path) {
     else
         p.fail("encoding '" + encoding + "' is not supported (use raw or gzip)");
 
-    for (const char* f : {"byte skip", "byteskip"})
-        if (has(f)) h.byteSkip = p.integer(fields[f], "byte skip");
+    if (f.has("byte skip")) h.byteSkip = p.integer(f.get("byte skip"), "byte skip");
     if (h.byteSkip < -1) p.fail("'byte skip' must be -1 or more");
     if (h.byteSkip == -1 && h.encoding != Encoding::Raw)
         p.fail("'byte skip: -1' is allowed with raw encoding only");
-    for (const char* f : {"line skip", "lineskip"})
-        if (has(f) && p.integer(fields[f], "line skip") != 0)
-            p.fail("'line skip' is not supported");
-
-    if (has("data file")) {
-        const std::string& df = fields["data file"];
+    if (f.has("line skip") && p.integer(f.get("line skip"), "line skip") != 0)
+        p.fail("'line skip' is not supported");
+    if (f.has("data file")) {
+        const std::string& df = f.get("data file");
         if (df == "LIST" || df.find('%') != std::string::npos)
             p.fail("data split over several files ('data file: " + df + "') is not supported");
         h.dataFile = df;
     }
+}
+
+} // namespace
+
+NrrdHeader parseNrrdHeader(std::string_view text, const std::string& path) {
+    Parser p(path);
+    NrrdHeader h;
+    if (text.size() < 8 || text.substr(0, 7) != "NRRD000" || text[7] < '1' || text[7] > '5')
+        p.fail("not an NRRD file (it does not start with NRRD0001..NRRD0005)");
+    h.version = text[7] - '0';
+    Fields fields(p);
+    readLines(text, h, fields, p);
+    parseStorage(fields, h, p);
+    parseGeometry(fields, h, p);
     return h;
 }
 
