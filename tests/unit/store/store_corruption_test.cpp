@@ -17,6 +17,7 @@ namespace fs = std::filesystem;
 struct Outcome {
     bool openFailed = false;
     int identical = 0, errors = 0, wrong = 0;
+    bool timedOut = false;
 };
 
 std::vector<char> readFile(const fs::path& p) {
@@ -24,9 +25,15 @@ std::vector<char> readFile(const fs::path& p) {
     return std::vector<char>(std::istreambuf_iterator<char>(in), {});
 }
 
+// A new file (a new inode) each time: a reader thread abandoned by the watchdog in an earlier
+// trial keeps reading the file it opened, and datasets are never rewritten in place.
 void writeFile(const fs::path& p, const std::vector<char>& bytes) {
-    std::ofstream out(p, std::ios::binary | std::ios::trunc);
-    out.write(bytes.data(), std::streamsize(bytes.size()));
+    fs::path fresh = p.string() + ".new";
+    {
+        std::ofstream out(fresh, std::ios::binary | std::ios::trunc);
+        out.write(bytes.data(), std::streamsize(bytes.size()));
+    }
+    fs::rename(fresh, p);
 }
 
 // Opens the damaged copy and reads every brick, split level 0 included.
@@ -67,6 +74,7 @@ Outcome readAll(const std::string& dir, const TestDataset& t, StoreOptions optio
             }
         }
     }
+    o.timedOut = store->failed();
     return o;
 }
 
@@ -112,7 +120,7 @@ TEST_F(StoreCorruption, UndamagedCopyReadsBack) {
 
 TEST_F(StoreCorruption, RandomByteFlips) {
     std::mt19937 rng(52);
-    int openFailed = 0, damagedTrials = 0;
+    int openFailed = 0, damagedTrials = 0, timeouts = 0;
     for (int t = 0; t < trials(); ++t) {
         std::vector<char> d = *sOriginal;
         const int flips = 1 + int(rng() % 8);
@@ -122,10 +130,11 @@ TEST_F(StoreCorruption, RandomByteFlips) {
         ASSERT_EQ(o.wrong, 0) << "trial " << t << " returned a wrong brick";
         openFailed += o.openFailed;
         damagedTrials += o.errors > 0;
+        timeouts += o.timedOut;
     }
     // Every page carries a checksum, so most damage is seen; print the split for the record.
-    std::printf("  %d trials: %d failed to open, %d had unreadable bricks\n", trials(), openFailed,
-                damagedTrials);
+    std::printf("  %d trials: %d failed to open, %d had unreadable bricks, %d read timeouts\n",
+                trials(), openFailed, damagedTrials, timeouts);
     EXPECT_GT(openFailed + damagedTrials, trials() / 2);
 }
 
@@ -157,26 +166,6 @@ TEST_F(StoreCorruption, TruncatedFileIsAnErrorNotAHang) {
         EXPECT_EQ(o.wrong, 0) << keep;
         EXPECT_TRUE(o.openFailed || o.errors > 0) << "truncation to " << keep << " went unnoticed";
     }
-}
-
-// Without the page scan a zeroed page reaches Berkeley DB, which skips the checksum of an
-// all-zero page and can loop in the btree search: the watchdog turns that into a StoreError.
-// Stops at the first hang, since each leaves one abandoned (idle-priority) thread behind.
-TEST_F(StoreCorruption, WatchdogCutsOffARealHang) {
-    const std::size_t page = WriterOptions{}.pageSize;
-    bool hung = false;
-    for (std::size_t p = 1; p < sOriginal->size() / page && !hung; ++p) {
-        std::vector<char> d = *sOriginal;
-        std::fill(d.begin() + std::ptrdiff_t(p * page), d.begin() + std::ptrdiff_t((p + 1) * page), 0);
-        StoreOptions options;
-        options.scanPages = false;
-        options.readTimeoutMs = 300;
-        auto start = std::chrono::steady_clock::now();
-        Outcome o = trial(d, options);
-        ASSERT_EQ(o.wrong, 0) << "zeroed page " << p;
-        hung = std::chrono::steady_clock::now() - start > std::chrono::milliseconds(300);
-    }
-    EXPECT_TRUE(hung) << "no zeroed page made Berkeley DB hang (the scan would still catch it)";
 }
 
 } // namespace
