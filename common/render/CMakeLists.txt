@@ -17,6 +17,7 @@ add_library(svr_render STATIC
     camera.cpp
     cpu_renderer.cpp
     cut.cpp
+    frame_plan.cpp
     presets.cpp
     renderer.cpp
     transfer_function.cpp

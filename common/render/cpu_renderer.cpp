@@ -5,6 +5,7 @@
 
 #include "core/error.h"
 #include "render/cut.h"
+#include "render/frame_plan.h"
 #include "render/ray_caster.h"
 
 namespace svr {
@@ -24,17 +25,14 @@ CpuRenderer::CpuRenderer(unsigned threads) : mPool(threads) {}
 RenderResult CpuRenderer::render(BrickProvider& provider, const View& view,
                                  const RenderOptions& options) {
     std::lock_guard<std::mutex> lock(mMutex);
-    validate(view, "view");
     auto start = std::chrono::steady_clock::now();
-    const VolumeInfo& volume = provider.volume();
     const LevelGeometry& geometry = provider.geometry();
     if (&provider != mLastProvider) {
         mBricks.clear();
         mLastProvider = &provider;
-        ValueRange range = storedValueRange(provider, view.method);
-        mRangeLo = range.lo;
-        mRangeHi = range.hi;
+        mRange = storedValueRange(provider, view.method);
     }
+    FramePlan plan = planFrame(provider, view, options, mRange);
 
     RenderResult result;
     RenderStats& stats = result.stats;
@@ -45,21 +43,7 @@ RenderResult CpuRenderer::render(BrickProvider& provider, const View& view,
     result.image.rgba.assign(pixels * 4, 0);
     if (options.floatImage) result.image.rgbaF.assign(pixels * 4, 0.f);
 
-    NodeInfo root;
-    if (geometry.levelCount > 0)
-        root = provider.node(BrickKey{view.method, std::uint8_t(geometry.levelCount - 1), 0, 0, 0});
-    TransferFunction tf(view.transferFunction, volume, mRangeLo, mRangeHi);
-    Camera camera = Camera::make(view.camera, view.width, view.height);
-
-    Vec3 spacing(float(volume.spacing[0]), float(volume.spacing[1]), float(volume.spacing[2]));
-    Vec3 invSpacing = Vec3(1.f) / spacing;
-    CutParams params;
-    params.method = view.method;
-    params.tolerance = view.tolerance;
-    params.clip = view.clip ? Box{view.clipBox.lo * invSpacing, view.clipBox.hi * invSpacing}
-                            : Box{Vec3(-kInfinity), Vec3(kInfinity)};
-    params.skipEmpty = options.skipEmpty;
-    Cut cut = root.exists() ? buildCut(provider, tf, camera, params) : Cut{};
+    Cut cut = plan.hasData ? buildCut(provider, plan.tf, plan.camera, plan.cutParams) : Cut{};
     stats.cutMs = msSince(start);
 
     // Fetch the cut's payload bricks, reusing the previous frame's.
@@ -114,20 +98,11 @@ RenderResult CpuRenderer::render(BrickProvider& provider, const View& view,
     stats.fetchMs = msSince(fetchStart);
 
     auto traceStart = std::chrono::steady_clock::now();
-    RenderFrame frame;
-    frame.camera = camera;
-    frame.tf = tf.view();
-    frame.lighting = view.lighting;
-    frame.method = view.method;
+    RenderFrame frame = frameTemplate(plan, view, geometry.brickEdge, apron < 0 ? 0 : apron);
     frame.nodes = cut.nodes.data();
     frame.nodeCount = int(cut.nodes.size());
     frame.splitBricks = splitTable.data();
     frame.valueBricks = valueTable.data();
-    frame.brickEdge = geometry.brickEdge;
-    frame.apron = apron < 0 ? 0 : apron;
-    frame.invSpacing = invSpacing;
-    frame.minSpacing = minComponent(spacing);
-    frame.background = view.background;
     frame.rgba8 = result.image.rgba.data();
     frame.rgbaF = options.floatImage ? result.image.rgbaF.data() : nullptr;
     RayCaster caster{frame};
@@ -139,14 +114,9 @@ RenderResult CpuRenderer::render(BrickProvider& provider, const View& view,
     }, 4);
     stats.traceMs = msSince(traceStart);
 
-    stats.levelHistogram = cut.levelHistogram;
-    stats.cutNodes = std::int64_t(cut.nodes.size());
-    stats.leaves = cut.leaves;
-    stats.bricksUsed = std::int64_t(cut.slots.size()) + cut.uniformLeaves;
-    stats.bricksMissing = cut.missing;
+    addCutStats(cut, stats);
     stats.bricksLoaded = loaded;
     for (const auto& kv : mBricks) stats.bytesResident += kv.second->payloadBytes();
-    stats.final = cut.missing == 0;
     stats.timeMs = msSince(start);
     return result;
 }

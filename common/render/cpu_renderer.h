@@ -25,7 +25,7 @@ private:
     ThreadPool mPool;
     std::mutex mMutex;
     const BrickProvider* mLastProvider = nullptr;
-    std::uint16_t mRangeLo = 0, mRangeHi = 0; // the last provider's stored value range
+    ValueRange mRange; // the last provider's stored value range
     std::unordered_map<std::uint64_t, BrickPtr> mBricks; // the last frame's payload bricks
 };
 

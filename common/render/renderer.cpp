@@ -92,6 +92,7 @@ std::string statsToJson(const RenderStats& s) {
     j["bricksLoaded"] = s.bricksLoaded;
     j["cutBytes"] = s.cutBytes;
     j["bytesResident"] = s.bytesResident;
+    j["bytesUploaded"] = s.bytesUploaded;
     j["final"] = s.final;
     return j.dump();
 }

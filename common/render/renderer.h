@@ -34,6 +34,10 @@ struct View {
 struct RenderOptions {
     bool floatImage = false; // also return the premultiplied float accumulation (evaluation)
     bool skipEmpty = true;   // empty-space skipping; off only to test that it changes nothing
+    // GPU: wait until every brick the cut needs is resident (as far as the pool holds them),
+    // so the frame is final. Off for interactive frames: draw missing bricks from resident
+    // ancestors now, keep loading in the background, and say the frame is not final.
+    bool waitForBricks = true;
 };
 
 struct RenderImage {
@@ -54,6 +58,7 @@ struct RenderStats {
     std::int64_t bricksLoaded = 0;  // payload bricks fetched from the provider for this frame
     std::uint64_t cutBytes = 0;     // payload bytes the cut needed
     std::uint64_t bytesResident = 0; // payload bytes the backend holds after the frame
+    std::uint64_t bytesUploaded = 0; // GPU: bytes copied to the device for this frame
     bool final = true;
 };
 
