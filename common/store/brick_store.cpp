@@ -46,6 +46,9 @@ struct BrickStore::Impl {
     std::list<Entry> lru;     // most recent first
     std::unordered_map<std::uint64_t, std::list<Entry>::iterator> cached;
     std::unordered_map<std::uint64_t, std::shared_future<BrickPtr>> loading;
+    // Bricks that failed to read or decode: answered again without touching Berkeley DB (a
+    // damaged page would panic the environment once more).
+    std::unordered_map<std::uint64_t, std::string> broken;
     StoreStats stats;
 
     [[noreturn]] void fail(const std::string& message) const { throw StoreError(dir + ": " + message); }
@@ -172,6 +175,8 @@ struct BrickStore::Impl {
                 ++stats.cacheHits;
                 return hit->second->brick;
             }
+            auto bad = broken.find(packed);
+            if (bad != broken.end()) throw StoreError(bad->second);
             auto pending = loading.find(packed);
             if (pending != loading.end()) {
                 ++stats.joins;
@@ -185,6 +190,12 @@ struct BrickStore::Impl {
         BrickPtr result;
         try {
             result = load(key, expected);
+        } catch (const StoreError& e) {
+            std::lock_guard<std::mutex> lock(mutex);
+            if (!reader->failed()) broken.emplace(packed, e.what());
+            loading.erase(packed);
+            promise.set_exception(std::current_exception());
+            throw;
         } catch (...) {
             std::lock_guard<std::mutex> lock(mutex);
             loading.erase(packed);
@@ -222,6 +233,7 @@ std::shared_ptr<BrickStore> BrickStore::open(const std::string& dir, StoreOption
     ro.threads = s.options.readerThreads;
     ro.timeoutMs = s.options.readTimeoutMs;
     ro.cacheBytes = s.options.dbCacheBytes;
+    ro.maxReopens = s.options.maxReopens;
     ro.beforeRead = s.options.beforeRead;
     try {
         store::BdbDatabase::checkFile(s.path / kDatabaseFile, s.options.scanPages);

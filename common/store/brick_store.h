@@ -60,6 +60,9 @@ struct StoreOptions {
     std::uint64_t cacheBytes = 512ull << 20; // decoded bricks kept (LRU); 0 disables the cache
     int readTimeoutMs = 5000;                // watchdog on one Berkeley DB read
     int readerThreads = 4;                   // threads that perform the Berkeley DB reads
+    // Reopens after DB_RUNRECOVERY before the store gives up (each leaks the pages Berkeley DB
+    // had cached in the panicked environment; docs/FORMAT.md).
+    int maxReopens = 32;
     std::uint64_t dbCacheBytes = 16ull << 20; // Berkeley DB's own page cache (per process)
     // Read the whole file once at open to find all-zero pages, which Berkeley DB's checksums
     // do not cover (docs/FORMAT.md, "Corruption"). Costs one sequential read of bricks.db.

@@ -75,8 +75,15 @@ struct DbReader::Shared {
     void reopen(std::uint64_t seenGeneration) {
         std::unique_lock<std::shared_mutex> lock(dbMutex);
         if (generation != seenGeneration) return; // another thread reopened it already
+        // Berkeley DB does not free a panicked private environment's page buffers on close, so
+        // each reopen leaks what it had cached: bounded by maxReopens.
         db.reset();
         ++generation;
+        if (reopens.load() >= std::uint64_t(std::max(0, options.maxReopens))) {
+            reopenError = "Berkeley DB panicked " + std::to_string(reopens.load() + 1) +
+                          " times; the dataset is too damaged to read on (open it again)";
+            return;
+        }
         // A dataset replaced under us must not be mixed with the index we loaded at open.
         if (!(fileId(dir / kDatabaseFile) == file)) {
             reopenError = "bricks.db was replaced since the dataset was opened; open it again";

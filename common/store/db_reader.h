@@ -38,6 +38,7 @@ public:
         int threads = 4;
         int timeoutMs = 5000;
         std::uint64_t cacheBytes = 16u << 20;
+        int maxReopens = 32;
         std::function<void(std::uint64_t)> beforeRead; // fault injection (tests)
     };
     // Opens the database (throws BdbError) and starts the reader threads.

@@ -18,6 +18,7 @@ struct Outcome {
     bool openFailed = false;
     int identical = 0, errors = 0, wrong = 0;
     bool timedOut = false;
+    std::uint64_t reopens = 0;
 };
 
 std::vector<char> readFile(const fs::path& p) {
@@ -75,6 +76,7 @@ Outcome readAll(const std::string& dir, const TestDataset& t, StoreOptions optio
         }
     }
     o.timedOut = store->failed();
+    o.reopens = store->stats().reopens;
     return o;
 }
 
@@ -121,6 +123,7 @@ TEST_F(StoreCorruption, UndamagedCopyReadsBack) {
 TEST_F(StoreCorruption, RandomByteFlips) {
     std::mt19937 rng(52);
     int openFailed = 0, damagedTrials = 0, timeouts = 0;
+    std::uint64_t reopens = 0;
     for (int t = 0; t < trials(); ++t) {
         std::vector<char> d = *sOriginal;
         const int flips = 1 + int(rng() % 8);
@@ -131,10 +134,13 @@ TEST_F(StoreCorruption, RandomByteFlips) {
         openFailed += o.openFailed;
         damagedTrials += o.errors > 0;
         timeouts += o.timedOut;
+        reopens += o.reopens;
     }
     // Every page carries a checksum, so most damage is seen; print the split for the record.
-    std::printf("  %d trials: %d failed to open, %d had unreadable bricks, %d read timeouts\n",
-                trials(), openFailed, damagedTrials, timeouts);
+    std::printf("  %d trials: %d failed to open, %d had unreadable bricks, %d read timeouts, "
+                "%llu environment reopens\n",
+                trials(), openFailed, damagedTrials, timeouts, (unsigned long long)reopens);
+    EXPECT_GT(reopens, 0u); // a bad page panics the environment; the store reopened it
     EXPECT_GT(openFailed + damagedTrials, trials() / 2);
 }
 
