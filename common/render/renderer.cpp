@@ -57,24 +57,31 @@ void validate(const View& v, const char* what) {
     }
 }
 
-View defaultView(const VolumeInfo& volume) {
+View orbitView(const VolumeInfo& volume, float azimuthDeg, float elevationDeg, float distanceScale) {
     View view;
     Vec3 extent;
     for (int a = 0; a < 3; ++a) extent[a] = float(double(volume.dims[a]) * volume.spacing[a]);
     Vec3 centre = extent * 0.5f;
     float radius = 0.5f * length(extent);
     view.camera.viewAngle = 30.f;
-    float distance = radius / std::sin(15.f * float(M_PI) / 180.f) * 1.02f;
-    Vec3 dir = normalize(Vec3(0.45f, -1.f, 0.35f));
+    // At distanceScale 1 the bounding sphere just fills the vertical field of view.
+    float distance = radius / std::sin(15.f * float(M_PI) / 180.f) * 1.02f * distanceScale;
+    const float az = azimuthDeg * float(M_PI) / 180.f, el = elevationDeg * float(M_PI) / 180.f;
+    Vec3 dir(std::cos(el) * std::sin(az), -std::cos(el) * std::cos(az), std::sin(el));
     view.camera.focalPoint = centre;
     view.camera.position = centre + dir * distance;
-    view.camera.viewUp = Vec3(0.f, 0.f, 1.f);
-    view.camera.parallelScale = radius;
+    view.camera.viewUp = std::fabs(std::sin(el)) > 0.99f ? Vec3(0.f, 1.f, 0.f) : Vec3(0.f, 0.f, 1.f);
+    view.camera.parallelScale = radius * distanceScale;
     const char* preset = volume.kind == VolumeKind::Label ? "labels"
                          : volume.mapping.unit == "HU"    ? "ct-bone"
                                                           : "mri";
     view.transferFunction = presetTransferFunction(preset);
     return view;
+}
+
+View defaultView(const VolumeInfo& volume) {
+    // A three-quarter view from the front, slightly above.
+    return orbitView(volume, 24.23f, 17.7f, 1.f);
 }
 
 std::string statsToJson(const RenderStats& s) {

@@ -88,6 +88,11 @@ void validate(const View& view, const char* what);
 // its kind: "labels" for label volumes, "ct-bone" for Hounsfield data, "mri" otherwise.
 View defaultView(const VolumeInfo& volume);
 
+// A view of the whole volume from azimuth/elevation (degrees; azimuth 0 looks along +y, from
+// the front of the patient in RAS-like data), at `distanceScale` times the distance at which
+// the bounding sphere fills the view; the same preset choice as defaultView.
+View orbitView(const VolumeInfo& volume, float azimuthDeg, float elevationDeg, float distanceScale);
+
 // Stats as the JSON object svr-render prints and the server reports.
 std::string statsToJson(const RenderStats& stats);
 
