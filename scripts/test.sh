@@ -4,4 +4,5 @@ set -euo pipefail
 cd "$(dirname "$0")/.."
 scripts/install-deps.sh test
 scripts/build.sh
+scripts/fetch-samples.sh data/samples   # the atlas and CT tests use the real samples
 ctest --test-dir build --output-on-failure -j"$(nproc)" --timeout 600

@@ -72,6 +72,19 @@ int datasetInfo(const std::string& dir, const Args& args) {
             throw Error(dir + ": --accuracy needs the original volume (--source FILE)");
         j["accuracy"] = accuracyJson(*store, source, args);
     }
+    if (args.flag("summary")) {
+        const VolumeInfo& v = meta.volume;
+        std::printf("%s: %lldx%lldx%lld %s %s, %d levels of %d^3 bricks, 3 methods, %.1f MB",
+                    dir.c_str(), (long long)v.dims[0], (long long)v.dims[1], (long long)v.dims[2],
+                    toString(v.sourceType), toString(v.kind), meta.geometry.levelCount,
+                    meta.geometry.brickEdge, double(directoryBytes(dir)) / 1e6);
+        if (sourceBytes) std::printf(" (%.2f of the %.1f MB source)", j["ratio"].get<double>(), double(sourceBytes) / 1e6);
+        std::printf("\nsplit voxels per level:");
+        for (int level = 1; level < meta.geometry.levelCount; ++level)
+            std::printf(" L%d %.1f%%", level, 100.0 * meta.levels[std::size_t(level)].splitFraction);
+        std::printf("\n");
+        return 0;
+    }
     std::cout << j.dump(2) << "\n";
     return 0;
 }

@@ -10,6 +10,7 @@
 #include <string>
 
 #include "commands/commands.h"
+#include "commands/dataset_info.h"
 #include "core/args.h"
 #include "core/error.h"
 #include "readers/layout_source.h"
@@ -20,9 +21,14 @@ namespace svr::preprocess {
 namespace {
 
 const char* kInfoHelp =
-    "usage: svr-preprocess info FILE [options]\n"
-    "Prints the header and statistics of a volume (raw, NRRD, NIfTI-1) as JSON.\n"
-    "  --summary              a few human lines instead of JSON\n";
+    "usage: svr-preprocess info FILE|DATASET_DIR [options]\n"
+    "Prints the header and statistics of a volume (raw, NRRD, NIfTI-1), or the metadata and\n"
+    "statistics of a built dataset, as JSON.\n"
+    "  --summary              a few human lines instead of JSON\n"
+    "  --accuracy             dataset: RMSE (scalars) or misclassified voxels (labels) of every\n"
+    "                         level and method against the original volume, at level-0 centres\n"
+    "  --source FILE          dataset: the original volume (default: the one it was built from)\n"
+    "  --accuracy-stride N    dataset: evaluate every N-th voxel along each axis (default 1)\n";
 
 constexpr int kHistogramBins = 32;
 
@@ -138,20 +144,17 @@ bool isDirectory(const std::string& path) {
 } // namespace
 
 int infoCommand(int argc, const char* const* argv) {
-    Args args(argc, argv, {"summary", "help"});
+    Args args(argc, argv, {"summary", "help", "accuracy", "quiet"});
     if (args.flag("help")) {
         std::cout << kInfoHelp << kOpenOptionsHelp;
         return 0;
     }
     std::set<std::string> known = openOptionNames();
-    known.insert({"summary", "help"});
+    known.insert({"summary", "help", "accuracy", "quiet", "source", "accuracy-stride"});
     args.allowOnly(known);
     if (args.positionals().size() != 1) throw Error("info needs exactly one FILE (see --help)");
     const std::string path = args.positionals()[0];
-    if (isDirectory(path)) {
-        // Dataset directories (built databases) are described by the database work.
-        throw Error(path + " is a directory; dataset info is not available yet");
-    }
+    if (isDirectory(path)) return datasetInfo(path, args);
     const OpenOptions options = openOptionsFromArgs(args);
     const VoxelLayout layout = probeVolume(path, options);
     VolumeSourcePtr source = openLayout(layout);
