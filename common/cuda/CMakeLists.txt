@@ -12,4 +12,16 @@ add_library(svr_cuda_render STATIC
     brick_pool.cpp
     cuda_renderer.cu)
 target_link_libraries(svr_cuda_render PUBLIC svr_cuda svr_render PRIVATE svr::warnings)
-target_compile_options(svr_cuda_render PRIVATE $<$<COMPILE_LANGUAGE:CUDA>:-lineinfo>)
+# Float maths of the renderer's kernels, shared with the dense baseline so benchmarks compare
+# like with like. Without FMA contraction a kernel does the same float operations as the CPU
+# backend, so the two agree to the bit where the maths is the same (trilinear weights, TF
+# indices); that is what keeps linear rendering of labels identical on both.
+option(SVR_CUDA_FMAD "Let nvcc contract multiply-adds in the renderer (faster, differs from the CPU)" OFF)
+option(SVR_CUDA_FAST_POW "Specular power with the hardware __powf in the renderer" ON)
+add_library(svr_cuda_math INTERFACE)
+target_compile_options(svr_cuda_math INTERFACE $<$<COMPILE_LANGUAGE:CUDA>:-lineinfo>
+    $<$<AND:$<COMPILE_LANGUAGE:CUDA>,$<NOT:$<BOOL:${SVR_CUDA_FMAD}>>>:--fmad=false>)
+if(SVR_CUDA_FAST_POW)
+    target_compile_definitions(svr_cuda_math INTERFACE SVR_CUDA_FAST_POW=1)
+endif()
+target_link_libraries(svr_cuda_render PRIVATE svr_cuda_math)

@@ -18,11 +18,21 @@ struct Lighting {
     float shininess = 32.f;
 };
 
+// nl^shininess. On the GPU the hardware approximation (__powf, ~2 ulp) when the build asks for
+// it (SVR_CUDA_FAST_POW): the colour differs from the CPU's by far less than 1/255.
+SVR_HOSTDEV inline float specularPower(float nl, float shininess) {
+#if SVR_ON_DEVICE && defined(SVR_CUDA_FAST_POW)
+    return __powf(nl, shininess);
+#else
+    return powf(nl, shininess);
+#endif
+}
+
 // Headlight: the light sits at the eye, so L = V = -dir and the half vector is L itself.
 // `normal` must already face the viewer (dot(normal, dir) <= 0).
 SVR_HOSTDEV inline Vec3 shade(const TfEntry& e, Vec3 normal, Vec3 dir, const Lighting& l) {
     float nl = fmaxf(0.f, -dot(normal, dir));
-    float spec = nl > 0.f ? l.specular * powf(nl, l.shininess) : 0.f;
+    float spec = nl > 0.f ? l.specular * specularPower(nl, l.shininess) : 0.f;
     float k = l.ambient + l.diffuse * nl;
     return Vec3(e.r * k + spec, e.g * k + spec, e.b * k + spec);
 }
