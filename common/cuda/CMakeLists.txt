@@ -21,6 +21,10 @@ option(SVR_CUDA_FAST_POW "Specular power with the hardware __powf in the rendere
 add_library(svr_cuda_math INTERFACE)
 target_compile_options(svr_cuda_math INTERFACE $<$<COMPILE_LANGUAGE:CUDA>:-lineinfo>
     $<$<AND:$<COMPILE_LANGUAGE:CUDA>,$<NOT:$<BOOL:${SVR_CUDA_FMAD}>>>:--fmad=false>)
+set(SVR_CUDA_MAXRREG 64 CACHE STRING "Register cap for the renderer's kernels (empty: the compiler's choice; 64 measured fastest on the H100)")
+if(SVR_CUDA_MAXRREG)
+    target_compile_options(svr_cuda_math INTERFACE $<$<COMPILE_LANGUAGE:CUDA>:-maxrregcount=${SVR_CUDA_MAXRREG}>)
+endif()
 if(SVR_CUDA_FAST_POW)
     target_compile_definitions(svr_cuda_math INTERFACE SVR_CUDA_FAST_POW=1)
 endif()

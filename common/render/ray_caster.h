@@ -95,13 +95,14 @@ struct VoxelDda {
         if (lo[0] >= hi[0] || lo[1] >= hi[1] || lo[2] >= hi[2]) done = true;
     }
 
-    // Next voxel with a non-empty segment; false when the leaf is finished.
+    // Next voxel with a non-empty segment; false when the leaf is finished. Arrays are indexed
+    // with constants only (branches pick the axis), so on the GPU the walk stays in registers.
     SVR_HOSTDEV bool next(const IndexRay&, int* outCell, float& ta, float& tb) {
         while (!done) {
             // The nearest face crossing; tMax advances by tDelta (the leaf's own end stays the
             // exact box crossing, so leaves still meet without gaps or overlaps).
             int axis = tMax[0] < tMax[1] ? (tMax[0] < tMax[2] ? 0 : 2) : (tMax[1] < tMax[2] ? 1 : 2);
-            float tn = tMax[axis];
+            float tn = axis == 0 ? tMax[0] : (axis == 1 ? tMax[1] : tMax[2]);
             if (!(tn < tEnd)) {
                 tn = tEnd;
                 axis = -1;
@@ -112,12 +113,20 @@ struct VoxelDda {
             outCell[1] = cell[1];
             outCell[2] = cell[2];
             t = tb;
-            if (axis < 0) {
-                done = true;
+            if (axis == 0) {
+                cell[0] += step[0];
+                tMax[0] += tDelta[0];
+                done = cell[0] < lo[0] || cell[0] >= hi[0];
+            } else if (axis == 1) {
+                cell[1] += step[1];
+                tMax[1] += tDelta[1];
+                done = cell[1] < lo[1] || cell[1] >= hi[1];
+            } else if (axis == 2) {
+                cell[2] += step[2];
+                tMax[2] += tDelta[2];
+                done = cell[2] < lo[2] || cell[2] >= hi[2];
             } else {
-                cell[axis] += step[axis];
-                tMax[axis] += tDelta[axis];
-                if (cell[axis] < lo[axis] || cell[axis] >= hi[axis]) done = true;
+                done = true;
             }
             if (tb > ta) return true;
         }
