@@ -16,8 +16,12 @@ namespace {
 
 constexpr double kMinComponent = 5e-5;
 
-inline double maxd(double a, double b) { return a > b ? a : b; }
-inline double mind(double a, double b) { return a < b ? a : b; }
+inline double maxd(double a, double b) {
+    return a > b ? a : b;
+}
+inline double mind(double a, double b) {
+    return a < b ? a : b;
+}
 
 struct Mirrored {
     double a[3];
@@ -41,7 +45,9 @@ Mirrored mirror(Vec3 n) {
     return m;
 }
 
-inline double cube(double x) { return x * x * x; }
+inline double cube(double x) {
+    return x * x * x;
+}
 
 // Volume and moments (in q) of { a.q <= t } for 0 <= t <= sum / 2. Branch-free over the
 // corners; 1 / (24 Pi a_k) is written as a_i a_j / (24 Pi^2) to need one division.
@@ -113,17 +119,20 @@ CubeCut cutUnitCube(Vec3 n, float d) {
     return cut;
 }
 
+// Closed form in float (the fit calls this in every refinement step): with the components
+// sorted a0 <= a1 <= a2, the central section is a parallelogram of area 1 / a2 when
+// a0 + a1 <= a2, else the hexagon of the inclusion-exclusion sum above, which simplifies to
+// (a0 (a1 + a2) - (a0^2 + (a2 - a1)^2) / 2) / (2 a0 a1 a2). There a0 > a2 - a1 >= 0, and the
+// subtracted part is below a0^2, so nothing cancels and no clamping is needed.
 float centralSectionArea(Vec3 n) {
     if (!(dot(n, n) > 0.f)) return 1.f;
-    const Mirrored m = mirror(normalize(n));
-    const double t = 0.5 * m.sum;
-    double sum = 0.0;
-    for (int corner = 0; corner < 8; ++corner) {
-        const int b0 = corner & 1, b1 = (corner >> 1) & 1, b2 = (corner >> 2) & 1;
-        const double r = maxd(t - (b0 * m.a[0] + b1 * m.a[1] + b2 * m.a[2]), 0.0);
-        sum += (((b0 + b1 + b2) & 1) ? -1.0 : 1.0) * r * r;
-    }
-    return float(sum / (2.0 * m.product));
+    const Vec3 a = vabs(normalize(n));
+    const float lo0 = a.x < a.y ? a.x : a.y, hi0 = a.x < a.y ? a.y : a.x;
+    const float lo = lo0 < a.z ? lo0 : a.z, hi = hi0 > a.z ? hi0 : a.z;
+    const float mid = a.x + a.y + a.z - lo - hi;
+    if (lo + mid <= hi) return 1.f / hi;
+    const float gap = hi - mid;
+    return (lo * (mid + hi) - 0.5f * (lo * lo + gap * gap)) / (2.f * lo * mid * hi);
 }
 
 } // namespace svr

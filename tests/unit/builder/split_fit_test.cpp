@@ -1,6 +1,7 @@
 // fitSplitVoxel (SPEC §4) on windows built from analytic planes: sharp, partial-volume and
 // split-child windows, thresholds, degenerate windows and label windows.
 #include "builder/split_fit.h"
+#include "builder/split_fit_kernels.h"
 
 #include <gtest/gtest.h>
 
@@ -427,6 +428,40 @@ TEST(SplitFit, MinorLabelBelowTheFractionIsUniform) {
     fit = fitSplitVoxel(w, params);
     EXPECT_TRUE(fit.uniform());
     EXPECT_EQ(fit.front, 3);
+}
+
+// The AVX2 build of the fit (chosen at run time) against the baseline build: the same bits on
+// every kind of window, so a database does not depend on the machine that built it.
+TEST(SplitFit, Avx2BuildGivesTheSameBits) {
+    if (!fitAvx2Available()) GTEST_SKIP() << "no AVX2 on this CPU";
+    std::mt19937 rng(111);
+    std::uniform_int_distribution<int> value(0, 255), coin(0, 3);
+    std::normal_distribution<float> gauss(0.f, 3.f);
+    int compared = 0, split = 0;
+    for (int t = 0; t < 1200; ++t) {
+        FitParams params;
+        params.label = t % 5 == 4;
+        Child mode = t % 3 == 0 ? Child::Sharp : (t % 3 == 1 ? Child::PartialVolume : Child::Split);
+        if (params.label && mode == Child::PartialVolume) mode = Child::Sharp; // labels: no mixing
+        const Vec3 n = randomNormal(rng);
+        FitWindow w = planeWindow(n, randomOffset(rng, n, 0.05f), params.label ? 3 : 190,
+                                  params.label ? 8 : 40, mode);
+        if (t % 7 == 0 && !params.label) // noise, and now and then a random split child
+            for (SplitVoxel& v : w.voxels)
+                v = coin(rng) == 0 && t % 2
+                        ? makeSplitVoxel(std::uint16_t(value(rng)), std::uint16_t(value(rng)),
+                                         randomNormal(rng), 0.2f)
+                        : makeUniformVoxel(std::uint16_t(
+                              std::lround(std::clamp(float(v.front) + gauss(rng), 0.f, 255.f))));
+        const SplitVoxel a = fitSplitVoxelBaseline(w, params), b = fitSplitVoxelAvx2(w, params);
+        ASSERT_EQ(a.front, b.front) << t;
+        ASSERT_EQ(a.back, b.back) << t;
+        ASSERT_EQ(a.plane, b.plane) << t;
+        ++compared;
+        split += !a.uniform();
+    }
+    EXPECT_EQ(compared, 1200);
+    EXPECT_GT(split, 1000);
 }
 
 } // namespace

@@ -1,6 +1,7 @@
 // splitParts: the F volume fraction and the part centroids of a split voxel, against an
 // independent reference (adaptive octree subdivision of the cube, 2^-8 leaves at the plane).
 #include "builder/split_fit.h"
+#include "builder/split_fit_geometry.h"
 
 #include <gtest/gtest.h>
 
@@ -162,6 +163,26 @@ TEST(SplitParts, CentroidsOnTheirSides) {
             EXPECT_LT(dot(n, p.backCentroid), d + 1e-4f);
         }
     }
+}
+
+// The fit's ramp slope: the closed-form central section area against the derivative of the
+// exact cut's volume (central difference, error ~1e-6 away from the kinks of the profile),
+// on random, axis, face-diagonal and near-axis normals.
+TEST(SplitParts, CentralSectionAreaIsTheSlopeOfTheCut) {
+    std::mt19937 rng(12);
+    EXPECT_NEAR(centralSectionArea(Vec3(1, 0, 0)), 1.f, 1e-6f);
+    EXPECT_NEAR(centralSectionArea(Vec3(0, 1, 1)), std::sqrt(2.f), 1e-6f);
+    EXPECT_NEAR(centralSectionArea(Vec3(1, 1, 1)), 3.f * std::sqrt(3.f) / 4.f, 1e-6f);
+    const Vec3 special[] = {{1, 1e-3f, 0}, {1, 1, 1e-4f}, {1e-3f, 2e-3f, 1}, {0.3f, 0.3f, 1}};
+    double worst = 0;
+    for (int t = 0; t < 400; ++t) {
+        const Vec3 n = t < 4 ? normalize(special[t]) : randomNormal(rng);
+        const float h = 1e-3f;
+        const double slope = (cutUnitCube(n, -h).frontVolume - cutUnitCube(n, h).frontVolume) /
+                             (2.0 * double(h));
+        worst = std::max(worst, std::fabs(double(centralSectionArea(n)) - slope) / slope);
+    }
+    EXPECT_LT(worst, 2e-3);
 }
 
 } // namespace
