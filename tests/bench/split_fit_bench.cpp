@@ -1,6 +1,7 @@
 // Single-thread throughput of the split-voxel fit (SPEC §4) for the window kinds the builder
 // meets, and of splitParts; prints a table. The windows are generated once (fixed seeds), then
-// fitted round-robin for about `--seconds` of thread CPU time each.
+// fitted round-robin for about `--seconds` of thread CPU time each. `--kernel baseline` or
+// `--kernel avx2` times one build of the fit instead of the one fitSplitVoxel picks.
 #include <cmath>
 #include <cstdio>
 #include <cstdlib>
@@ -12,12 +13,15 @@
 #include <vector>
 
 #include "builder/split_fit.h"
+#include "builder/split_fit_kernels.h"
 
 using namespace svr;
 
 namespace {
 
 constexpr int kWindows = 512;
+
+SplitVoxel (*gFit)(const FitWindow&, const FitParams&) = fitSplitVoxel;
 
 Vec3 childCentre(int i, int j, int k) {
     return Vec3((float(i) - 2.5f) * 0.5f, (float(j) - 2.5f) * 0.5f, (float(k) - 2.5f) * 0.5f);
@@ -88,7 +92,7 @@ Row timeFits(const char* name, const std::vector<FitWindow>& windows, const FitP
     double elapsed = 0;
     do {
         for (const FitWindow& w : windows) {
-            const SplitVoxel v = fitSplitVoxel(w, params);
+            const SplitVoxel v = gFit(w, params);
             checksum += v.plane + v.front;
             split += !v.uniform();
         }
@@ -105,6 +109,24 @@ int main(int argc, char** argv) {
     double seconds = 0.5;
     for (int i = 1; i + 1 < argc; ++i)
         if (std::strcmp(argv[i], "--seconds") == 0) seconds = std::atof(argv[i + 1]);
+    const char* kernel = "auto";
+    for (int i = 1; i + 1 < argc; ++i)
+        if (std::strcmp(argv[i], "--kernel") == 0) kernel = argv[i + 1];
+    if (std::strcmp(kernel, "baseline") == 0) {
+        gFit = fitSplitVoxelBaseline;
+    } else if (std::strcmp(kernel, "avx2") == 0) {
+        if (!fitAvx2Available()) {
+            std::fprintf(stderr, "split_fit_bench: this CPU has no AVX2\n");
+            return 1;
+        }
+        gFit = fitSplitVoxelAvx2;
+    } else if (std::strcmp(kernel, "auto") != 0) {
+        std::fprintf(stderr, "split_fit_bench: --kernel is baseline, avx2 or auto\n");
+        return 1;
+    } else {
+        kernel = fitAvx2Available() ? "auto (avx2)" : "auto (baseline)";
+    }
+    std::printf("kernel: %s\n", kernel);
 
     FitParams scalar, label;
     label.label = true;
