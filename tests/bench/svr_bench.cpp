@@ -10,6 +10,8 @@
 //             [--preset P | --tf FILE.json] [--backend cpu|cuda] [--size 800x600]
 //             [--repeats 5] [--taus 1,2,4,8,16] [--methods split,nearest,linear]
 //             [--views N] [--threads T] [--save-images DIR] [--distance-sweep]
+//             [--store-ranges]  (skip empty space on the store's own node ranges, as the
+//                                product does today; default: subtree ranges, see EVALUATION.md)
 //   svr-bench --scaling 256,512,1024 --out DIR --work DIR [--backend ...] [--size ...]
 #include <algorithm>
 #include <chrono>
@@ -31,6 +33,7 @@
 #include "eval/false_colour.h"
 #include "eval/image_metrics.h"
 #include "eval/ray_census.h"
+#include "eval/subtree_range_provider.h"
 #include "image/image.h"
 #include "phantoms/phantom.h"
 #include "readers/open_volume.h"
@@ -50,6 +53,7 @@ const char* const kUsage =
     "                 [--preset P | --tf FILE.json] [--backend cpu|cuda] [--size WxH]\n"
     "                 [--repeats N] [--taus 1,2,4,8,16] [--methods split,nearest,linear]\n"
     "                 [--views N] [--threads T] [--save-images DIR] [--distance-sweep]\n"
+    "                 [--store-ranges]\n"
     "       svr-bench --scaling 256,512,1024 --out DIR --work DIR [--backend B] [--size WxH]\n";
 
 struct NamedView {
@@ -166,14 +170,16 @@ struct Measured {
 };
 
 // One warm-up render (kept for its image), then `repeats` timed renders.
-Measured measure(Renderer& renderer, BrickProvider& provider, const View& view, int repeats) {
+Measured measure(Renderer& renderer, BrickProvider& provider, const View& view, int repeats,
+                 bool skipEmpty = true) {
     Measured m;
-    RenderOptions withFloat;
+    RenderOptions withFloat, plain;
     withFloat.floatImage = true;
+    withFloat.skipEmpty = plain.skipEmpty = skipEmpty;
     m.image = renderer.render(provider, view, withFloat);
     std::vector<double> kernel, frame;
     for (int r = 0; r < repeats; ++r) {
-        RenderResult res = renderer.render(provider, view);
+        RenderResult res = renderer.render(provider, view, plain);
         kernel.push_back(res.stats.traceMs);
         frame.push_back(res.stats.timeMs);
         m.stats = res.stats;
@@ -244,7 +250,10 @@ int runEvaluation(const Args& args) {
     const std::string name = args.required("name");
     const std::string out = args.required("out");
     fs::create_directories(out);
-    auto store = openDataset(args, name);
+    auto opened = openDataset(args, name);
+    const BrickStore& dataset = *opened;
+    std::shared_ptr<BrickProvider> store = opened;
+    if (!args.flag("store-ranges")) store = std::make_shared<eval::SubtreeRangeProvider>(opened);
     const VolumeInfo& volume = store->volume();
     const bool labels = volume.kind == VolumeKind::Label;
     TransferFunctionSpec tf = chooseTransferFunction(args, volume);
@@ -266,7 +275,7 @@ int runEvaluation(const Args& args) {
     if (args.has("views")) views.resize(std::min<std::size_t>(views.size(), std::size_t(args.integer("views", 10))));
     const Method refMethod = labels ? Method::Nearest : Method::Linear;
     const std::string sizeText = std::to_string(width) + "x" + std::to_string(height);
-    const std::string totalBricks = std::to_string(datasetBricks(*store));
+    const std::string totalBricks = std::to_string(datasetBricks(dataset));
     std::fprintf(stderr, "svr-bench: %s (%s, %s), %zu views, %s, backend %s, reference %s at level 0\n",
                  name.c_str(), labels ? "labels" : "scalar", presetName.c_str(), views.size(),
                  sizeText.c_str(), renderer->name(), toString(refMethod));
@@ -284,7 +293,8 @@ int runEvaluation(const Args& args) {
         View refView = nv.view;
         refView.method = refMethod;
         refView.tolerance = 0.f;
-        Measured ref = measure(*renderer, *store, refView, std::min(repeats, 1));
+        // No empty-space skipping for the reference: it must not depend on node ranges.
+        Measured ref = measure(*renderer, *store, refView, std::min(repeats, 1), false);
         const RenderImage& R = ref.image.image;
         eval::RayCensus census = eval::RayCensus::take(*store, nv.view);
         std::map<int, eval::CensusCones> conesByRadius;
@@ -422,6 +432,8 @@ int runScaling(const Args& args) {
             std::fprintf(stderr, "svr-bench: built %s in %.1f s\n", spec.c_str(), buildSeconds);
         }
         auto store = BrickStore::open(dir);
+        std::shared_ptr<BrickProvider> provider = store;
+        if (!args.flag("store-ranges")) provider = std::make_shared<eval::SubtreeRangeProvider>(store);
         std::uint64_t stored[kMethodCount] = {0, 0, 0};
         for (const LevelSummary& l : store->metadata().levels)
             for (int m = 0; m < kMethodCount; ++m) stored[m] += l.storedBytes[std::size_t(m)];
@@ -432,7 +444,7 @@ int runScaling(const Args& args) {
                 v.height = int(size[1]);
                 v.method = method;
                 v.tolerance = float(tau);
-                Measured r = measure(*renderer, *store, v, repeats);
+                Measured r = measure(*renderer, *provider, v, repeats);
                 csv.row({spec, std::to_string(store->volume().voxelCount()), toString(method),
                          fmt(tau, 2), renderer->name(),
                          fmt(backend == "cuda" ? r.kernelMs : r.frameMs, 3),
@@ -446,7 +458,7 @@ int runScaling(const Args& args) {
 }
 
 int run(int argc, char** argv) {
-    Args args(argc, argv, {"help", "distance-sweep"});
+    Args args(argc, argv, {"help", "distance-sweep", "store-ranges"});
     if (args.flag("help")) {
         std::cout << kUsage;
         return 0;
@@ -454,7 +466,7 @@ int run(int argc, char** argv) {
     std::set<std::string> known = {"help", "name", "out", "dataset", "input", "work", "preset",
                                    "tf", "backend", "size", "repeats", "taus", "methods",
                                    "views", "threads", "save-images", "distance-sweep",
-                                   "scaling"};
+                                   "scaling", "store-ranges"};
     for (const std::string& o : openOptionNames()) known.insert(o);
     args.allowOnly(known);
     if (args.has("scaling")) return runScaling(args);

@@ -24,6 +24,7 @@ struct Walker {
     Camera camera;
     Vec3 invSpacing;
     int edge;
+    bool allValues; // visit transparent entries too (scalars: the span between values matters)
 
     // Calls visit(entry) for every TF entry with sigma > 0 the pixel's ray meets.
     template <class Visit>
@@ -54,7 +55,7 @@ struct Walker {
     void leaf(const CutNode& n, const IndexRay& ray, float t0, float t1, Visit& visit) const {
         auto entry = [&](std::uint16_t value) {
             int e = tf.index(float(value));
-            if (tf.entries[e].sigma > 0.f) visit(e);
+            if (allValues || tf.entries[e].sigma > 0.f) visit(e);
         };
         if (n.slot < 0) {
             entry(n.uniformValue);
@@ -108,7 +109,11 @@ RayCensus RayCensus::take(BrickProvider& provider, const View& viewIn, unsigned 
     view.method = Method::Nearest;
     view.tolerance = 0.f;
     ValueRange range = storedValueRange(provider, Method::Nearest);
-    FramePlan plan = planFrame(provider, view, RenderOptions{}, range);
+    // No empty-space skipping: the transparent values next to a surface bound the span of
+    // values the trilinear field passes through, and node ranges must not decide the census.
+    RenderOptions options;
+    options.skipEmpty = false;
+    FramePlan plan = planFrame(provider, view, options, range);
     Cut cut = plan.hasData ? buildCut(provider, plan.tf, plan.camera, plan.cutParams) : Cut{};
     std::vector<BrickPtr> held;
     std::vector<const Brick*> bricks;
@@ -117,17 +122,17 @@ RayCensus RayCensus::take(BrickProvider& provider, const View& viewIn, unsigned 
         if (!held.back()) throw Error("ray census: the provider returned no brick");
         bricks.push_back(held.back().get());
     }
-    Walker w{cut.nodes.data(), int(cut.nodes.size()), &bricks, plan.tf.view(), plan.camera,
-             plan.invSpacing, provider.geometry().brickEdge};
-
     RayCensus census;
+    census.mLabels = provider.volume().kind == VolumeKind::Label &&
+                     int(plan.tf.entries().size()) <= kMaxCensusLabels;
+    Walker w{cut.nodes.data(), int(cut.nodes.size()), &bricks, plan.tf.view(), plan.camera,
+             plan.invSpacing, provider.geometry().brickEdge, !census.mLabels};
+
     census.mWidth = view.width;
     census.mHeight = view.height;
     census.mEntries = plan.tf.entries();
     const std::int64_t pixels = std::int64_t(view.width) * view.height;
     ThreadPool pool(threads);
-    census.mLabels = provider.volume().kind == VolumeKind::Label &&
-                     int(census.mEntries.size()) <= kMaxCensusLabels;
     if (census.mLabels) {
         const std::size_t words = (census.mEntries.size() + 63) / 64;
         census.mWords = words;

@@ -3,7 +3,9 @@
 // early termination), widened to the pixels within `radius` (a coarse voxel spans about tau
 // pixels, and its colours come from that neighbourhood), and turned into colour cones.
 //   labels  the set of labels met (a bit set per pixel, labels up to kMaxCensusLabels);
-//   scalars the range [lo, hi] of TF entries met (the colour along the TF between them).
+//   scalars the range [lo, hi] of the TF entries of every value met, transparent ones too:
+//           the interpolated field passes through the values between neighbouring voxels, so
+//           every opaque entry in [lo, hi] is a colour the ray can legitimately show.
 #pragma once
 
 #include <cstdint>
