@@ -8,10 +8,22 @@
 
 namespace svr {
 
+// A sorting network's first part: 19 compare-exchanges sort all 8, the lower median is v[3].
+// (nth_element costs several times more, and the builder calls this for every coarse voxel.)
 inline std::uint16_t medianOf8(const std::uint16_t* children) {
     std::uint16_t v[8];
     std::copy(children, children + 8, v);
-    std::nth_element(v, v + 3, v + 8); // lower median: always one of the children's values
+    auto cx = [&v](int a, int b) {
+        std::uint16_t lo = std::min(v[a], v[b]), hi = std::max(v[a], v[b]);
+        v[a] = lo;
+        v[b] = hi;
+    };
+    cx(0, 2); cx(1, 3); cx(4, 6); cx(5, 7);
+    cx(0, 4); cx(1, 5); cx(2, 6); cx(3, 7);
+    cx(0, 1); cx(2, 3); cx(4, 5); cx(6, 7);
+    cx(2, 4); cx(3, 5);
+    cx(1, 4); cx(3, 6);
+    cx(1, 2); cx(3, 4); cx(5, 6);
     return v[3];
 }
 

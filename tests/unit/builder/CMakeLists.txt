@@ -3,6 +3,7 @@ svr_test(builder_test
         build_atomicity_test.cpp
         build_pipeline_test.cpp
         data_accuracy_test.cpp
+        downsample_test.cpp
         split_fit_test.cpp
         split_parts_test.cpp
     LIBS svr::builder svr::phantoms svr::readers)

@@ -6,5 +6,4 @@ svr_test(readers_test
             bad_input_test.cpp
             nrrd_writer_test.cpp
             info_command_test.cpp
-            ${PROJECT_SOURCE_DIR}/preprocess/commands/info_command.cpp
-    LIBS svr::readers svr::dep_zlib nlohmann_json::nlohmann_json)
+    LIBS svr::commands svr::readers svr::dep_zlib nlohmann_json::nlohmann_json)
