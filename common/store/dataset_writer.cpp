@@ -7,6 +7,7 @@
 #include <db.h>
 #include <unistd.h>
 
+#include "core/thread_pool.h"
 #include "store/bdb_database.h"
 #include "store/brick_codec.h"
 #include "store/brick_store.h"
@@ -145,29 +146,58 @@ struct DatasetWriter::Impl {
         return index;
     }
 
+    // Reads the whole file back: every record must decode and match what was written. Records
+    // are read in order by one cursor and decoded in batches on a thread pool.
     void verify(const DatasetMetadata& m, const std::vector<std::vector<NodeInfo>>& index) {
         std::string why;
-        if (BdbDatabase::verifyFile(tmp, why) != 0) fail("verification of bricks.db failed: " + why);
+        if (options.structureCheck && BdbDatabase::verifyFile(tmp, why) != 0)
+            fail("verification of bricks.db failed: " + why);
         BdbDatabase check(tmp, BdbDatabase::Mode::ReadOnly, options.dbCacheBytes);
         const LevelGeometry& g = m.geometry;
-        std::size_t bricksSeen = 0, nodeRecords = 0;
+        std::atomic<std::size_t> bricksSeen{0};
+        std::size_t records = 0, nodeRecords = 0;
         bool metaSeen = false;
         std::string problem;
+        std::mutex problemMutex;
+        ThreadPool pool(options.verifyThreads);
+
+        struct Pending {
+            std::uint64_t key;
+            Bytes value;
+        };
+        std::vector<Pending> batch;
+        std::size_t batchBytes = 0;
+        auto checkBrick = [&](const Pending& p) {
+            BrickKey key = BrickKey::unpack(p.key);
+            Brick b = decodeBrick(p.value.data(), p.value.size(), key);
+            const auto& bx = g.bricks[key.level];
+            const NodeInfo& want = index[std::size_t(int(key.method) * g.levelCount + key.level)]
+                                        [std::size_t((std::int64_t(key.z) * bx[1] + key.y) * bx[0] + key.x)];
+            if (!sameNode(nodeInfoOf(b), want)) throw FormatError("differs from its node");
+            ++bricksSeen;
+        };
+        auto flush = [&] {
+            pool.parallelFor(std::int64_t(batch.size()), [&](std::int64_t i) {
+                try {
+                    checkBrick(batch[std::size_t(i)]);
+                } catch (const std::exception& e) {
+                    std::lock_guard<std::mutex> lock(problemMutex);
+                    if (problem.empty()) problem = "brick " + brickName(BrickKey::unpack(batch[std::size_t(i)].key)) + ": " + e.what();
+                }
+            }, 1);
+            batch.clear();
+            batchBytes = 0;
+        };
         int rc = check.forEach([&](const std::uint8_t* k, std::size_t ks, const std::uint8_t* v,
                                    std::size_t vs) {
+            ++records;
             try {
                 switch (classifyDbKey(k, ks)) {
-                case KeyKind::Brick: {
-                    BrickKey key = BrickKey::unpack(getBe64(k));
-                    Brick b = decodeBrick(v, vs, key);
-                    const auto& bx = g.bricks[key.level];
-                    const NodeInfo& want =
-                        index[std::size_t(int(key.method) * g.levelCount + key.level)]
-                             [std::size_t((std::int64_t(key.z) * bx[1] + key.y) * bx[0] + key.x)];
-                    if (!sameNode(nodeInfoOf(b), want)) throw FormatError("differs from its node");
-                    ++bricksSeen;
+                case KeyKind::Brick:
+                    batch.push_back(Pending{getBe64(k), Bytes(v, v + vs)});
+                    batchBytes += vs;
+                    if (batchBytes >= (32u << 20)) flush();
                     break;
-                }
                 case KeyKind::Metadata:
                     if (decodeMetadataRecord(v, vs).toJson() != m.toJson())
                         throw FormatError("metadata reads back differently");
@@ -187,11 +217,13 @@ struct DatasetWriter::Impl {
                 case KeyKind::Unknown: throw FormatError("unknown key");
                 }
             } catch (const std::exception& e) {
-                problem = "record " + std::to_string(bricksSeen + nodeRecords) + ": " + e.what();
+                std::lock_guard<std::mutex> lock(problemMutex);
+                if (problem.empty()) problem = "record " + std::to_string(records) + ": " + e.what();
                 return false;
             }
-            return true;
+            return problem.empty();
         });
+        if (problem.empty()) flush();
         if (!problem.empty()) fail("verification failed: " + problem);
         if (rc != 0) fail("verification read failed: " + check.describe(rc));
         std::size_t wantNodes = std::size_t(kMethodCount * g.levelCount - 1);
