@@ -5,7 +5,8 @@
 #
 #   scripts/eval.sh [--backend cpu|cuda] [--out DIR] [--work DIR] [--bin DIR] [--samples DIR]
 #                   [--size WxH] [--repeats N] [--datasets a,b,...] [--scaling 256,512,1024]
-#                   [--pack]                   also write DIR.tar.gz of everything (one file)
+#                   [--phantom-size 256] [--pack]   --pack: also DIR.tar.gz of everything
+#                   (--datasets none / --scaling none skip a part)
 #   scripts/eval.sh --charts-only DIR          charts from CSV already in DIR (gnuplot needed)
 #
 # Datasets: cranium-bone, cranium-spike (sample head CT, ct-bone and ct-spike presets), mri
@@ -212,12 +213,17 @@ run() { # name, then svr-bench arguments
     local name="$1"; shift
     echo "== $name: svr-bench $*" | tee -a "$log" >&2
     local t0=$(date +%s)
-    "$bench" --name "$name" "${common[@]}" "$@" 2>&1 | tee -a "$log" >&2
-    echo "== $name done in $(( $(date +%s) - t0 )) s" | tee -a "$log" >&2
+    # One dataset failing must not stop the others (the run is unattended).
+    if "$bench" --name "$name" "${common[@]}" "$@" 2>&1 | tee -a "$log" >&2; then
+        echo "== $name done in $(( $(date +%s) - t0 )) s" | tee -a "$log" >&2
+    else
+        echo "== $name FAILED after $(( $(date +%s) - t0 )) s" | tee -a "$log" >&2
+    fi
 }
 
+[[ "$datasets" == none ]] && datasets=""
 IFS=, read -r -a list <<< "$datasets"
-for d in "${list[@]}"; do
+for d in "${list[@]+"${list[@]}"}"; do
     case "$d" in
         cranium-bone) need_sample cranium.nhdr && run cranium-bone --input "$samples/cranium.nhdr" --preset ct-bone --distance-sweep ;;
         cranium-spike)
@@ -238,7 +244,7 @@ done
 if [[ -n "$scaling" && "$scaling" != none ]]; then
     echo "== scaling: $scaling" | tee -a "$log" >&2
     "$bench" --scaling "$scaling" --out "$out" --work "$work" --backend "$backend" --size "$size" \
-        --repeats "$repeats" 2>&1 | tee -a "$log" >&2
+        --repeats "$repeats" 2>&1 | tee -a "$log" >&2 || echo "== scaling FAILED" | tee -a "$log" >&2
 fi
 echo "== all done in $(( $(date +%s) - start )) s" | tee -a "$log" >&2
 
