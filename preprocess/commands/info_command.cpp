@@ -124,14 +124,18 @@ std::string summary(const VoxelLayout& layout, const VolumeInfo& info, const Vol
     s += ", values " + std::to_string(stats.minStored) + ".." + std::to_string(stats.maxStored) +
          "\n";
     s += std::to_string(labelsPresent(stats)) + " labels";
-    std::size_t shown = 0;
+    // Every name, wrapped at 100 columns: an atlas's names are what its user looks for.
+    std::size_t shown = 0, column = s.size() - s.rfind('\n');
     for (const LabelInfo& label : info.labels) {
         if (label.name.empty()) continue;
-        if (shown == 8) {
-            s += ", ...";
-            break;
+        std::string item = std::to_string(label.value) + " " + label.name;
+        s += shown++ ? "," : ":";
+        if (column + item.size() + 1 > 100) {
+            s += "\n ";
+            column = 1;
         }
-        s += (shown++ ? ", " : ": ") + label.name;
+        s += " " + item;
+        column += item.size() + 2;
     }
     return s + "\n";
 }

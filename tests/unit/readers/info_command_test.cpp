@@ -75,7 +75,7 @@ TEST(InfoCommand, SummaryNamesLabels) {
     const std::string out = runInfo({dir.file("atlas.nii"), "--summary"});
     EXPECT_NE(out.find("atlas: 4x4x4 uint8"), std::string::npos) << out;
     EXPECT_NE(out.find("label"), std::string::npos) << out;
-    EXPECT_NE(out.find("2 labels: Precentral_L, Precentral_R"), std::string::npos) << out;
+    EXPECT_NE(out.find("2 labels: 1 Precentral_L, 2 Precentral_R"), std::string::npos) << out;
 }
 
 TEST(InfoCommand, ScalarSummaryShowsRangeAndUnit) {
