@@ -13,6 +13,8 @@ function(svr_test name)
     gtest_discover_tests(${name} DISCOVERY_TIMEOUT 60 PROPERTIES ENVIRONMENT "SVR_PROGRESS=0")
 endfunction()
 
+# The evaluation metrics (tests/bench/eval) are used by unit tests and by svr-bench alike.
+add_subdirectory(bench/eval)
 add_subdirectory(unit)
 if(SVR_BUILD_BENCH)
     add_subdirectory(bench)

@@ -7,6 +7,7 @@
 #include <vector>
 
 #include "octree/brick_key.h"
+#include "octree/level_geometry.h"
 #include "octree/split_voxel.h"
 
 namespace svr {
@@ -18,6 +19,12 @@ struct NodeInfo {
     std::uint16_t maxValue = 0;  // and for linear the apron too)
     std::uint8_t flags = 0;      // kNodeExists | kNodeUniform
     std::uint8_t splitPercent = 0; // split voxels in the brick, 0..100
+    // The range over this brick and every brick below it. A coarse brick's own range can miss
+    // a thin feature that averaging or a median took away; only the subtree range says whether
+    // anything below is visible. Not stored: providers derive it (fillSubtreeRanges). The
+    // default claims every value, so a provider that does not fill it never hides a subtree.
+    std::uint16_t subtreeMin = 0;
+    std::uint16_t subtreeMax = 0xffff;
     bool exists() const { return flags & kNodeExists; }
     bool uniform() const { return flags & kNodeUniform; }
     static constexpr std::uint8_t kNodeExists = 1;
@@ -45,5 +52,9 @@ struct Brick {
 };
 
 using BrickPtr = std::shared_ptr<const Brick>;
+
+// Fills subtreeMin/subtreeMax of one method's nodes, bottom-up. levels[L] holds level L's
+// nodes in brick order (x fastest), as LevelGeometry::bricks[L] lays them out.
+void fillSubtreeRanges(const LevelGeometry& geometry, std::vector<NodeInfo>* levels);
 
 } // namespace svr

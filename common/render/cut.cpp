@@ -90,8 +90,13 @@ private:
         if (!info.exists()) return -1;
         Box box = brickBox(key);
         if (box.empty()) return -1;
-        if (mParams.skipEmpty && !mTf.anyOpaque(info.minValue, info.maxValue)) return -1;
+        // Nothing visible anywhere below: skip the subtree. (The node's own range is not
+        // enough: a thin sheet averaged away at this level still shows at finer ones.)
+        if (mParams.skipEmpty && !mTf.anyOpaque(info.subtreeMin, info.subtreeMax)) return -1;
         if (outsideFrustum(box)) return -1;
+        const bool leaf = acceptable(key, box);
+        // A leaf draws its own data only.
+        if (leaf && mParams.skipEmpty && !mTf.anyOpaque(info.minValue, info.maxValue)) return -1;
 
         std::int32_t index = std::int32_t(mCut.nodes.size());
         CutNode node{};
@@ -101,7 +106,7 @@ private:
         node.slot = -1;
         mCut.nodes.push_back(node);
 
-        if (acceptable(key, box)) return makeLeaf(index, key, info) ? index : drop(index);
+        if (leaf) return makeLeaf(index, key, info) ? index : drop(index);
 
         bool any = false;
         for (int c = 0; c < 8; ++c) {

@@ -106,6 +106,12 @@ struct BrickStore::Impl {
                 }
             }
         }
+        // Subtree ranges for empty-space skipping; split level 0 is nearest level 0.
+        for (int m = 0; m < kMethodCount; ++m) {
+            if (!storedLevel(Method(m), 0)) nodes[m][0] = nodes[int(Method::Nearest)][0];
+            fillSubtreeRanges(g, nodes[m]);
+            if (!storedLevel(Method(m), 0)) nodes[m][0].clear();
+        }
     }
 
     NodeInfo node(const BrickKey& key) const {

@@ -69,6 +69,22 @@ MemoryProvider::MemoryProvider(const MemoryVolume& v) : mInfo(v.info) {
                         mNodes[key.pack()] = info;
                         mBricks[key.pack()] = b;
                     }
+    for (int m = 0; m < kMethodCount; ++m) {
+        std::vector<NodeInfo> levels[kMaxLevels];
+        for (int level = 0; level < mGeometry.levelCount; ++level)
+            for (std::int64_t i = 0; i < mGeometry.brickCount(level); ++i)
+                levels[level].push_back(mNodes[keyOf(Method(m), level, i).pack()]);
+        fillSubtreeRanges(mGeometry, levels);
+        for (int level = 0; level < mGeometry.levelCount; ++level)
+            for (std::int64_t i = 0; i < mGeometry.brickCount(level); ++i)
+                mNodes[keyOf(Method(m), level, i).pack()] = levels[level][std::size_t(i)];
+    }
+}
+
+BrickKey MemoryProvider::keyOf(Method m, int level, std::int64_t index) const {
+    const auto& b = mGeometry.bricks[std::size_t(level)];
+    return BrickKey{m, std::uint8_t(level), std::uint32_t(index % b[0]), std::uint32_t((index / b[0]) % b[1]),
+                    std::uint32_t(index / (b[0] * b[1]))};
 }
 
 Brick MemoryProvider::makeBrick(const BrickKey& key) const {

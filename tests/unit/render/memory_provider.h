@@ -29,6 +29,7 @@ public:
     const VolumeInfo& volume() const override { return mInfo; }
     const LevelGeometry& geometry() const override { return mGeometry; }
     NodeInfo node(const BrickKey& key) const override;
+    BrickKey keyOf(Method m, int level, std::int64_t index) const; // brick order, x fastest
     BrickPtr brick(const BrickKey& key) override;
 
     std::int64_t brickCalls() const { return mBrickCalls; }

@@ -57,7 +57,7 @@ TEST(Stability, OneVoxelSheetsAndTubesAtCoarseLevels) {
 // tau, level 0 included (measured: nearest and linear draw 0 pixels here, split draws only the
 // sheets its coarse range happens to cover). Disabled until the cut skips on the subtree's range
 // (the fix is in docs/EVALUATION.md, "Known problems"); enable it with that change.
-TEST(Stability, DISABLED_EmptySpaceSkippingKeepsThinFeatures) {
+TEST(Stability, EmptySpaceSkippingKeepsThinFeatures) {
     PhantomPtr sheets = createPhantom("sheets", {64, 64, 64});
     auto d = buildTemp(*sheets, 8);
     View v = sheetsView();
