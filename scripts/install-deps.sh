@@ -1,6 +1,6 @@
 #!/usr/bin/env bash
 # Installs the Debian 12 packages svr needs that are missing (nothing else is touched).
-# Usage: scripts/install-deps.sh [build|test]   (test adds what only the tests need)
+# Usage: scripts/install-deps.sh [build|test|eval]   (eval adds gnuplot for scripts/eval.sh's charts)
 set -euo pipefail
 
 what=${1:-build}
@@ -10,8 +10,8 @@ packages=(
     nlohmann-json3-dev libgtest-dev
     dpkg-dev          # dpkg-deb, to unpack the sample-data packages without installing them
 )
-if [ "$what" = test ]; then
-    packages+=()
+if [ "$what" = eval ]; then
+    packages+=(gnuplot-nox)
 fi
 
 missing=()

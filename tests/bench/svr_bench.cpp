@@ -10,8 +10,6 @@
 //             [--preset P | --tf FILE.json] [--backend cpu|cuda] [--size 800x600]
 //             [--repeats 5] [--taus 1,2,4,8,16] [--methods split,nearest,linear]
 //             [--views N] [--threads T] [--save-images DIR] [--distance-sweep]
-//             [--store-ranges]  (skip empty space on the store's own node ranges, as the
-//                                product does today; default: subtree ranges, see EVALUATION.md)
 //   svr-bench --scaling 256,512,1024 --out DIR --work DIR [--backend ...] [--size ...]
 #include <algorithm>
 #include <chrono>
@@ -33,7 +31,6 @@
 #include "eval/false_colour.h"
 #include "eval/image_metrics.h"
 #include "eval/ray_census.h"
-#include "eval/subtree_range_provider.h"
 #include "image/image.h"
 #include "phantoms/phantom.h"
 #include "readers/open_volume.h"
@@ -53,7 +50,6 @@ const char* const kUsage =
     "                 [--preset P | --tf FILE.json] [--backend cpu|cuda] [--size WxH]\n"
     "                 [--repeats N] [--taus 1,2,4,8,16] [--methods split,nearest,linear]\n"
     "                 [--views N] [--threads T] [--save-images DIR] [--distance-sweep]\n"
-    "                 [--store-ranges]\n"
     "       svr-bench --scaling 256,512,1024 --out DIR --work DIR [--backend B] [--size WxH]\n";
 
 struct NamedView {
@@ -253,7 +249,6 @@ int runEvaluation(const Args& args) {
     auto opened = openDataset(args, name);
     const BrickStore& dataset = *opened;
     std::shared_ptr<BrickProvider> store = opened;
-    if (!args.flag("store-ranges")) store = std::make_shared<eval::SubtreeRangeProvider>(opened);
     const VolumeInfo& volume = store->volume();
     const bool labels = volume.kind == VolumeKind::Label;
     TransferFunctionSpec tf = chooseTransferFunction(args, volume);
@@ -433,7 +428,6 @@ int runScaling(const Args& args) {
         }
         auto store = BrickStore::open(dir);
         std::shared_ptr<BrickProvider> provider = store;
-        if (!args.flag("store-ranges")) provider = std::make_shared<eval::SubtreeRangeProvider>(store);
         std::uint64_t stored[kMethodCount] = {0, 0, 0};
         for (const LevelSummary& l : store->metadata().levels)
             for (int m = 0; m < kMethodCount; ++m) stored[m] += l.storedBytes[std::size_t(m)];
@@ -458,7 +452,7 @@ int runScaling(const Args& args) {
 }
 
 int run(int argc, char** argv) {
-    Args args(argc, argv, {"help", "distance-sweep", "store-ranges"});
+    Args args(argc, argv, {"help", "distance-sweep"});
     if (args.flag("help")) {
         std::cout << kUsage;
         return 0;
@@ -466,7 +460,7 @@ int run(int argc, char** argv) {
     std::set<std::string> known = {"help", "name", "out", "dataset", "input", "work", "preset",
                                    "tf", "backend", "size", "repeats", "taus", "methods",
                                    "views", "threads", "save-images", "distance-sweep",
-                                   "scaling", "store-ranges"};
+                                   "scaling"};
     for (const std::string& o : openOptionNames()) known.insert(o);
     args.allowOnly(known);
     if (args.has("scaling")) return runScaling(args);

@@ -4,8 +4,7 @@ add_library(svr_eval STATIC
     colour.cpp
     image_metrics.cpp
     false_colour.cpp
-    ray_census.cpp
-    subtree_range_provider.cpp)
+    ray_census.cpp)
 add_library(svr::eval ALIAS svr_eval)
 target_include_directories(svr_eval PUBLIC ${CMAKE_CURRENT_SOURCE_DIR}/..)
 target_link_libraries(svr_eval PUBLIC svr::render svr::core PRIVATE svr::warnings)
