@@ -6,6 +6,7 @@ include(GoogleTest)
 function(svr_test name)
     cmake_parse_arguments(ARG "" "" "SOURCES;LIBS" ${ARGN})
     add_executable(${name} ${ARG_SOURCES})
+    target_include_directories(${name} PRIVATE ${PROJECT_SOURCE_DIR}/tests/support) # shared test fixtures
     target_link_libraries(${name} PRIVATE ${ARG_LIBS} GTest::gtest GTest::gtest_main)
     svr_executable(${name})
     target_compile_definitions(${name} PRIVATE SVR_SOURCE_DIR="${PROJECT_SOURCE_DIR}"

@@ -16,27 +16,12 @@
 #include "render/cpu_renderer.h"
 #include "render/renderer.h"
 #include "store/brick_store.h"
+#include "function_source.h"
 #include "volume/volume_source.h"
 
 namespace svr::stability {
 
-class FunctionSource : public VolumeSource {
-public:
-    using Function = std::function<std::uint16_t(std::int64_t, std::int64_t, std::int64_t)>;
-    FunctionSource(VolumeInfo info, Function f) : mInfo(std::move(info)), mF(std::move(f)) {}
-    const VolumeInfo& info() const override { return mInfo; }
-    void readSlices(std::int64_t z0, std::int64_t count, std::uint16_t* out) override {
-        for (std::int64_t z = z0; z < z0 + count; ++z)
-            for (std::int64_t y = 0; y < mInfo.dims[1]; ++y)
-                for (std::int64_t x = 0; x < mInfo.dims[0]; ++x) *out++ = mF(x, y, z);
-    }
-    void rewind() override {}
-    std::uint64_t sourceBytes() const override { return std::uint64_t(mInfo.voxelCount()); }
-
-private:
-    VolumeInfo mInfo;
-    Function mF;
-};
+using test::FunctionSource;
 
 inline VolumeInfo info8(std::int64_t w, std::int64_t h, std::int64_t d,
                         std::array<double, 3> spacing = {1.0, 1.0, 1.0},
