@@ -61,6 +61,9 @@ private:
     std::unique_ptr<Impl> mImpl;
 };
 
+// Bytes the files of a dataset directory occupy (what a user's disk pays for it).
+std::uint64_t datasetDiskBytes(const std::string& dir);
+
 struct StoreOptions {
     std::uint64_t cacheBytes = 512ull << 20; // decoded bricks kept (LRU); 0 disables the cache
     int readTimeoutMs = 5000;                // watchdog on one Berkeley DB read

@@ -10,6 +10,7 @@
 #include <unistd.h>
 
 #include "core/error.h"
+#include "store/brick_store.h"
 
 namespace svr::store {
 
@@ -147,3 +148,15 @@ void removeTree(const fs::path& path) noexcept {
 }
 
 } // namespace svr::store
+
+namespace svr {
+
+std::uint64_t datasetDiskBytes(const std::string& dir) {
+    std::uint64_t total = 0;
+    std::error_code ec;
+    for (auto& entry : std::filesystem::recursive_directory_iterator(dir, ec))
+        if (entry.is_regular_file(ec)) total += entry.file_size(ec);
+    return total;
+}
+
+} // namespace svr

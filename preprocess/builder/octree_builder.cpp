@@ -374,13 +374,6 @@ std::uint64_t peakResidentBytes() {
     return std::uint64_t(usage.ru_maxrss) * 1024u;
 }
 
-std::uint64_t directorySize(const std::string& dir) {
-    std::uint64_t total = 0;
-    std::error_code ec;
-    for (auto& entry : std::filesystem::recursive_directory_iterator(dir, ec))
-        if (entry.is_regular_file(ec)) total += entry.file_size(ec);
-    return total;
-}
 
 } // namespace
 
@@ -519,7 +512,7 @@ BuildReport buildDataset(VolumeSource& source, const std::string& outputDir, con
     report.seconds = std::chrono::duration<double>(std::chrono::steady_clock::now() - start).count();
     report.sourceBytes = sourceVoxelBytes;
     report.databaseBytes = writer.bytesWritten();
-    report.directoryBytes = directorySize(outputDir);
+    report.directoryBytes = datasetDiskBytes(outputDir);
     report.peakMemoryBytes = peakResidentBytes();
     report.splitPercent = allVoxels ? 100.0 * double(allSplit) / double(allVoxels) : 0.0;
     report.metadata = std::move(meta);

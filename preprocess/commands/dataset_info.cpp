@@ -15,13 +15,6 @@ namespace svr::preprocess {
 
 namespace {
 
-std::uint64_t directoryBytes(const std::string& dir) {
-    std::uint64_t total = 0;
-    std::error_code ec;
-    for (auto& e : std::filesystem::recursive_directory_iterator(dir, ec))
-        if (e.is_regular_file(ec)) total += e.file_size(ec);
-    return total;
-}
 
 nlohmann::json accuracyJson(BrickStore& store, const std::string& sourcePath, const Args& args) {
     VolumeSourcePtr source = openInput(sourcePath, args);
@@ -50,9 +43,10 @@ int datasetInfo(const std::string& dir, const Args& args) {
     const DatasetMetadata& meta = store->metadata();
     nlohmann::json j = meta.toJson();
     j["path"] = dir;
-    j["directoryBytes"] = directoryBytes(dir);
+    const std::uint64_t diskBytes = datasetDiskBytes(dir);
+    j["directoryBytes"] = diskBytes;
     std::uint64_t sourceBytes = meta.build.value("sourceBytes", std::uint64_t(0));
-    if (sourceBytes) j["ratio"] = double(directoryBytes(dir)) / double(sourceBytes);
+    if (sourceBytes) j["ratio"] = double(diskBytes) / double(sourceBytes);
     nlohmann::json levels = nlohmann::json::array();
     for (int level = 0; level < meta.geometry.levelCount; ++level) {
         const LevelSummary& s = meta.levels[std::size_t(level)];
@@ -77,7 +71,7 @@ int datasetInfo(const std::string& dir, const Args& args) {
         std::printf("%s: %lldx%lldx%lld %s %s, %d levels of %d^3 bricks, 3 methods, %.1f MB",
                     dir.c_str(), (long long)v.dims[0], (long long)v.dims[1], (long long)v.dims[2],
                     toString(v.sourceType), toString(v.kind), meta.geometry.levelCount,
-                    meta.geometry.brickEdge, double(directoryBytes(dir)) / 1e6);
+                    meta.geometry.brickEdge, double(diskBytes) / 1e6);
         if (sourceBytes) std::printf(" (%.2f of the %.1f MB source)", j["ratio"].get<double>(), double(sourceBytes) / 1e6);
         std::printf("\nsplit voxels per level:");
         for (int level = 1; level < meta.geometry.levelCount; ++level)
