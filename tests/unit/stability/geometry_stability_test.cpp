@@ -16,7 +16,8 @@ std::uint16_t noise(std::int64_t i, std::int64_t j, std::int64_t k) {
 }
 
 void expectNoHoles(BrickProvider& p, View v, const std::string& what, float a = 0.08f) {
-    CpuRenderer r(2);
+    auto rendererOwner = makeTestRenderer();
+    Renderer& r = *rendererOwner;
     v.transferFunction = constantOpacity(a);
     std::vector<float> expected = analyticAlpha(v, p.volume(), a);
     float maxExpected = *std::max_element(expected.begin(), expected.end());
@@ -107,7 +108,8 @@ TEST(Stability, AnisotropicSpacingKeepsShapes) {
     v.transferFunction.opacities = {OpacityPoint{0, 0.f}, OpacityPoint{100, 0.f}, OpacityPoint{101, 0.95f},
                                     OpacityPoint{255, 0.95f}};
     v.transferFunction.colors = {ColorPoint{0, 1, 1, 1}, ColorPoint{255, 1, 1, 1}};
-    CpuRenderer renderer(2);
+    auto rendererOwner = makeTestRenderer();
+    Renderer& renderer = *rendererOwner;
     // The analytic disk: pixel size 36 mm / 72.
     std::int64_t disk = 0;
     std::vector<bool> inside(72 * 72);

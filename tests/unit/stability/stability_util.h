@@ -6,6 +6,7 @@
 #include <gtest/gtest.h>
 
 #include <cmath>
+#include <cstdlib>
 #include <filesystem>
 #include <functional>
 #include <memory>
@@ -22,6 +23,13 @@
 namespace svr::stability {
 
 using test::FunctionSource;
+
+// The backend under test: the CPU one, or the one SVR_TEST_BACKEND names ("cuda" on the GPU
+// machine), so the same cases check both.
+inline std::unique_ptr<Renderer> makeTestRenderer() {
+    const char* backend = std::getenv("SVR_TEST_BACKEND");
+    return makeRenderer(backend && *backend ? backend : "cpu", 2);
+}
 
 inline VolumeInfo info8(std::int64_t w, std::int64_t h, std::int64_t d,
                         std::array<double, 3> spacing = {1.0, 1.0, 1.0},

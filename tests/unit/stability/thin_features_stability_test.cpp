@@ -27,7 +27,8 @@ TEST(Stability, OneVoxelSheetsAndTubesAtCoarseLevels) {
     PhantomPtr sheets = createPhantom("sheets", {64, 64, 64});
     auto d = buildTemp(*sheets, 8);
     View v = sheetsView();
-    CpuRenderer r(2);
+    auto rendererOwner = makeTestRenderer();
+    Renderer& r = *rendererOwner;
     std::int64_t level0 = 0;
     for (Method m : kMethods)
         for (float tau : kTaus) {
@@ -61,7 +62,8 @@ TEST(Stability, EmptySpaceSkippingKeepsThinFeatures) {
     PhantomPtr sheets = createPhantom("sheets", {64, 64, 64});
     auto d = buildTemp(*sheets, 8);
     View v = sheetsView();
-    CpuRenderer r(2);
+    auto rendererOwner = makeTestRenderer();
+    Renderer& r = *rendererOwner;
     for (Method m : kMethods)
         for (float tau : kTaus) {
             RenderResult skipped = renderF(r, *d->store, v, m, tau, true);

@@ -23,7 +23,8 @@ TEST(Stability, ImpulsiveTransferFunction) {
     v.transferFunction.colors = {ColorPoint{0, 1, 0.9f, 0.7f}, ColorPoint{255, 1, 0.9f, 0.7f}};
     v.transferFunction.opacities = {OpacityPoint{0, 0}, OpacityPoint{118, 0}, OpacityPoint{120, 0.8f},
                                     OpacityPoint{122, 0}, OpacityPoint{255, 0}};
-    CpuRenderer r(2);
+    auto rendererOwner = makeTestRenderer();
+    Renderer& r = *rendererOwner;
     for (Method m : kMethods)
         for (float tau : kTaus) {
             EXPECT_TRUE(sane(renderF(r, *d->store, v, m, tau))) << toString(m) << tau;
@@ -53,7 +54,8 @@ TEST(Stability, EmptyVolume) {
     auto d = buildFunction(info8(24, 20, 16), [](std::int64_t, std::int64_t, std::int64_t) { return std::uint16_t(0); });
     View v = perspective(Vec3(12, -40, 8), Vec3(12, 10, 8), Vec3(0, 0, 1), 40.f, 32, 24);
     v.transferFunction.opacities = {OpacityPoint{0, 0.f}, OpacityPoint{10, 0.f}, OpacityPoint{255, 1.f}};
-    CpuRenderer r(2);
+    auto rendererOwner = makeTestRenderer();
+    Renderer& r = *rendererOwner;
     for (Method m : kMethods)
         for (float tau : kTaus) {
             RenderResult res = renderF(r, *d->store, v, m, tau);
@@ -72,7 +74,8 @@ TEST(Stability, FullyOpaqueVolume) {
     View v = perspective(Vec3(-20, -30, 30), Vec3(12, 10, 8), Vec3(0, 0, 1), 50.f, 40, 30);
     v.transferFunction = constantOpacity(1.f);
     std::vector<float> expected = analyticAlpha(v, d->store->volume(), 1.f - 1e-6f);
-    CpuRenderer r(2);
+    auto rendererOwner = makeTestRenderer();
+    Renderer& r = *rendererOwner;
     for (Method m : kMethods)
         for (float tau : kTaus) {
             RenderResult res = renderF(r, *d->store, v, m, tau);
@@ -91,7 +94,8 @@ TEST(Stability, DegenerateGradients) {
     });
     View v = perspective(Vec3(-20, -30, 30), Vec3(12, 12, 12), Vec3(0, 0, 1), 50.f, 32, 24);
     v.transferFunction = constantOpacity(0.1f);
-    CpuRenderer r(2);
+    auto rendererOwner = makeTestRenderer();
+    Renderer& r = *rendererOwner;
     for (Method m : kMethods)
         for (float tau : kTaus) {
             ASSERT_TRUE(sane(renderF(r, *checker->store, v, m, tau))) << toString(m) << tau;
