@@ -35,32 +35,38 @@ struct Summary {
     bool allSame = true;
 };
 
+// One pass without branches in the loop (so the compiler vectorises it): it runs on every
+// brick written, and twice on every brick read back or served.
 Summary summarize(const Brick& b) {
     Summary s;
-    auto see = [&s](std::uint16_t v) {
-        s.minValue = std::min(s.minValue, v);
-        s.maxValue = std::max(s.maxValue, v);
-    };
     if (b.uniform) {
-        see(b.uniformValue);
+        s.minValue = s.maxValue = b.uniformValue;
         return s;
     }
+    std::uint32_t lo = 0xFFFF, hi = 0;
     if (b.key.method == Method::Split) {
+        if (b.split.empty()) return s;
         const SplitVoxel first = b.split.front();
-        s.allSame = isPlainUniform(first);
+        std::uint32_t differs = 0;
+        std::size_t split = 0;
         for (const SplitVoxel& v : b.split) {
-            see(v.front);
-            see(v.back);
-            if (v.front != v.back) ++s.splitVoxels;
-            if (v.front != first.front || v.back != first.back || v.plane != first.plane)
-                s.allSame = false;
+            lo = std::min<std::uint32_t>(lo, std::min(v.front, v.back));
+            hi = std::max<std::uint32_t>(hi, std::max(v.front, v.back));
+            split += v.front != v.back;
+            differs |= std::uint32_t(v.front ^ first.front) | std::uint32_t(v.back ^ first.back) |
+                       (v.plane ^ first.plane);
         }
+        s.splitVoxels = split;
+        s.allSame = differs == 0 && isPlainUniform(first);
     } else {
         for (std::uint16_t v : b.values) {
-            see(v);
-            if (v != b.values.front()) s.allSame = false;
+            lo = std::min<std::uint32_t>(lo, v);
+            hi = std::max<std::uint32_t>(hi, v);
         }
+        s.allSame = lo == hi;
     }
+    s.minValue = std::uint16_t(lo);
+    s.maxValue = std::uint16_t(hi);
     return s;
 }
 
