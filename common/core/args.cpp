@@ -1,5 +1,6 @@
 #include "core/args.h"
 
+#include <cctype>
 #include <cerrno>
 #include <cmath>
 #include <cstdlib>
@@ -11,8 +12,11 @@ namespace svr {
 Args::Args(int argc, const char* const* argv, std::set<std::string> flags) {
     for (int i = 1; i < argc; ++i) {
         std::string arg = argv[i];
-        if (arg.size() > 2 && arg[0] == '-' && arg[1] == '-') {
-            std::string name = arg.substr(2);
+        // --name, and the one-letter short form -o (its name is "o").
+        const bool longOption = arg.size() > 2 && arg[0] == '-' && arg[1] == '-';
+        const bool shortOption = arg.size() == 2 && arg[0] == '-' && std::isalpha((unsigned char)arg[1]);
+        if (longOption || shortOption) {
+            std::string name = arg.substr(longOption ? 2 : 1);
             auto eq = name.find('=');
             if (eq != std::string::npos) {
                 mOptions[name.substr(0, eq)] = name.substr(eq + 1);

@@ -1,4 +1,5 @@
-// Command-line parsing shared by every svr tool: positionals, --name value, --flag.
+// Command-line parsing shared by every svr tool: positionals, --name value, --flag, and the
+// one-letter form -o value (option "o").
 // Unknown options and missing or malformed values are svr::Error with a line that says what
 // to type instead.
 #pragma once

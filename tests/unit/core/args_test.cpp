@@ -17,6 +17,13 @@ TEST(Args, PositionalsOptionsAndFlags) {
     EXPECT_EQ(parseIntList(args.required("size"), 3, "--size"), (std::vector<std::int64_t>{4, 5, 6}));
 }
 
+TEST(Args, OneLetterOptions) {
+    const char* argv[] = {"tool", "in", "-o", "out.png", "-5x"};
+    Args args(5, argv);
+    EXPECT_EQ(args.str("o", ""), "out.png");
+    ASSERT_EQ(args.positionals().size(), 2u); // "-5x" is not an option
+}
+
 TEST(Args, BadValuesAreClearErrors) {
     const char* argv[] = {"tool", "--n", "12abc", "--missing"};
     EXPECT_THROW(Args(4, argv), Error); // --missing needs a value
