@@ -7,10 +7,23 @@
 
 namespace svr::cuda {
 
-BrickLoader::BrickLoader(DeviceBrickPool* const pools[kMethodCount], unsigned threads) {
+BrickLoader::BrickLoader(DeviceBrickPool* const pools[kMethodCount], unsigned threads, int device)
+    : mDevice(device) {
     for (int m = 0; m < kMethodCount; ++m) mPools[m] = pools[m];
-    threads = std::max(1u, threads);
-    for (unsigned i = 0; i < threads; ++i) mThreads.emplace_back([this] { work(); });
+    std::size_t stagingBytes = 0;
+    for (int m = 0; m < kMethodCount; ++m) stagingBytes = std::max(stagingBytes, mPools[m]->slotBytes());
+    mWorkers.resize(std::max(1u, threads));
+    try {
+        for (Worker& w : mWorkers) {
+            w.staging = std::make_unique<PinnedBuffer>(stagingBytes);
+            SVR_CUDA_CHECK(cudaStreamCreateWithFlags(&w.stream, cudaStreamNonBlocking));
+        }
+    } catch (...) {
+        for (Worker& w : mWorkers)
+            if (w.stream) cudaStreamDestroy(w.stream);
+        throw;
+    }
+    for (Worker& w : mWorkers) mThreads.emplace_back([this, &w] { work(w); });
 }
 
 BrickLoader::~BrickLoader() {
@@ -22,6 +35,8 @@ BrickLoader::~BrickLoader() {
     }
     mWake.notify_all();
     for (auto& t : mThreads) t.join();
+    for (Worker& w : mWorkers)
+        if (w.stream) cudaStreamDestroy(w.stream);
 }
 
 int BrickLoader::request(BrickProvider& provider, std::vector<BrickKey> keys, std::uint64_t frame) {
@@ -32,10 +47,21 @@ int BrickLoader::request(BrickProvider& provider, std::vector<BrickKey> keys, st
     std::deque<Job> batch;
     {
         std::lock_guard<std::mutex> lock(mMutex);
-        mProvider = &provider;
         for (const BrickKey& key : keys) {
-            if (mPools[int(key.method)]->known(key.pack()) || !mQueued.insert(key.pack()).second) continue;
-            batch.push_back(Job{key, frame});
+            const std::uint64_t packed = key.pack();
+            if (mPools[int(key.method)]->known(packed)) continue;
+            auto queued = mQueued.find(packed);
+            if (queued != mQueued.end()) {
+                queued->second = std::max(queued->second, frame);
+                for (auto it = mQueue.begin(); it != mQueue.end(); ++it)
+                    if (it->key == key) {
+                        mQueue.erase(it);
+                        break;
+                    }
+            } else {
+                mQueued.emplace(packed, frame);
+            }
+            batch.push_back(Job{key, frame, &provider});
         }
         mQueue.insert(mQueue.begin(), batch.begin(), batch.end());
     }
@@ -54,6 +80,7 @@ void BrickLoader::cancel() {
     mQueue.clear();
     mQueued.clear();
     mIdle.wait(lock, [this] { return mBusy == 0; });
+    mError = nullptr;
 }
 
 std::exception_ptr BrickLoader::takeError() {
@@ -63,12 +90,9 @@ std::exception_ptr BrickLoader::takeError() {
     return e;
 }
 
-void BrickLoader::work() {
-    std::size_t stagingBytes = 0;
-    for (int m = 0; m < kMethodCount; ++m) stagingBytes = std::max(stagingBytes, mPools[m]->slotBytes());
-    PinnedBuffer staging(stagingBytes);
-    cudaStream_t stream = nullptr;
-    SVR_CUDA_CHECK(cudaStreamCreateWithFlags(&stream, cudaStreamNonBlocking));
+void BrickLoader::work(Worker& worker) {
+    // The current device is per thread.
+    if (cudaSetDevice(mDevice) != cudaSuccess) cudaGetLastError();
     for (;;) {
         Job job;
         {
@@ -77,11 +101,15 @@ void BrickLoader::work() {
             if (mStop) break;
             job = mQueue.front();
             mQueue.pop_front();
-            mQueued.erase(job.key.pack());
+            auto queued = mQueued.find(job.key.pack());
+            if (queued != mQueued.end()) {
+                job.frame = queued->second;
+                mQueued.erase(queued);
+            }
             ++mBusy;
         }
         try {
-            load(job, staging.data(), stream);
+            load(job, worker);
         } catch (...) {
             std::lock_guard<std::mutex> lock(mMutex);
             if (!mError) mError = std::current_exception();
@@ -92,10 +120,11 @@ void BrickLoader::work() {
             if (mQueue.empty() && mBusy == 0) mIdle.notify_all();
         }
     }
-    cudaStreamDestroy(stream);
 }
 
-void BrickLoader::load(const Job& job, void* staging, cudaStream_t stream) {
+void BrickLoader::load(const Job& job, Worker& worker) {
+    void* staging = worker.staging->data();
+    cudaStream_t stream = worker.stream;
     DeviceBrickPool& pool = *mPools[int(job.key.method)];
     const std::uint64_t key = job.key.pack();
     const int slot = pool.reserve(key, job.frame);
@@ -104,7 +133,7 @@ void BrickLoader::load(const Job& job, void* staging, cudaStream_t stream) {
         return;
     }
     try {
-        BrickPtr brick = mProvider->brick(job.key);
+        BrickPtr brick = job.provider->brick(job.key);
         const std::size_t voxels = brick->voxelCount();
         const bool split = job.key.method == Method::Split;
         const std::size_t bytes = voxels * (split ? sizeof(SplitVoxel) : sizeof(std::uint16_t));

@@ -12,7 +12,8 @@
 #include <exception>
 #include <mutex>
 #include <thread>
-#include <unordered_set>
+#include <memory>
+#include <unordered_map>
 #include <vector>
 
 #include "cuda/brick_pool.h"
@@ -23,17 +24,21 @@ namespace svr::cuda {
 class BrickLoader {
 public:
     // pools[m]: the pool for bricks of method m (split bricks and value bricks differ in size).
-    BrickLoader(DeviceBrickPool* const pools[kMethodCount], unsigned threads);
+    // Pinned staging buffers and streams are made here, on the caller's thread and `device`, so
+    // a failure is the caller's exception, not a worker's.
+    BrickLoader(DeviceBrickPool* const pools[kMethodCount], unsigned threads, int device);
     ~BrickLoader();
     BrickLoader(const BrickLoader&) = delete;
     BrickLoader& operator=(const BrickLoader&) = delete;
 
     // Queues the keys not yet resident or loading; loads that would evict a brick used by
-    // `frame` (or later) are skipped. Returns how many were queued.
+    // `frame` (or later) are skipped. A key queued already takes the newer frame and moves to
+    // the front. The provider must stay alive until cancel() (or the loader's end) returns.
     int request(BrickProvider& provider, std::vector<BrickKey> keys, std::uint64_t frame);
     // Blocks until the queue is empty and no upload is in flight.
     void waitIdle();
-    // Drops queued work and waits for the loads in flight (before the provider changes).
+    // Drops queued work, waits for the loads in flight and forgets their errors (before the
+    // provider changes or goes away).
     void cancel();
     // The first error a worker met since the last call (rethrown by the renderer).
     std::exception_ptr takeError();
@@ -46,17 +51,23 @@ private:
     struct Job {
         BrickKey key;
         std::uint64_t frame;
+        BrickProvider* provider;
     };
-    void work();
-    void load(const Job& job, void* staging, cudaStream_t stream);
+    struct Worker {
+        std::unique_ptr<PinnedBuffer> staging;
+        cudaStream_t stream = nullptr;
+    };
+    void work(Worker& worker);
+    void load(const Job& job, Worker& worker);
 
     DeviceBrickPool* mPools[kMethodCount];
+    int mDevice = 0;
+    std::vector<Worker> mWorkers;
     std::vector<std::thread> mThreads;
     std::mutex mMutex;
     std::condition_variable mWake, mIdle;
     std::deque<Job> mQueue;
-    std::unordered_set<std::uint64_t> mQueued; // keys in mQueue
-    BrickProvider* mProvider = nullptr;
+    std::unordered_map<std::uint64_t, std::uint64_t> mQueued; // key in mQueue -> newest frame
     int mBusy = 0;
     bool mStop = false;
     std::exception_ptr mError;

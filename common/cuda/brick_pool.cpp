@@ -17,9 +17,8 @@ int DeviceBrickPool::residentSlot(std::uint64_t key, std::uint64_t frame) {
     auto it = mByKey.find(key);
     if (it == mByKey.end()) return -1;
     Slot& s = mSlots[std::size_t(it->second)];
-    if (s.state != State::Resident) return -1;
-    s.lastFrame = std::max(s.lastFrame, frame);
-    return it->second;
+    s.lastFrame = std::max(s.lastFrame, frame); // a brick still loading is wanted too
+    return s.state == State::Resident ? it->second : -1;
 }
 
 bool DeviceBrickPool::resident(std::uint64_t key) const {

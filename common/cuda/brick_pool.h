@@ -22,7 +22,7 @@ public:
     int slotCount() const { return int(mSlots.size()); }
     std::size_t slotBytes() const { return mSlotBytes; }
 
-    // The resident slot of `key`, or -1; marks the slot used by `frame`.
+    // The resident slot of `key`, or -1; marks the slot (resident or loading) used by `frame`.
     int residentSlot(std::uint64_t key, std::uint64_t frame);
     bool resident(std::uint64_t key) const;
     bool known(std::uint64_t key) const; // resident or being loaded

@@ -45,9 +45,26 @@ private:
 class CudaRenderer : public Renderer {
 public:
     explicit CudaRenderer(const CudaRendererOptions& options) : mOptions(options) {
-        if (deviceCount() == 0) throw CudaError("backend 'cuda': no CUDA device is available");
+        const int devices = deviceCount();
+        if (devices == 0) throw CudaError("backend 'cuda': no CUDA device is available");
+        if (options.device < 0 || options.device >= devices)
+            throw CudaError("backend 'cuda': device " + std::to_string(options.device) + " does not exist (" +
+                            std::to_string(devices) + " found)");
         SVR_CUDA_CHECK(cudaSetDevice(options.device));
         SVR_CUDA_CHECK(cudaStreamCreateWithFlags(&mStream, cudaStreamNonBlocking));
+        // Events belong to the current device: made after cudaSetDevice.
+        mKernelStart = std::make_unique<CudaEvent>();
+        mKernelEnd = std::make_unique<CudaEvent>();
+    }
+
+    void forget(const BrickProvider& provider) override {
+        std::lock_guard<std::mutex> lock(mMutex);
+        if (&provider != mProvider) return;
+        if (mLoader) mLoader->cancel();
+        for (auto& p : mPools)
+            if (p) p->clear();
+        mProvider = nullptr;
+        mRangeMethod = -1;
     }
     ~CudaRenderer() override {
         mLoader.reset();
@@ -74,13 +91,13 @@ public:
         Cut cut;
         if (plan.hasData) {
             cut = buildCut(provider, plan.tf, plan.camera, plan.cutParams);
-            std::vector<BrickKey> wanted = missingWithAncestors(cut, geometry, frame);
+            std::vector<BrickKey> wanted = missingWithAncestors(provider, cut, geometry, frame);
             stats.cutMs = msSince(start);
             auto fetchStart = std::chrono::steady_clock::now();
+            if (!wanted.empty()) mLoader->request(provider, wanted, frame);
+            if (!wanted.empty() && options.waitForBricks) mLoader->waitIdle();
+            rethrowLoaderError(); // a brick of this dataset that failed to load, now or before
             if (!wanted.empty()) {
-                mLoader->request(provider, wanted, frame);
-                if (options.waitForBricks) mLoader->waitIdle();
-                rethrowLoaderError();
                 // Redo the cut with what is resident: missing bricks drawn from ancestors.
                 CutParams params = plan.cutParams;
                 params.available = [this, frame](const BrickKey& key) {
@@ -123,10 +140,10 @@ public:
 
         dim3 block(kTile, kTile);
         dim3 grid((view.width + kTile - 1) / kTile, (view.height + kTile - 1) / kTile);
-        SVR_CUDA_CHECK(cudaEventRecord(mKernelStart.get(), mStream));
+        SVR_CUDA_CHECK(cudaEventRecord(mKernelStart->get(), mStream));
         rayCastKernel<<<grid, block, 0, mStream>>>(RayCaster{f}, view.width, view.height);
         SVR_CUDA_CHECK_LAUNCH();
-        SVR_CUDA_CHECK(cudaEventRecord(mKernelEnd.get(), mStream));
+        SVR_CUDA_CHECK(cudaEventRecord(mKernelEnd->get(), mStream));
 
         result.image.width = view.width;
         result.image.height = view.height;
@@ -140,7 +157,7 @@ public:
         }
         SVR_CUDA_CHECK(cudaStreamSynchronize(mStream));
         float kernelMs = 0.f;
-        SVR_CUDA_CHECK(cudaEventElapsedTime(&kernelMs, mKernelStart.get(), mKernelEnd.get()));
+        SVR_CUDA_CHECK(cudaEventElapsedTime(&kernelMs, mKernelStart->get(), mKernelEnd->get()));
 
         addCutStats(cut, stats);
         stats.traceMs = kernelMs;
@@ -161,13 +178,16 @@ private:
     // The cut's bricks and all their ancestors that are not resident; the resident ones are
     // marked used by this frame so no load evicts them. Ancestors are what a frame draws while
     // finer bricks are still on their way (and the loader sends coarse levels first).
-    std::vector<BrickKey> missingWithAncestors(const Cut& cut, const LevelGeometry& geometry,
-                                               std::uint64_t frame) {
+    std::vector<BrickKey> missingWithAncestors(const BrickProvider& provider, const Cut& cut,
+                                               const LevelGeometry& geometry, std::uint64_t frame) {
         std::vector<BrickKey> wanted;
         std::unordered_set<std::uint64_t> seen;
         for (BrickKey key : cut.slots) {
-            for (;;) {
+            for (bool first = true;; first = false) {
                 if (!seen.insert(key.pack()).second) break;
+                // A uniform ancestor stands in with its value alone (cut.cpp makeLeaf): no
+                // payload, and nothing above it is needed for this brick.
+                if (!first && provider.node(key).uniform()) break;
                 if (pool(key).residentSlot(key.pack(), frame) < 0) wanted.push_back(key);
                 if (key.level + 1 >= geometry.levelCount) break;
                 key = BrickKey{key.method, std::uint8_t(key.level + 1), key.x / 2, key.y / 2, key.z / 2};
@@ -199,7 +219,7 @@ private:
             mPools[int(Method::Linear)] = std::make_unique<DeviceBrickPool>(apronVoxels * sizeof(std::uint16_t), mOptions.poolBytes);
             mEdge = edge;
             DeviceBrickPool* raw[kMethodCount] = {mPools[0].get(), mPools[1].get(), mPools[2].get()};
-            mLoader = std::make_unique<BrickLoader>(raw, mOptions.loaderThreads);
+            mLoader = std::make_unique<BrickLoader>(raw, mOptions.loaderThreads, mOptions.device);
         }
         if (&provider != mProvider) {
             mLoader->cancel();
@@ -232,7 +252,7 @@ private:
     DeviceBuffer<TfEntry> mTf;
     DeviceBuffer<std::uint8_t> mImage;
     DeviceBuffer<float> mImageF;
-    CudaEvent mKernelStart, mKernelEnd;
+    std::unique_ptr<CudaEvent> mKernelStart, mKernelEnd;
 };
 
 } // namespace

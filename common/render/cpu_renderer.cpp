@@ -22,6 +22,13 @@ constexpr int kTile = 8;
 
 CpuRenderer::CpuRenderer(unsigned threads) : mPool(threads) {}
 
+void CpuRenderer::forget(const BrickProvider& provider) {
+    std::lock_guard<std::mutex> lock(mMutex);
+    if (&provider != mLastProvider) return;
+    mBricks.clear();
+    mLastProvider = nullptr;
+}
+
 RenderResult CpuRenderer::render(BrickProvider& provider, const View& view,
                                  const RenderOptions& options) {
     std::lock_guard<std::mutex> lock(mMutex);

@@ -20,6 +20,7 @@ public:
     const char* name() const override { return "cpu"; }
     RenderResult render(BrickProvider& provider, const View& view,
                         const RenderOptions& options = {}) override;
+    void forget(const BrickProvider& provider) override;
 
 private:
     ThreadPool mPool;

@@ -74,6 +74,10 @@ public:
     // Throws svr::Error for an invalid view (validate(View)); thread-safe (calls serialise).
     virtual RenderResult render(BrickProvider& provider, const View& view,
                                 const RenderOptions& options = {}) = 0;
+    // Call before destroying (or reopening) a provider this renderer has drawn: it drops what
+    // the backend keeps of it (cached bricks; on the GPU, the pool and the loads in flight,
+    // which still read from it). Backends recognise a provider by its address until then.
+    virtual void forget(const BrickProvider& provider) = 0;
 };
 
 // "cpu" or "cuda". Asking for cuda in a build without the CUDA backend is an svr::Error.
