@@ -37,7 +37,7 @@ TransferFunctionSpec palette() {
 
 View frontView() {
     // Orthographic, looking along +y through the whole volume.
-    View v = test::orthoView(Vec3(8.f, -30.f, 8.f), Vec3(8.f, 8.f, 8.f), Vec3(0.f, 0.f, 1.f), 8.f,
+    View v = test::orthographicView(Vec3(8.f, -30.f, 8.f), Vec3(8.f, 8.f, 8.f), Vec3(0.f, 0.f, 1.f), 8.f,
                              64, 64);
     v.transferFunction = palette();
     return v;

@@ -32,7 +32,7 @@ TEST(Accumulation, UniformBlockAlphaIsExact) {
         };
         MemoryProvider p(mv);
         for (Method m : {Method::Split, Method::Nearest, Method::Linear}) {
-            View v = test::orthoView(Vec3(-10.f, 2.f, 1.f), Vec3(0.f, 2.f, 1.f), Vec3(0, 0, 1), 0.5f, 4, 4);
+            View v = test::orthographicView(Vec3(-10.f, 2.f, 1.f), Vec3(0.f, 2.f, 1.f), Vec3(0, 0, 1), 0.5f, 4, 4);
             v.transferFunction = test::constantOpacity(0.05f);
             v.method = m;
             v.tolerance = 0.f;
@@ -41,7 +41,7 @@ TEST(Accumulation, UniformBlockAlphaIsExact) {
             for (int i = 0; i < 16; ++i)
                 EXPECT_NEAR(r.image.rgbaF[std::size_t(4 * i + 3)], expect, 2e-6f) << toString(m);
             // Along y: 4 voxels of 1 mm.
-            v = test::orthoView(Vec3(8.f, -5.f, 1.f), Vec3(8.f, 0.f, 1.f), Vec3(0, 0, 1), 0.5f, 4, 4);
+            v = test::orthographicView(Vec3(8.f, -5.f, 1.f), Vec3(8.f, 0.f, 1.f), Vec3(0, 0, 1), 0.5f, 4, 4);
             v.transferFunction = test::constantOpacity(0.05f);
             v.method = m;
             v.tolerance = 0.f;
@@ -110,8 +110,8 @@ TEST(Accumulation, PlanarInterfaceGivesTheExactColourSplit) {
     Material red{Vec3(k + l.specular, l.specular, l.specular), sigB};
     Material blue{Vec3(l.specular, l.specular, k + l.specular), sigF};
     for (bool forward : {true, false}) {
-        View v = forward ? test::orthoView(Vec3(-5, 2, 2), Vec3(0, 2, 2), Vec3(0, 0, 1), 0.5f, 2, 2)
-                         : test::orthoView(Vec3(20, 2, 2), Vec3(0, 2, 2), Vec3(0, 0, 1), 0.5f, 2, 2);
+        View v = forward ? test::orthographicView(Vec3(-5, 2, 2), Vec3(0, 2, 2), Vec3(0, 0, 1), 0.5f, 2, 2)
+                         : test::orthographicView(Vec3(20, 2, 2), Vec3(0, 2, 2), Vec3(0, 0, 1), 0.5f, 2, 2);
         v.transferFunction = twoMaterials();
         v.tolerance = 0.f;
         RenderResult r = renderFloat(p, v);
@@ -138,7 +138,7 @@ TEST(Accumulation, PlanarInterfaceGivesTheExactColourSplit) {
 TEST(Accumulation, RayParallelToThePlaneSeesOneMaterial) {
     // Plane y = centre: rows at y = j + 0.75 are on F, rows at j + 0.25 on B.
     MemoryProvider p = splitRow(Vec3(0, 1, 0), 0.f);
-    View v = test::orthoView(Vec3(-5, 2, 2), Vec3(0, 2, 2), Vec3(0, 0, 1), 2.f, 1, 8);
+    View v = test::orthographicView(Vec3(-5, 2, 2), Vec3(0, 2, 2), Vec3(0, 0, 1), 2.f, 1, 8);
     v.camera.viewUp = Vec3(0, 1, 0); // image rows run along y
     v.transferFunction = twoMaterials();
     v.tolerance = 0.f;
@@ -162,7 +162,7 @@ TEST(Accumulation, PlaneOutsideTheSegmentGivesOneMaterial) {
     Material red{Vec3(k + spec, spec, spec), sigmaFromOpacity(0.05f, 1.f)};
     for (bool forward : {true, false}) {
         Vec3 eye = forward ? Vec3(-5, 1.25f, 2) : Vec3(20, 1.25f, 2);
-        View v = test::orthoView(eye, Vec3(4, 1.25f, 2), Vec3(0, 0, 1), 0.5f, 1, 1);
+        View v = test::orthographicView(eye, Vec3(4, 1.25f, 2), Vec3(0, 0, 1), 0.5f, 1, 1);
         v.transferFunction = twoMaterials();
         v.tolerance = 0.f;
         RenderResult r = renderFloat(p, v);
@@ -176,7 +176,7 @@ TEST(Accumulation, EarlyTerminationStopsAtAlpha099) {
     mv.brickEdge = 4;
     mv.value = [](int i, int, int) { return std::uint16_t(100 + i % 3); };
     MemoryProvider p(mv);
-    View v = test::orthoView(Vec3(-5, 2, 2), Vec3(0, 2, 2), Vec3(0, 0, 1), 0.5f, 1, 1);
+    View v = test::orthographicView(Vec3(-5, 2, 2), Vec3(0, 2, 2), Vec3(0, 0, 1), 0.5f, 1, 1);
     v.transferFunction = test::constantOpacity(0.9f);
     v.tolerance = 0.f;
     RenderResult r = renderFloat(p, v);

@@ -100,12 +100,12 @@ TEST(NoCracks, RaysAlongBrickFacesAndThroughBrickCorners) {
     CpuRenderer r(2);
     // Orthographic along -z with pixel centres on integer x and y: every brick face x = 8k,
     // y = 8k carries a row of rays, the volume's faces x = 0, y = 0 too.
-    View faces = test::orthoView(Vec3(19.5f, 17.5f, 50.f), Vec3(19.5f, 17.5f, 0.f), Vec3(0, 1, 0),
+    View faces = test::orthographicView(Vec3(19.5f, 17.5f, 50.f), Vec3(19.5f, 17.5f, 0.f), Vec3(0, 1, 0),
                                  18.f, 40, 36);
     faces.transferFunction = test::constantOpacity(0.02f);
     expectSameAlphaAtEveryTau(r, p, faces, "brick faces");
     // The centre pixel of an odd image passes exactly through the brick corner (16, 16, 16).
-    View corner = test::orthoView(Vec3(16.f) - normalize(Vec3(1.f)) * 60.f, Vec3(16.f),
+    View corner = test::orthographicView(Vec3(16.f) - normalize(Vec3(1.f)) * 60.f, Vec3(16.f),
                                   Vec3(0, 0, 1), 10.f, 21, 21);
     corner.transferFunction = test::constantOpacity(0.02f);
     expectSameAlphaAtEveryTau(r, p, corner, "brick corner");
@@ -115,7 +115,7 @@ TEST(NoCracks, FacesRaysMatchTheAnalyticLength) {
     // Along -z the chord is the whole depth: alpha must be the analytic value on brick faces.
     MemoryProvider p(noisyVolume(Vec3(1.f)));
     CpuRenderer r(2);
-    View v = test::orthoView(Vec3(19.5f, 17.5f, 50.f), Vec3(19.5f, 17.5f, 0.f), Vec3(0, 1, 0), 18.f, 40, 36);
+    View v = test::orthographicView(Vec3(19.5f, 17.5f, 50.f), Vec3(19.5f, 17.5f, 0.f), Vec3(0, 1, 0), 18.f, 40, 36);
     v.transferFunction = test::constantOpacity(0.02f);
     for (Method m : {Method::Split, Method::Nearest, Method::Linear}) {
         v.method = m;

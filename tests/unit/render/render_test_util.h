@@ -7,6 +7,7 @@
 #include <vector>
 
 #include "memory_provider.h"
+#include "test_views.h"
 #include "render/cut.h"
 #include "render/ray_caster.h"
 #include "render/renderer.h"
@@ -27,19 +28,6 @@ inline TransferFunctionSpec constantOpacity(float alpha) {
     s.colors = {ColorPoint{0, 1.f, 0.f, 0.f}, ColorPoint{255, 0.f, 0.f, 1.f}};
     s.opacities = {OpacityPoint{0, alpha}, OpacityPoint{255, alpha}};
     return s;
-}
-
-inline View orthoView(Vec3 position, Vec3 focal, Vec3 up, float scale, int w, int h) {
-    View v;
-    v.camera.position = position;
-    v.camera.focalPoint = focal;
-    v.camera.viewUp = up;
-    v.camera.parallelProjection = true;
-    v.camera.parallelScale = scale;
-    v.width = w;
-    v.height = h;
-    v.background = Rgba{0, 0, 0, 0};
-    return v;
 }
 
 // Everything a RenderFrame points into, kept alive together.

@@ -148,7 +148,7 @@ TEST(Renderer, AnisotropicSpacingKeepsTheShape) {
     MemoryProvider p(mv);
     CpuRenderer r(2);
     auto extent = [&](Vec3 eye, Vec3 up) {
-        View v = test::orthoView(eye, Vec3(8.f), up, 16.f, 32, 32);
+        View v = test::orthographicView(eye, Vec3(8.f), up, 16.f, 32, 32);
         v.transferFunction = test::constantOpacity(0.5f);
         RenderOptions o;
         o.floatImage = true;

@@ -34,13 +34,13 @@ TEST(Stability, RaysAlongBrickFacesAndThroughBrickCorners) {
     auto d = buildFunction(info8(32, 32, 32), noise);
     // 5x5 orthographic pixels whose centres land on x, y = 0, 8, 16, 24, 32: brick faces,
     // brick edges and, where both are, brick corners.
-    expectNoHoles(*d->store, orthographic(Vec3(16, 16, -40), Vec3(16, 16, 16), Vec3(0, 1, 0), 20.f, 5, 5),
+    expectNoHoles(*d->store, orthographicView(Vec3(16, 16, -40), Vec3(16, 16, 16), Vec3(0, 1, 0), 20.f, 5, 5),
                   "axis rays on brick faces");
-    expectNoHoles(*d->store, orthographic(Vec3(16, -40, 16), Vec3(16, 16, 16), Vec3(0, 0, 1), 20.f, 5, 5),
+    expectNoHoles(*d->store, orthographicView(Vec3(16, -40, 16), Vec3(16, 16, 16), Vec3(0, 0, 1), 20.f, 5, 5),
                   "axis rays on brick faces (y)");
     // The centre pixel of an odd-sized perspective view runs along the main diagonal, through
     // every brick corner (8k, 8k, 8k).
-    expectNoHoles(*d->store, perspective(Vec3(-20, -20, -20), Vec3(16, 16, 16), Vec3(0, 0, 1), 40.f, 33, 33),
+    expectNoHoles(*d->store, perspectiveView(Vec3(-20, -20, -20), Vec3(16, 16, 16), Vec3(0, 0, 1), 40.f, 33, 33),
                   "diagonal through brick corners");
 }
 
@@ -51,17 +51,17 @@ TEST(Stability, CameraInsideTheVolumeAndInsideABrick) {
                          Vec3(0.1f, 0.2f, -1)};
     for (const Vec3& dir : dirs) {
         Vec3 up = std::fabs(dir.z) > 0.9f ? Vec3(0, 1, 0) : Vec3(0, 0, 1);
-        expectNoHoles(*d->store, perspective(eye, eye + dir * 10.f, up, 100.f, 24, 18), "inside");
+        expectNoHoles(*d->store, perspectiveView(eye, eye + dir * 10.f, up, 100.f, 24, 18), "inside");
     }
     // On a brick corner exactly.
-    expectNoHoles(*d->store, perspective(Vec3(8, 8, 8), Vec3(20, 17, 15), Vec3(0, 0, 1), 90.f, 24, 18),
+    expectNoHoles(*d->store, perspectiveView(Vec3(8, 8, 8), Vec3(20, 17, 15), Vec3(0, 0, 1), 90.f, 24, 18),
                   "eye on a brick corner");
 }
 
 TEST(Stability, ExtremeMagnification) {
     auto d = buildFunction(info8(32, 32, 32), noise);
     for (float angle : {0.5f, 0.01f, 1e-4f})
-        expectNoHoles(*d->store, perspective(Vec3(16.3f, -60, 16.7f), Vec3(16.3f, 16, 16.7f), Vec3(0, 0, 1), angle, 16, 12),
+        expectNoHoles(*d->store, perspectiveView(Vec3(16.3f, -60, 16.7f), Vec3(16.3f, 16, 16.7f), Vec3(0, 0, 1), angle, 16, 12),
                       "magnified " + std::to_string(angle));
 }
 
@@ -71,12 +71,12 @@ TEST(Stability, RaysParallelToSplitPlanes) {
     auto d = buildFunction(info8(32, 32, 32), [](std::int64_t i, std::int64_t, std::int64_t) {
         return std::uint16_t(i < 13 ? 60 : 200);
     });
-    expectNoHoles(*d->store, orthographic(Vec3(16, -40, 16), Vec3(16, 16, 16), Vec3(0, 0, 1), 17.f, 40, 40),
+    expectNoHoles(*d->store, orthographicView(Vec3(16, -40, 16), Vec3(16, 16, 16), Vec3(0, 0, 1), 17.f, 40, 40),
                   "rays along y, parallel to x = 13");
-    expectNoHoles(*d->store, orthographic(Vec3(16, 16, 60), Vec3(16, 16, 16), Vec3(0, 1, 0), 17.f, 40, 40),
+    expectNoHoles(*d->store, orthographicView(Vec3(16, 16, 60), Vec3(16, 16, 16), Vec3(0, 1, 0), 17.f, 40, 40),
                   "rays along z, parallel to x = 13");
     // Pixels whose rays lie exactly in the plane x = 13 (a 2-pixel-wide view centred there).
-    expectNoHoles(*d->store, orthographic(Vec3(13, -40, 16), Vec3(13, 16, 16), Vec3(0, 0, 1), 1.f, 2, 8),
+    expectNoHoles(*d->store, orthographicView(Vec3(13, -40, 16), Vec3(13, 16, 16), Vec3(0, 0, 1), 1.f, 2, 8),
                   "rays in the plane");
 }
 
@@ -89,9 +89,9 @@ TEST(Stability, PlanesThroughVoxelCornersAndEdges) {
         return std::uint16_t(i + j < 16 ? 60 : 200);
     });
     for (auto* d : {corners.get(), edges.get()}) {
-        expectNoHoles(*d->store, orthographic(Vec3(-30, -30, -30), Vec3(16, 16, 16), Vec3(0, 0, 1), 30.f, 31, 31),
+        expectNoHoles(*d->store, orthographicView(Vec3(-30, -30, -30), Vec3(16, 16, 16), Vec3(0, 0, 1), 30.f, 31, 31),
                       "along the normal (1,1,1)");
-        expectNoHoles(*d->store, orthographic(Vec3(56, -24, 16), Vec3(16, 16, 16), Vec3(0, 0, 1), 30.f, 31, 31),
+        expectNoHoles(*d->store, orthographicView(Vec3(56, -24, 16), Vec3(16, 16, 16), Vec3(0, 0, 1), 30.f, 31, 31),
                       "parallel to x + y = c");
     }
 }
@@ -104,7 +104,7 @@ TEST(Stability, AnisotropicSpacingKeepsShapes) {
         double x = double(i) + 0.5 - 16, y = double(j) + 0.5 - 16, z = (double(k) + 0.5) * 3.0 - 16.5;
         return std::uint16_t(x * x + y * y + z * z < r * r ? 200 : 0);
     });
-    View v = orthographic(Vec3(-40, 16, 16.5f), Vec3(16, 16, 16.5f), Vec3(0, 0, 1), 18.f, 72, 72);
+    View v = orthographicView(Vec3(-40, 16, 16.5f), Vec3(16, 16, 16.5f), Vec3(0, 0, 1), 18.f, 72, 72);
     v.transferFunction.opacities = {OpacityPoint{0, 0.f}, OpacityPoint{100, 0.f}, OpacityPoint{101, 0.95f},
                                     OpacityPoint{255, 0.95f}};
     v.transferFunction.colors = {ColorPoint{0, 1, 1, 1}, ColorPoint{255, 1, 1, 1}};

@@ -18,11 +18,14 @@
 #include "render/renderer.h"
 #include "store/brick_store.h"
 #include "function_source.h"
+#include "test_views.h"
 #include "volume/volume_source.h"
 
 namespace svr::stability {
 
 using test::FunctionSource;
+using test::orthographicView;
+using test::perspectiveView;
 
 // The backend under test: the CPU one, or the one SVR_TEST_BACKEND names ("cuda" on the GPU
 // machine), so the same cases check both.
@@ -150,31 +153,6 @@ inline int countHoles(const RenderResult& r, const std::vector<float>& expected,
         bad += !ok;
     }
     return bad;
-}
-
-inline View orthographic(Vec3 position, Vec3 focal, Vec3 up, float scale, int w, int h) {
-    View v;
-    v.camera.position = position;
-    v.camera.focalPoint = focal;
-    v.camera.viewUp = up;
-    v.camera.parallelProjection = true;
-    v.camera.parallelScale = scale;
-    v.width = w;
-    v.height = h;
-    v.background = Rgba{0, 0, 0, 0};
-    return v;
-}
-
-inline View perspective(Vec3 position, Vec3 focal, Vec3 up, float angle, int w, int h) {
-    View v;
-    v.camera.position = position;
-    v.camera.focalPoint = focal;
-    v.camera.viewUp = up;
-    v.camera.viewAngle = angle;
-    v.width = w;
-    v.height = h;
-    v.background = Rgba{0, 0, 0, 0};
-    return v;
 }
 
 constexpr Method kMethods[] = {Method::Split, Method::Nearest, Method::Linear};

@@ -16,7 +16,7 @@ namespace svr::stability {
 namespace {
 
 View sheetsView() {
-    View v = perspective(Vec3(-50, -80, 110), Vec3(32, 32, 32), Vec3(0, 0, 1), 40.f, 96, 72);
+    View v = perspectiveView(Vec3(-50, -80, 110), Vec3(32, 32, 32), Vec3(0, 0, 1), 40.f, 96, 72);
     v.transferFunction.colors = {ColorPoint{0, 0.2f, 0.4f, 1}, ColorPoint{255, 1, 0.3f, 0.1f}};
     v.transferFunction.opacities = {OpacityPoint{0, 0}, OpacityPoint{79, 0}, OpacityPoint{80, 0.9f},
                                     OpacityPoint{255, 0.9f}};

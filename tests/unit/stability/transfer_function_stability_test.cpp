@@ -19,7 +19,7 @@ namespace {
 TEST(Stability, ImpulsiveTransferFunction) {
     PhantomPtr shells = createPhantom("shells", {48, 48, 48});
     auto d = buildTemp(*shells, 8);
-    View v = orthographic(Vec3(24, 24, -60), Vec3(24, 24, 24), Vec3(0, 1, 0), 24.f, 48, 48);
+    View v = orthographicView(Vec3(24, 24, -60), Vec3(24, 24, 24), Vec3(0, 1, 0), 24.f, 48, 48);
     v.transferFunction.colors = {ColorPoint{0, 1, 0.9f, 0.7f}, ColorPoint{255, 1, 0.9f, 0.7f}};
     v.transferFunction.opacities = {OpacityPoint{0, 0}, OpacityPoint{118, 0}, OpacityPoint{120, 0.8f},
                                     OpacityPoint{122, 0}, OpacityPoint{255, 0}};
@@ -52,7 +52,7 @@ TEST(Stability, ImpulsiveTransferFunction) {
 
 TEST(Stability, EmptyVolume) {
     auto d = buildFunction(info8(24, 20, 16), [](std::int64_t, std::int64_t, std::int64_t) { return std::uint16_t(0); });
-    View v = perspective(Vec3(12, -40, 8), Vec3(12, 10, 8), Vec3(0, 0, 1), 40.f, 32, 24);
+    View v = perspectiveView(Vec3(12, -40, 8), Vec3(12, 10, 8), Vec3(0, 0, 1), 40.f, 32, 24);
     v.transferFunction.opacities = {OpacityPoint{0, 0.f}, OpacityPoint{10, 0.f}, OpacityPoint{255, 1.f}};
     auto rendererOwner = makeTestRenderer();
     Renderer& r = *rendererOwner;
@@ -71,7 +71,7 @@ TEST(Stability, FullyOpaqueVolume) {
     auto d = buildFunction(info8(24, 20, 16), [](std::int64_t i, std::int64_t j, std::int64_t k) {
         return std::uint16_t((i * 7 + j * 3 + k) % 256);
     });
-    View v = perspective(Vec3(-20, -30, 30), Vec3(12, 10, 8), Vec3(0, 0, 1), 50.f, 40, 30);
+    View v = perspectiveView(Vec3(-20, -30, 30), Vec3(12, 10, 8), Vec3(0, 0, 1), 50.f, 40, 30);
     v.transferFunction = constantOpacity(1.f);
     std::vector<float> expected = analyticAlpha(v, d->store->volume(), 1.f - 1e-6f);
     auto rendererOwner = makeTestRenderer();
@@ -92,7 +92,7 @@ TEST(Stability, DegenerateGradients) {
     auto checker = buildFunction(info8(24, 24, 24), [](std::int64_t i, std::int64_t j, std::int64_t k) {
         return std::uint16_t((i + j + k) % 2 ? 200 : 60);
     });
-    View v = perspective(Vec3(-20, -30, 30), Vec3(12, 12, 12), Vec3(0, 0, 1), 50.f, 32, 24);
+    View v = perspectiveView(Vec3(-20, -30, 30), Vec3(12, 12, 12), Vec3(0, 0, 1), 50.f, 32, 24);
     v.transferFunction = constantOpacity(0.1f);
     auto rendererOwner = makeTestRenderer();
     Renderer& r = *rendererOwner;
