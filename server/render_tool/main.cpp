@@ -10,6 +10,7 @@
 #include <iostream>
 #include <sstream>
 
+#include "core/tool_main.h"
 #include "core/args.h"
 #include "core/error.h"
 #include "image/image.h"
@@ -65,11 +66,4 @@ int run(int argc, char** argv) {
 
 } // namespace
 
-int main(int argc, char** argv) {
-    try {
-        return run(argc, argv);
-    } catch (const std::exception& e) {
-        std::cerr << "svr-render: " << e.what() << "\n";
-        return 1;
-    }
-}
+int main(int argc, char** argv) { return svr::runTool("svr-render", argc, argv, run); }

@@ -11,6 +11,8 @@
 #include <random>
 #include <thread>
 
+#include "bench_stats.h"
+#include "core/tool_main.h"
 #include "builder/octree_builder.h"
 #include "core/args.h"
 #include "core/error.h"
@@ -24,13 +26,9 @@
 
 using namespace svr;
 
-namespace {
+using svr::bench::median;
 
-double median(std::vector<double> v) {
-    if (v.empty()) return 0.0;
-    std::sort(v.begin(), v.end());
-    return v[v.size() / 2];
-}
+namespace {
 
 std::vector<View> randomViews(const VolumeInfo& volume, int count, int width, int height) {
     std::mt19937 rng(2026);
@@ -186,11 +184,4 @@ int run(int argc, char** argv) {
 
 } // namespace
 
-int main(int argc, char** argv) {
-    try {
-        return run(argc, argv);
-    } catch (const std::exception& e) {
-        std::fprintf(stderr, "gpu_render_bench: %s\n", e.what());
-        return 1;
-    }
-}
+int main(int argc, char** argv) { return svr::runTool("gpu_render_bench", argc, argv, run); }

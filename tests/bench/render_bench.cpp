@@ -10,6 +10,8 @@
 #include <iostream>
 #include <memory>
 
+#include "bench_stats.h"
+#include "core/tool_main.h"
 #include "core/args.h"
 #include "core/error.h"
 #include "memory_provider.h"
@@ -18,6 +20,8 @@
 #if defined(SVR_BENCH_WITH_STORE)
 #include "store/brick_store.h"
 #endif
+
+using svr::bench::median;
 
 namespace {
 
@@ -103,10 +107,6 @@ int run(int argc, char** argv) {
                     bytes += double(res.stats.cutBytes);
                 }
             }
-            auto median = [](std::vector<double> x) {
-                std::sort(x.begin(), x.end());
-                return x[x.size() / 2];
-            };
             double k = double(times.size());
             std::printf("%-8s %5.0f %9.1f %9.1f %8.0f %9.0f %9.2f\n", toString(m), double(tau),
                         median(times), median(traces), bricks / k, nodes / k, bytes / k / 1e6);
@@ -118,11 +118,4 @@ int run(int argc, char** argv) {
 
 } // namespace
 
-int main(int argc, char** argv) {
-    try {
-        return run(argc, argv);
-    } catch (const std::exception& e) {
-        std::cerr << "render_bench: " << e.what() << "\n";
-        return 1;
-    }
-}
+int main(int argc, char** argv) { return svr::runTool("render_bench", argc, argv, run); }

@@ -25,6 +25,8 @@
 
 #include <nlohmann/json.hpp>
 
+#include "bench_stats.h"
+#include "core/tool_main.h"
 #include "builder/octree_builder.h"
 #include "core/args.h"
 #include "core/error.h"
@@ -41,6 +43,8 @@
 
 namespace fs = std::filesystem;
 using namespace svr;
+
+using svr::bench::median;
 
 namespace {
 
@@ -82,13 +86,6 @@ std::vector<NamedView> benchViews(const VolumeInfo& volume, const TransferFuncti
         add("closeup-x" + std::to_string(int(zoom)), v);
     }
     return views;
-}
-
-double median(std::vector<double> v) {
-    if (v.empty()) return 0.0;
-    std::sort(v.begin(), v.end());
-    std::size_t n = v.size();
-    return n % 2 ? v[n / 2] : 0.5 * (v[n / 2 - 1] + v[n / 2]);
 }
 
 std::vector<double> parseList(const std::string& text, const std::string& what) {
@@ -471,11 +468,4 @@ int run(int argc, char** argv) {
 
 } // namespace
 
-int main(int argc, char** argv) {
-    try {
-        return run(argc, argv);
-    } catch (const std::exception& e) {
-        std::cerr << "svr-bench: " << e.what() << "\n";
-        return 1;
-    }
-}
+int main(int argc, char** argv) { return svr::runTool("svr-bench", argc, argv, run); }
