@@ -4,17 +4,11 @@
 
 #include <cstdint>
 
+#include "core/hash.h"
+
 namespace svr::phantoms {
 
-// MurmurHash3's finaliser: every input bit affects every output bit.
-inline std::uint32_t mix32(std::uint32_t h) {
-    h ^= h >> 16;
-    h *= 0x85ebca6bu;
-    h ^= h >> 13;
-    h *= 0xc2b2ae35u;
-    h ^= h >> 16;
-    return h;
-}
+using svr::mix32;
 
 // Hash of (seed, y, z), computed once per row; voxelHash adds x.
 inline std::uint32_t rowHash(std::uint64_t seed, std::int64_t y, std::int64_t z) {

@@ -286,17 +286,7 @@ VoxelLayout niftiLayout(const std::string& path, bool noLabels) {
         throw fileError(path, "gzip stream ends inside the NIfTI header (truncated file?)");
     const NiftiHeader h = parseNiftiHeader(head, path);
 
-    VoxelLayout layout;
-    layout.path = path;
-    layout.format = "nifti-1";
-    layout.type = h.type;
-    layout.order = h.order;
-    layout.fileSlope = h.slope;
-    layout.fileIntercept = h.intercept;
-    layout.info.dims = h.dims;
-    layout.info.spacing = h.spacing;
-    layout.info.directions = h.directions;
-    layout.info.origin = h.origin;
+    VoxelLayout layout = layoutFromHeader(h, path, "nifti-1");
     std::string name = withoutGz(path);
     auto slash = name.find_last_of('/');
     name = name.substr(slash == std::string::npos ? 0 : slash + 1);

@@ -443,18 +443,8 @@ VoxelLayout nrrdLayout(const std::string& path) {
         if (text.size() >= kMaxHeaderBytes)
             throw fileError(path, "NRRD header is larger than 16 MB");
     }
-    VoxelLayout layout;
-    layout.path = path;
-    layout.format = "nrrd";
-    layout.type = h.type;
-    layout.order = h.order;
+    VoxelLayout layout = layoutFromHeader(h, path, "nrrd");
     layout.encoding = h.encoding;
-    layout.fileSlope = h.slope;
-    layout.fileIntercept = h.intercept;
-    layout.info.dims = h.dims;
-    layout.info.spacing = h.spacing;
-    layout.info.directions = h.directions;
-    layout.info.origin = h.origin;
     layout.info.kind = h.isLabel ? VolumeKind::Label : VolumeKind::Scalar;
     layout.info.labels = h.labels;
     layout.info.mapping.unit = h.unit;

@@ -45,4 +45,21 @@ struct VoxelLayout {
     }
 };
 
+// The fields every parsed header (NRRD, NIfTI) gives a layout the same way.
+template <typename Header>
+VoxelLayout layoutFromHeader(const Header& h, const std::string& path, const char* format) {
+    VoxelLayout layout;
+    layout.path = path;
+    layout.format = format;
+    layout.type = h.type;
+    layout.order = h.order;
+    layout.fileSlope = h.slope;
+    layout.fileIntercept = h.intercept;
+    layout.info.dims = h.dims;
+    layout.info.spacing = h.spacing;
+    layout.info.directions = h.directions;
+    layout.info.origin = h.origin;
+    return layout;
+}
+
 } // namespace svr

@@ -12,6 +12,7 @@
 #include <string>
 #include <vector>
 
+#include "core/hash.h"
 #include "core/error.h"
 #include "readers/nrrd_writer.h"
 #include "readers/open_volume.h"
@@ -23,14 +24,7 @@ using namespace svr;
 
 constexpr std::int64_t kW = 512, kH = 512, kD = 400;
 
-std::uint32_t hash(std::uint32_t x) {
-    x ^= x >> 16;
-    x *= 0x7feb352dU;
-    x ^= x >> 15;
-    x *= 0x846ca68bU;
-    x ^= x >> 16;
-    return x;
-}
+std::uint32_t hash(std::uint32_t x) { return mix32(x); }
 
 // Air, skin and soft tissue, a bone shell and a brain inside it, plus a little noise.
 std::uint8_t ctVoxel(std::int64_t x, std::int64_t y, std::int64_t z) {

@@ -16,6 +16,7 @@
 #include <lzo/lzo1x.h>
 #include <unistd.h>
 
+#include "core/hash.h"
 #include "core/args.h"
 #include "core/error.h"
 #include "store/brick_codec.h"
@@ -30,14 +31,7 @@ double seconds(Clock::time_point a, Clock::time_point b) {
     return std::chrono::duration<double>(b - a).count();
 }
 
-std::uint32_t hash(std::uint32_t x) {
-    x ^= x >> 16;
-    x *= 0x7feb352dU;
-    x ^= x >> 15;
-    x *= 0x846ca68bU;
-    x ^= x >> 16;
-    return x;
-}
+std::uint32_t hash(std::uint32_t x) { return mix32(x); }
 
 // Nested spheres in level-0 voxel units: outside -> 0 air, skin/soft tissue, bone shell, brain.
 struct Scene {
