@@ -6,6 +6,7 @@ add_library(svr_store STATIC
     dataset_dir.cpp
     dataset_metadata.cpp
     dataset_writer.cpp
+    linear_apron.cpp
     db_reader.cpp
     store_format.cpp)
 add_library(svr::store ALIAS svr_store)

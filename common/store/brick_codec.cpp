@@ -81,7 +81,8 @@ void validateShape(const Brick& b) {
     if (unsigned(k.method) >= unsigned(kMethodCount)) throw Error("brick with an unknown method");
     if (k.level >= kMaxLevels) throw brickError(k, "level out of range");
     if (!storedLevel(k.method, k.level))
-        throw brickError(k, "split level 0 is not stored (it is served from nearest level 0)");
+        throw brickError(k, std::string(toString(k.method)) +
+                                " level 0 is not stored (it is served from nearest level 0)");
     if (b.edge < 1 || b.edge > 255) throw brickError(k, "edge must be 1..255");
     if (b.apron != expectedApron(k.method))
         throw brickError(k, "apron must be " + std::to_string(expectedApron(k.method)) +

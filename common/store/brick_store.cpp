@@ -9,6 +9,7 @@
 #include "store/bdb_database.h"
 #include "store/brick_codec.h"
 #include "store/dataset_dir.h"
+#include "store/linear_apron.h"
 #include "store/db_reader.h"
 #include "store/store_format.h"
 
@@ -106,27 +107,36 @@ struct BrickStore::Impl {
                 }
             }
         }
-        // Subtree ranges for empty-space skipping; split level 0 is nearest level 0.
-        for (int m = 0; m < kMethodCount; ++m) {
-            if (!storedLevel(Method(m), 0)) nodes[m][0] = nodes[int(Method::Nearest)][0];
-            fillSubtreeRanges(g, nodes[m]);
-            if (!storedLevel(Method(m), 0)) nodes[m][0].clear();
-        }
+        // Level 0 of split and linear is derived from nearest level 0 (store_format.h).
+        nodes[int(Method::Split)][0] = nodes[int(Method::Nearest)][0];
+        nodes[int(Method::Linear)][0] = linearLevelZeroNodes(g, nodes[int(Method::Nearest)][0]);
+        // Subtree ranges for empty-space skipping.
+        for (int m = 0; m < kMethodCount; ++m) fillSubtreeRanges(g, nodes[m]);
     }
 
     NodeInfo node(const BrickKey& key) const {
         if (unsigned(key.method) >= unsigned(kMethodCount)) return {};
         const LevelGeometry& g = metadata.geometry;
         if (!g.contains(key.level, key.x, key.y, key.z)) return {};
-        const bool derived = !storedLevel(key.method, key.level);
-        const auto& level = nodes[int(derived ? Method::Nearest : key.method)][key.level];
         const auto& b = g.bricks[key.level];
-        NodeInfo n = level[std::size_t((std::int64_t(key.z) * b[1] + key.y) * b[0] + key.x)];
-        if (derived) n.splitPercent = 0;
-        return n;
+        return nodes[int(key.method)][key.level]
+                    [std::size_t((std::int64_t(key.z) * b[1] + key.y) * b[0] + key.x)];
+    }
+
+    // Linear level 0: nearest level 0 and the neighbours' apron voxels, each nearest brick read
+    // (and checked against its node) through brick(), so neighbouring linear bricks share them
+    // in the cache.
+    BrickPtr loadLinearLevelZero(const BrickKey& key, const NodeInfo& expected) {
+        Brick brick = linearFromNearest(metadata.geometry, key,
+                                        [this](const BrickKey& k) { return this->brick(k); });
+        const bool inRange = brick.minValue >= expected.minValue && brick.maxValue <= expected.maxValue;
+        if (brick.uniform != expected.uniform() || !inRange)
+            failBrick(key, "brick disagrees with the node index (damaged database)");
+        return std::make_shared<const Brick>(std::move(brick));
     }
 
     BrickPtr load(const BrickKey& key, const NodeInfo& expected) {
+        if (key.method == Method::Linear && key.level == 0) return loadLinearLevelZero(key, expected);
         BrickKey readKey = key;
         if (!storedLevel(key.method, key.level)) readKey.method = Method::Nearest;
         std::optional<Bytes> record = readRecord(brickDbKey(readKey), "brick " + brickName(key));

@@ -15,7 +15,7 @@
 
 namespace svr {
 
-constexpr int kFormatVersion = 1;
+constexpr int kFormatVersion = 2; // 2: linear level 0 is derived, not stored
 
 struct LevelSummary {
     std::int64_t bricks = 0;        // bricks of this level (per method)

@@ -226,7 +226,9 @@ struct DatasetWriter::Impl {
         if (problem.empty()) flush();
         if (!problem.empty()) fail("verification failed: " + problem);
         if (rc != 0) fail("verification read failed: " + check.describe(rc));
-        std::size_t wantNodes = std::size_t(kMethodCount * g.levelCount - 1);
+        std::size_t wantNodes = 0;
+        for (int mth = 0; mth < kMethodCount; ++mth)
+            for (int l = 0; l < g.levelCount; ++l) wantNodes += storedLevel(Method(mth), l) ? 1 : 0;
         if (!metaSeen || bricksSeen != nodes.size() || nodeRecords != wantNodes)
             fail("verification found " + std::to_string(bricksSeen) + " bricks of " +
                  std::to_string(nodes.size()) + " written");

@@ -75,7 +75,9 @@ std::vector<NodeInfo> decodeNodeIndexRecord(const std::uint8_t* data, std::size_
                                             Method method, int level,
                                             const std::array<std::int64_t, 3>& bricks);
 
-// Whether (method, level) has its own records: Split level 0 is served from Nearest level 0.
-inline bool storedLevel(Method method, int level) { return !(method == Method::Split && level == 0); }
+// Whether (method, level) has its own records. Level 0 is the source values, stored once as
+// Nearest level 0: Split level 0 is served from it voxel for voxel, Linear level 0 from it and
+// its neighbours' apron voxels (store/linear_apron.h).
+inline bool storedLevel(Method method, int level) { return level > 0 || method == Method::Nearest; }
 
 } // namespace svr::store

@@ -18,6 +18,7 @@
 #include "core/thread_pool.h"
 #include "octree/level_geometry.h"
 #include "store/brick_store.h"
+#include "store/store_format.h"
 #include "volume/volume_stats.h"
 
 namespace svr {
@@ -306,10 +307,14 @@ private:
         Stage& s = mStages[std::size_t(level)];
         const std::int64_t bx = mGeometry.bricks[std::size_t(level)][0];
         const std::int64_t by = mGeometry.bricks[std::size_t(level)][1];
+        // Level 0 is stored once, as Nearest: the store serves Split and Linear level 0 from it.
         std::vector<Method> methods;
         if (linearRow) methods = {Method::Linear};
-        else if (level == 0) methods = {Method::Nearest}; // Split level 0 is Nearest level 0
+        else if (level == 0) methods = {Method::Nearest};
         else methods = {Method::Split, Method::Nearest};
+        methods.erase(std::remove_if(methods.begin(), methods.end(),
+                                     [level](Method m) { return !store::storedLevel(m, level); }),
+                      methods.end());
         for (Method method : methods) {
             mPool.parallelFor(bx * by, [&](std::int64_t index) {
                 BrickKey key{method, std::uint8_t(level), std::uint32_t(index % bx),

@@ -113,7 +113,7 @@ TEST(Metadata, OtherVersionIsNamed) {
     } catch (const store::FormatError& e) {
         std::string what = e.what();
         EXPECT_NE(what.find("version 7"), std::string::npos) << what;
-        EXPECT_NE(what.find("version 1"), std::string::npos) << what;
+        EXPECT_NE(what.find("version " + std::to_string(kFormatVersion)), std::string::npos) << what;
     }
 }
 

@@ -117,7 +117,10 @@ TEST_F(StoreCorruption, UndamagedCopyReadsBack) {
     EXPECT_FALSE(o.openFailed);
     EXPECT_EQ(o.errors, 0);
     EXPECT_EQ(o.wrong, 0);
-    EXPECT_GT(o.identical, 60);
+    int reads = 0; // every stored brick, and split level 0 from each nearest level-0 brick
+    for (const auto& [packed, b] : sData->bricks)
+        reads += b.key.method == Method::Nearest && b.key.level == 0 ? 2 : 1;
+    EXPECT_EQ(o.identical, reads);
 }
 
 TEST_F(StoreCorruption, RandomByteFlips) {

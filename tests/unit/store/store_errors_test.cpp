@@ -49,10 +49,11 @@ TEST(StoreErrors, NotADataset) {
 TEST(StoreErrors, WrongFormatVersionSaysWhich) {
     ScratchDir scratch;
     TestDataset t = writeDataset(scratch / "ds", {20, 12, 9}, 8, 8, 31);
-    rewriteMetadata(t.dir, store::encodeMetadataRecord(t.metadata, 2));
+    const int other = kFormatVersion + 1;
+    rewriteMetadata(t.dir, store::encodeMetadataRecord(t.metadata, std::uint32_t(other)));
     std::string e = openError(t.dir);
-    EXPECT_NE(e.find("format version 2"), std::string::npos) << e;
-    EXPECT_NE(e.find("reads format version 1"), std::string::npos) << e;
+    EXPECT_NE(e.find("format version " + std::to_string(other)), std::string::npos) << e;
+    EXPECT_NE(e.find("reads format version " + std::to_string(kFormatVersion)), std::string::npos) << e;
 }
 
 TEST(StoreErrors, BadMetadataChecksum) {
@@ -73,7 +74,7 @@ TEST(StoreErrors, MissingNodeIndex) {
         store::BdbDatabase db(t.dir, store::BdbDatabase::Mode::Update, 1 << 20);
         store::Bytes buf;
         std::size_t size = 0;
-        ASSERT_EQ(db.get(store::nodeIndexDbKey(Method::Linear, 0), buf, size), 0);
+        ASSERT_EQ(db.get(store::nodeIndexDbKey(Method::Nearest, 0), buf, size), 0);
         ASSERT_EQ(db.put(store::nodeIndexDbKey(Method::Linear, 1), buf.data(), size, true), 0);
     }
     std::string e = openError(t.dir);

@@ -1,5 +1,5 @@
 // A dataset written with DatasetWriter reads back brick for brick, with its node index, its
-// metadata and split level 0 served from nearest level 0.
+// metadata, and split and linear level 0 served from nearest level 0.
 #include <gtest/gtest.h>
 
 #include "store/store_format.h"
@@ -65,6 +65,96 @@ TEST(StoreRoundTrip, SplitLevelZeroIsServedFromNearest) {
                 ++checked;
             }
     EXPECT_EQ(checked, 3 * 3 * 2);
+}
+
+// Level-0 voxel (x, y, z) of the volume as the nearest bricks written hold it.
+std::uint16_t sourceVoxel(const TestDataset& t, std::int64_t x, std::int64_t y, std::int64_t z) {
+    const int e = t.metadata.geometry.brickEdge;
+    BrickKey k{Method::Nearest, 0, std::uint32_t(x / e), std::uint32_t(y / e), std::uint32_t(z / e)};
+    const Brick& b = t.bricks.at(k.pack());
+    if (b.uniform) return b.uniformValue;
+    return b.values[std::size_t(((z % e) * e + y % e) * e + x % e)];
+}
+
+TEST(StoreRoundTrip, LinearLevelZeroIsNearestWithTheNeighboursApron) {
+    ScratchDir scratch;
+    // 33 and 20 are not multiples of 8: the last bricks are partial, so the clamp at the
+    // volume's end is exercised too.
+    TestDataset t = writeDataset(scratch / "ds", {20, 33, 12}, 8, 16, 21);
+    auto store = BrickStore::open(t.dir);
+    const LevelGeometry& g = store->geometry();
+    const auto dims = t.metadata.volume.dims;
+    auto clamp = [](std::int64_t v, std::int64_t n) { return v < 0 ? 0 : (v >= n ? n - 1 : v); };
+    int checked = 0;
+    for (std::uint32_t z = 0; z < g.bricks[0][2]; ++z)
+        for (std::uint32_t y = 0; y < g.bricks[0][1]; ++y)
+            for (std::uint32_t x = 0; x < g.bricks[0][0]; ++x) {
+                BrickKey key{Method::Linear, 0, x, y, z};
+                EXPECT_FALSE(t.bricks.count(key.pack())) << "linear level 0 must not be stored";
+                BrickPtr b = store->brick(key);
+                ASSERT_EQ(b->key, key);
+                ASSERT_EQ(b->apron, 1);
+                const std::vector<std::uint16_t> v = expandValues(*b);
+                const int s = b->stride();
+                std::uint16_t lo = 0xffff, hi = 0;
+                for (int k = 0; k < s; ++k)
+                    for (int j = 0; j < s; ++j)
+                        for (int i = 0; i < s; ++i) {
+                            const std::uint16_t want = sourceVoxel(
+                                t, clamp(std::int64_t(x) * 8 + i - 1, dims[0]),
+                                clamp(std::int64_t(y) * 8 + j - 1, dims[1]),
+                                clamp(std::int64_t(z) * 8 + k - 1, dims[2]));
+                            ASSERT_EQ(v[std::size_t((k * s + j) * s + i)], want)
+                                << store::brickName(key) << " voxel " << i << "," << j << "," << k;
+                            lo = std::min(lo, want);
+                            hi = std::max(hi, want);
+                        }
+                EXPECT_EQ(b->minValue, lo);
+                EXPECT_EQ(b->maxValue, hi);
+                NodeInfo n = store->node(key);
+                EXPECT_TRUE(n.exists());
+                EXPECT_LE(n.minValue, lo) << "the node must bound the apron too";
+                EXPECT_GE(n.maxValue, hi);
+                EXPECT_EQ(n.uniform(), b->uniform);
+                ++checked;
+            }
+    EXPECT_EQ(checked, 3 * 5 * 2);
+}
+
+TEST(StoreRoundTrip, LinearLevelZeroIsUniformOnlyWhenItsNeighbourhoodIs) {
+    ScratchDir scratch;
+    DatasetMetadata m = makeMetadata(makeVolume({24, 8, 8}, 8), 8);
+    auto uniform = [](std::uint32_t x, std::uint16_t value) {
+        Brick b;
+        b.key = {Method::Nearest, 0, x, 0, 0};
+        b.edge = 8;
+        b.uniform = true;
+        b.uniformValue = b.minValue = b.maxValue = value;
+        return b;
+    };
+    {
+        DatasetWriter w(scratch / "ds", false);
+        w.putBrick(uniform(0, 7));
+        w.putBrick(uniform(1, 7));
+        w.putBrick(uniform(2, 9));
+        w.commit(m);
+    }
+    auto store = BrickStore::open(scratch / "ds");
+    BrickPtr first = store->brick({Method::Linear, 0, 0, 0, 0});
+    EXPECT_TRUE(first->uniform);
+    EXPECT_EQ(first->uniformValue, 7);
+    EXPECT_TRUE(store->node({Method::Linear, 0, 0, 0, 0}).uniform());
+    // The middle brick's apron reaches the 9s of its right neighbour.
+    BrickPtr middle = store->brick({Method::Linear, 0, 1, 0, 0});
+    ASSERT_FALSE(middle->uniform);
+    EXPECT_EQ(middle->values[std::size_t(9 * 10 * 10 + 5 * 10 + 9)], 9);
+    EXPECT_EQ(middle->values[std::size_t(9 * 10 * 10 + 5 * 10 + 8)], 7);
+    EXPECT_EQ(middle->minValue, 7);
+    EXPECT_EQ(middle->maxValue, 9);
+    NodeInfo n = store->node({Method::Linear, 0, 1, 0, 0});
+    EXPECT_FALSE(n.uniform());
+    EXPECT_EQ(n.minValue, 7);
+    EXPECT_EQ(n.maxValue, 9);
 }
 
 TEST(StoreRoundTrip, KeysOutsideTheGeometry) {

@@ -5,6 +5,8 @@
 
 #include <unistd.h>
 
+#include "store/store_format.h"
+
 namespace svr::test {
 
 namespace fs = std::filesystem;
@@ -162,7 +164,7 @@ TestDataset writeDataset(const std::string& dir, std::array<std::int64_t, 3> dim
     int counter = 0;
     for (int m = 0; m < kMethodCount; ++m)
         for (int l = 0; l < g.levelCount; ++l) {
-            if (m == int(Method::Split) && l == 0) continue;
+            if (!store::storedLevel(Method(m), l)) continue;
             for (std::uint32_t z = 0; z < g.bricks[l][2]; ++z)
                 for (std::uint32_t y = 0; y < g.bricks[l][1]; ++y)
                     for (std::uint32_t x = 0; x < g.bricks[l][0]; ++x) {

@@ -50,7 +50,7 @@ struct TestDataset {
 VolumeInfo makeVolume(std::array<std::int64_t, 3> dims, int bits);
 DatasetMetadata makeMetadata(const VolumeInfo& volume, int edge);
 
-// Writes every brick of every method and level (not split level 0) with a mix of styles.
+// Writes every stored brick (store::storedLevel) of every method and level with a mix of styles.
 TestDataset writeDataset(const std::string& dir, std::array<std::int64_t, 3> dims, int edge,
                          int bits, unsigned seed, bool overwrite = false);
 

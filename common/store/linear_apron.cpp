@@ -1,0 +1,122 @@
+#include "store/linear_apron.h"
+
+#include <algorithm>
+#include <array>
+
+namespace svr::store {
+
+namespace {
+
+// Where output index t (0 .. edge + 1) of an apron-1 axis reads: the brick offset (-1, 0, 1)
+// and the voxel within that brick, for the coordinate clamped to the volume (so past the
+// volume's first or last voxel the apron repeats the border voxel, as Brick's convention says).
+struct AxisSource {
+    int offset;
+    int voxel;
+};
+
+AxisSource axisSource(int t, int edge, std::int64_t brick, std::int64_t voxels) {
+    std::int64_t g = brick * edge + t - 1;
+    g = g < 0 ? 0 : (g >= voxels ? voxels - 1 : g);
+    return {int(g / edge - brick), int(g % edge)};
+}
+
+int slot(int ox, int oy, int oz) { return ((oz + 1) * 3 + (oy + 1)) * 3 + (ox + 1); }
+
+} // namespace
+
+std::vector<NodeInfo> linearLevelZeroNodes(const LevelGeometry& geometry,
+                                           const std::vector<NodeInfo>& nearest) {
+    const auto& b = geometry.bricks[0];
+    auto index = [&](std::int64_t x, std::int64_t y, std::int64_t z) {
+        return std::size_t((z * b[1] + y) * b[0] + x);
+    };
+    std::vector<NodeInfo> out(nearest.size());
+    for (std::int64_t z = 0; z < b[2]; ++z)
+        for (std::int64_t y = 0; y < b[1]; ++y)
+            for (std::int64_t x = 0; x < b[0]; ++x) {
+                NodeInfo n;
+                n.flags = NodeInfo::kNodeExists;
+                std::uint16_t lo = 0xffff, hi = 0;
+                bool present = true;
+                for (std::int64_t k = std::max<std::int64_t>(0, z - 1); k <= std::min(b[2] - 1, z + 1); ++k)
+                    for (std::int64_t j = std::max<std::int64_t>(0, y - 1); j <= std::min(b[1] - 1, y + 1); ++j)
+                        for (std::int64_t i = std::max<std::int64_t>(0, x - 1); i <= std::min(b[0] - 1, x + 1); ++i) {
+                            const NodeInfo& m = nearest[index(i, j, k)];
+                            present = present && m.exists();
+                            lo = std::min(lo, m.minValue);
+                            hi = std::max(hi, m.maxValue);
+                        }
+                if (!present) continue; // a damaged index: the brick's read reports it
+                n.minValue = lo;
+                n.maxValue = hi;
+                if (lo == hi) n.flags |= NodeInfo::kNodeUniform;
+                out[index(x, y, z)] = n;
+            }
+    return out;
+}
+
+Brick linearFromNearest(const LevelGeometry& geometry, const BrickKey& key,
+                        const std::function<BrickPtr(const BrickKey&)>& nearestAt) {
+    const int edge = geometry.brickEdge;
+    const auto& counts = geometry.bricks[0];
+    const std::array<std::int64_t, 3> at = {key.x, key.y, key.z};
+
+    // The 3x3x3 neighbourhood, each brick asked for once; absent slots are never read.
+    std::array<BrickPtr, 27> sources;
+    bool allUniform = true;
+    std::uint16_t value = 0;
+    bool first = true;
+    for (int oz = -1; oz <= 1; ++oz)
+        for (int oy = -1; oy <= 1; ++oy)
+            for (int ox = -1; ox <= 1; ++ox) {
+                const std::array<int, 3> o = {ox, oy, oz};
+                bool inside = true;
+                for (int a = 0; a < 3; ++a)
+                    inside = inside && at[a] + o[a] >= 0 && at[a] + o[a] < counts[a];
+                if (!inside) continue;
+                BrickKey k{Method::Nearest, 0, std::uint32_t(at[0] + ox), std::uint32_t(at[1] + oy),
+                           std::uint32_t(at[2] + oz)};
+                BrickPtr p = nearestAt(k);
+                const std::uint16_t v = p->uniform ? p->uniformValue : 0;
+                allUniform = allUniform && p->uniform && (first || v == value);
+                value = first ? v : value;
+                first = false;
+                sources[std::size_t(slot(ox, oy, oz))] = std::move(p);
+            }
+
+    Brick b;
+    b.key = key;
+    b.key.method = Method::Linear;
+    b.key.level = 0;
+    b.edge = edge;
+    b.apron = 1;
+    if (allUniform) {
+        b.uniform = true;
+        b.uniformValue = b.minValue = b.maxValue = value;
+        return b;
+    }
+    const int stride = b.stride();
+    std::array<std::vector<AxisSource>, 3> axes;
+    for (int a = 0; a < 3; ++a)
+        for (int t = 0; t < stride; ++t)
+            axes[std::size_t(a)].push_back(axisSource(t, edge, at[std::size_t(a)], geometry.voxels[0][std::size_t(a)]));
+    b.values.resize(b.voxelCount());
+    std::uint16_t* out = b.values.data();
+    for (const AxisSource& sz : axes[2])
+        for (const AxisSource& sy : axes[1]) {
+            const Brick* row[3];
+            std::size_t rowStart = (std::size_t(sz.voxel) * std::size_t(edge) + std::size_t(sy.voxel)) * std::size_t(edge);
+            for (int ox = -1; ox <= 1; ++ox) row[ox + 1] = sources[std::size_t(slot(ox, sy.offset, sz.offset))].get();
+            for (const AxisSource& sx : axes[0]) {
+                const Brick& src = *row[sx.offset + 1];
+                *out++ = src.uniform ? src.uniformValue : src.values[rowStart + std::size_t(sx.voxel)];
+            }
+        }
+    const auto [lo, hi] = std::minmax_element(b.values.begin(), b.values.end());
+    b.minValue = *lo;
+    b.maxValue = *hi;
+    return b;
+}
+
+} // namespace svr::store
