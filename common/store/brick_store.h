@@ -28,12 +28,11 @@ public:
 struct WriterOptions {
     std::uint32_t pageSize = 4096;        // Berkeley DB page size (docs/FORMAT.md says why)
     std::uint64_t dbCacheBytes = 64ull << 20; // Berkeley DB cache while building
-    bool verify = true;                   // commit() re-reads and decodes every record
+    bool verify = true;                   // commit() reads every record back and compares it
     // Also run Berkeley DB's own structure check (Db::verify) at commit. The read-back already
     // reads every page through its checksum and compares every record with what was written,
     // so this is off by default: it cost 0.9 s of a 7 s build of a 100 MB volume.
     bool structureCheck = false;
-    unsigned verifyThreads = 0;           // threads decoding the read-back (0: one per core)
 };
 
 class DatasetWriter {

@@ -3,11 +3,12 @@
 #include <atomic>
 #include <mutex>
 #include <set>
+#include <unordered_map>
 
 #include <db.h>
 #include <unistd.h>
+#include <zlib.h>
 
-#include "core/thread_pool.h"
 #include "store/bdb_database.h"
 #include "store/brick_codec.h"
 #include "store/brick_store.h"
@@ -23,6 +24,23 @@ namespace {
 // Temporary folders of writers alive in this process (they all share one pid).
 std::mutex gActiveMutex;
 std::set<std::string> gActive;
+
+// What the read-back compares a brick record with: its length and a CRC of all its bytes.
+struct RecordPrint {
+    std::size_t size = 0;
+    std::uint32_t crc = 0;
+    bool operator==(const RecordPrint& o) const { return size == o.size && crc == o.crc; }
+};
+
+RecordPrint printOf(const std::uint8_t* data, std::size_t size) {
+    return {size, std::uint32_t(crc32_z(0, data, size))};
+}
+
+struct WrittenBrick {
+    std::uint64_t key;
+    NodeInfo node;
+    RecordPrint print;
+};
 
 struct LevelCounts {
     std::int64_t bricks = 0, uniform = 0;
@@ -51,7 +69,7 @@ struct DatasetWriter::Impl {
     std::unique_ptr<BdbDatabase> db;
 
     std::mutex mutex; // the database handle (single writer) and everything below
-    std::vector<std::pair<std::uint64_t, NodeInfo>> nodes;
+    std::vector<WrittenBrick> nodes;
     std::set<int> edges;
     LevelCounts counts[kMethodCount][kMaxLevels];
     std::atomic<std::uint64_t> bytes{0}, bricks{0};
@@ -98,12 +116,13 @@ struct DatasetWriter::Impl {
             fail(err.what());
         }
         const std::uint64_t packed = brick.key.pack();
+        const RecordPrint print = printOf(e.record.data(), e.record.size());
         std::lock_guard<std::mutex> lock(mutex);
         if (done || !db) fail("putBrick after commit");
         int rc = db->put(brickDbKey(brick.key), e.record.data(), e.record.size());
         if (rc == DB_KEYEXIST) fail("brick " + brickName(brick.key) + " written twice");
         if (rc != 0) fail("cannot write brick " + brickName(brick.key) + ": " + db->describe(rc));
-        nodes.emplace_back(packed, e.node);
+        nodes.push_back({packed, e.node, print});
         edges.insert(brick.edge);
         LevelCounts& c = counts[int(brick.key.method)][brick.key.level];
         ++c.bricks;
@@ -120,8 +139,9 @@ struct DatasetWriter::Impl {
         for (int mth = 0; mth < kMethodCount; ++mth)
             for (int l = 0; l < g.levelCount; ++l)
                 index[std::size_t(mth * g.levelCount + l)].resize(std::size_t(g.brickCount(l)));
-        for (const auto& [packed, info] : nodes) {
-            BrickKey k = BrickKey::unpack(packed);
+        for (const WrittenBrick& w : nodes) {
+            const NodeInfo& info = w.node;
+            BrickKey k = BrickKey::unpack(w.key);
             if (!g.contains(k.level, k.x, k.y, k.z))
                 fail("brick " + brickName(k) + " lies outside the dataset's geometry");
             if (info.maxValue > m.volume.maxStored())
@@ -146,58 +166,38 @@ struct DatasetWriter::Impl {
         return index;
     }
 
-    // Reads the whole file back: every record must decode and match what was written. Records
-    // are read in order by one cursor and decoded in batches on a thread pool.
+    // Reads the whole file back with one cursor (Berkeley DB checks every page's checksum):
+    // every brick record must be byte for byte the record written (its length and a CRC of all
+    // its bytes, taken at put), the node index and metadata must decode to what was written,
+    // and nothing may be missing or extra. Decoding every brick again proved nothing more than
+    // the byte comparison (the encoder's output is what the readers decode, and decodeBrick is
+    // tested on its own) and cost a sixth of the build.
     void verify(const DatasetMetadata& m, const std::vector<std::vector<NodeInfo>>& index) {
         std::string why;
         if (options.structureCheck && BdbDatabase::verifyFile(tmp, why) != 0)
             fail("verification of bricks.db failed: " + why);
         BdbDatabase check(tmp, BdbDatabase::Mode::ReadOnly, options.dbCacheBytes);
         const LevelGeometry& g = m.geometry;
-        std::atomic<std::size_t> bricksSeen{0};
+        std::unordered_map<std::uint64_t, RecordPrint> written;
+        written.reserve(nodes.size());
+        for (const WrittenBrick& w : nodes) written.emplace(w.key, w.print);
+        std::size_t bricksSeen = 0;
         std::size_t records = 0, nodeRecords = 0;
         bool metaSeen = false;
         std::string problem;
-        std::mutex problemMutex;
-        ThreadPool pool(options.verifyThreads);
-
-        struct Pending {
-            std::uint64_t key;
-            Bytes value;
-        };
-        std::vector<Pending> batch;
-        std::size_t batchBytes = 0;
-        auto checkBrick = [&](const Pending& p) {
-            BrickKey key = BrickKey::unpack(p.key);
-            Brick b = decodeBrick(p.value.data(), p.value.size(), key);
-            const auto& bx = g.bricks[key.level];
-            const NodeInfo& want = index[std::size_t(int(key.method) * g.levelCount + key.level)]
-                                        [std::size_t((std::int64_t(key.z) * bx[1] + key.y) * bx[0] + key.x)];
-            if (!sameNode(nodeInfoOf(b), want)) throw FormatError("differs from its node");
-            ++bricksSeen;
-        };
-        auto flush = [&] {
-            pool.parallelFor(std::int64_t(batch.size()), [&](std::int64_t i) {
-                try {
-                    checkBrick(batch[std::size_t(i)]);
-                } catch (const std::exception& e) {
-                    std::lock_guard<std::mutex> lock(problemMutex);
-                    if (problem.empty()) problem = "brick " + brickName(BrickKey::unpack(batch[std::size_t(i)].key)) + ": " + e.what();
-                }
-            }, 1);
-            batch.clear();
-            batchBytes = 0;
-        };
         int rc = check.forEach([&](const std::uint8_t* k, std::size_t ks, const std::uint8_t* v,
                                    std::size_t vs) {
             ++records;
             try {
                 switch (classifyDbKey(k, ks)) {
-                case KeyKind::Brick:
-                    batch.push_back(Pending{getBe64(k), Bytes(v, v + vs)});
-                    batchBytes += vs;
-                    if (batchBytes >= (32u << 20)) flush();
+                case KeyKind::Brick: {
+                    auto it = written.find(getBe64(k));
+                    if (it == written.end()) throw FormatError("a brick that was never written");
+                    if (!(printOf(v, vs) == it->second)) throw FormatError("differs from what was written");
+                    written.erase(it);
+                    ++bricksSeen;
                     break;
+                }
                 case KeyKind::Metadata:
                     if (decodeMetadataRecord(v, vs).toJson() != m.toJson())
                         throw FormatError("metadata reads back differently");
@@ -217,13 +217,11 @@ struct DatasetWriter::Impl {
                 case KeyKind::Unknown: throw FormatError("unknown key");
                 }
             } catch (const std::exception& e) {
-                std::lock_guard<std::mutex> lock(problemMutex);
-                if (problem.empty()) problem = "record " + std::to_string(records) + ": " + e.what();
+                problem = "record " + std::to_string(records) + ": " + e.what();
                 return false;
             }
-            return problem.empty();
+            return true;
         });
-        if (problem.empty()) flush();
         if (!problem.empty()) fail("verification failed: " + problem);
         if (rc != 0) fail("verification read failed: " + check.describe(rc));
         std::size_t wantNodes = 0;
