@@ -272,6 +272,16 @@ private:
                         continue;
                     }
                 }
+                // Most windows that reach the threshold hold an interface outside the
+                // footprint: decided from the 8 children, without gathering the window.
+                SplitVoxel children[8];
+                for (int c = 0; c < 8; ++c) {
+                    std::int64_t x = clampIndex(2 * x2 + (c & 1), w);
+                    std::int64_t y = clampIndex(2 * y2 + ((c >> 1) & 1), h);
+                    children[c] = levelZero ? asSplit(values[2 + (c >> 2)][y * w + x])
+                                            : splits[2 + (c >> 2)][y * w + x];
+                }
+                if (uniformFootprint(children, mFit, (*split)[o])) continue;
                 for (int dz = 0; dz < kFitWindow; ++dz) {
                     for (int dy = 0; dy < kFitWindow; ++dy) {
                         std::int64_t y = clampIndex(2 * y2 - 2 + dy, h);

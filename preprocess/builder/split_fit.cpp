@@ -6,9 +6,29 @@
 
 #include "builder/split_fit_kernels.h"
 
+#include <algorithm>
+
 namespace svr {
 
+bool uniformFootprint(const SplitVoxel children[8], const FitParams& params, SplitVoxel& out) {
+    std::uint16_t lo = 0xffff, hi = 0;
+    std::uint32_t sum = 4; // rounds the mean to nearest
+    for (int c = 0; c < 8; ++c) {
+        if (!children[c].uniform()) return false;
+        lo = std::min(lo, children[c].front);
+        hi = std::max(hi, children[c].front);
+        sum += children[c].front;
+    }
+    if (params.label ? lo != hi : !(float(hi - lo) < params.threshold)) return false;
+    out = makeUniformVoxel(params.label ? lo : std::uint16_t(sum / 8));
+    return true;
+}
+
 SplitVoxel fitSplitVoxel(const FitWindow& window, const FitParams& params) {
+    SplitVoxel children[8], uniform;
+    for (int c = 0; c < 8; ++c)
+        children[c] = window.voxels[((2 + (c >> 2)) * kFitWindow + 2 + ((c >> 1) & 1)) * kFitWindow + 2 + (c & 1)];
+    if (uniformFootprint(children, params, uniform)) return uniform;
     static const bool avx2 = fitAvx2Available();
     return avx2 ? fitSplitVoxelAvx2(window, params) : fitSplitVoxelBaseline(window, params);
 }

@@ -65,14 +65,18 @@ double angleDegrees(Vec3 a, Vec3 b) {
     return std::acos(std::clamp(double(dot(a, b)), -1.0, 1.0)) * 180.0 / M_PI;
 }
 
-bool footprintUniform(const FitWindow& w, std::uint16_t& value) {
-    value = w.voxels[(2 * 6 + 2) * 6 + 2].front;
-    for (int k = 2; k < 4; ++k)
-        for (int j = 2; j < 4; ++j)
-            for (int i = 2; i < 4; ++i) {
-                const SplitVoxel& v = w.voxels[(k * 6 + j) * 6 + i];
-                if (v.front != value || v.back != value) return false;
-            }
+// The footprint children of a window, in uniformFootprint's order.
+void footprintChildren(const FitWindow& w, SplitVoxel children[8]) {
+    for (int c = 0; c < 8; ++c)
+        children[c] = w.voxels[((2 + (c >> 2)) * 6 + 2 + ((c >> 1) & 1)) * 6 + 2 + (c & 1)];
+}
+
+// Whether the footprint alone makes the parent uniform (uniformFootprint), and with what value.
+bool footprintUniform(const FitWindow& w, const FitParams& params, std::uint16_t& value) {
+    SplitVoxel children[8], out;
+    footprintChildren(w, children);
+    if (!uniformFootprint(children, params, out)) return false;
+    value = out.front;
     return true;
 }
 
@@ -95,8 +99,10 @@ struct Accuracy {
 };
 
 // Fits `count` random planes and accumulates the errors of the fitted (decoded) plane. A
-// uniform result counts as an error unless every footprint child holds that same value (a
-// sharp plane can cross the parent without reaching a child centre; uniform is then faithful).
+// uniform result counts as an error unless the footprint alone decides it (uniformFootprint:
+// a sharp plane can cross the parent without reaching a child centre, a partial-volume plane
+// can clip a corner by less than the threshold's worth of one child; uniform is then what the
+// children say).
 Accuracy measurePlanes(Child mode, int count, unsigned seed, bool label) {
     std::mt19937 rng(seed);
     std::uniform_int_distribution<int> lowValue(20, 80), highValue(150, 230);
@@ -116,7 +122,7 @@ Accuracy measurePlanes(Child mode, int count, unsigned seed, bool label) {
         ++acc.cases;
         if (fit.uniform()) {
             std::uint16_t value;
-            if (footprintUniform(window, value) && fit.front == value) ++acc.uniformFootprint;
+            if (footprintUniform(window, params, value) && fit.front == value) ++acc.uniformFootprint;
             else ++acc.uniform;
             continue;
         }
@@ -159,7 +165,9 @@ TEST(SplitFit, PlanesWithSharpChildren) {
 TEST(SplitFit, PlanesWithPartialVolumeChildren) {
     Accuracy acc = measurePlanes(Child::PartialVolume, 600, 102, false);
     acc.print("scalar, partial-volume children");
-    EXPECT_EQ(acc.uniform + acc.uniformFootprint, 0);
+    EXPECT_EQ(acc.uniform, 0);
+    // Corner clips below the threshold (measured: 10 of 600).
+    EXPECT_LE(acc.uniformFootprint, 600 / 40);
     EXPECT_LT(acc.worstAngle, 5.0);
     EXPECT_LT(acc.worstOffset, 0.1);
     EXPECT_LE(acc.worstValue, 3.0);
@@ -201,11 +209,17 @@ TEST(SplitFit, SixteenBitPlanes) {
     FitParams params;
     params.threshold = 10.f * 257.f;
     double worst = 0;
+    int cornerClips = 0; // planes that change no child by the threshold (uniformFootprint)
     for (int t = 0; t < 200; ++t) {
         const Vec3 n = randomNormal(rng);
         const float d = randomOffset(rng, n, 0.15f);
-        const SplitVoxel fit =
-            fitSplitVoxel(planeWindow(n, d, 52000, 3000, Child::PartialVolume), params);
+        const FitWindow window = planeWindow(n, d, 52000, 3000, Child::PartialVolume);
+        const SplitVoxel fit = fitSplitVoxel(window, params);
+        std::uint16_t value;
+        if (fit.uniform() && footprintUniform(window, params, value) && fit.front == value) {
+            ++cornerClips;
+            continue;
+        }
         ASSERT_FALSE(fit.uniform());
         worst = std::max(worst, angleDegrees(n, decodePlaneNormal(fit.plane)));
         EXPECT_NEAR(decodePlaneOffset(fit.plane), d, 0.1);
@@ -213,6 +227,7 @@ TEST(SplitFit, SixteenBitPlanes) {
         EXPECT_NEAR(fit.back, 3000, 600);
     }
     EXPECT_LT(worst, 5.0);
+    EXPECT_LE(cornerClips, 200 / 40);
 }
 
 FitWindow filled(std::uint16_t value) {
@@ -266,7 +281,7 @@ TEST(SplitFit, ContrastThreshold) {
         const float d = randomOffset(rng, n, 0.3f);
         FitWindow above = planeWindow(n, d, 111, 100, Child::Sharp);
         std::uint16_t same;
-        if (footprintUniform(above, same)) continue;
+        if (footprintUniform(above, params, same)) continue;
         const SplitVoxel split = fitSplitVoxel(above, params);
         EXPECT_FALSE(split.uniform()) << t;
         EXPECT_FALSE(fitSplitVoxel(planeWindow(n, d, 110, 100, Child::Sharp), params).uniform());
@@ -406,14 +421,14 @@ TEST(SplitFit, MinorLabelBelowTheFractionIsUniform) {
     SplitVoxel fit = fitSplitVoxel(w, params);
     EXPECT_TRUE(fit.uniform());
     EXPECT_EQ(fit.front, 3);
-    // Label 7 below the plane i + j + k = 5.5, which crosses the parent cube.
+    // Label 7 below the plane i + j + k = 6.5, which cuts footprint child (2, 2, 2) off.
     const float axisWeight[6] = {0.25f, 0.5f, 1.f, 1.f, 0.5f, 0.25f};
     float minor = 0.f, total = 0.f;
     for (int k = 0; k < 6; ++k)
         for (int j = 0; j < 6; ++j)
             for (int i = 0; i < 6; ++i) {
                 const float weight = axisWeight[i] * axisWeight[j] * axisWeight[k];
-                const bool seven = i + j + k <= 5;
+                const bool seven = i + j + k <= 6;
                 w.voxels[(k * 6 + j) * 6 + i] = makeUniformVoxel(seven ? 7 : 3);
                 minor += seven ? weight : 0.f;
                 total += weight;
@@ -428,6 +443,38 @@ TEST(SplitFit, MinorLabelBelowTheFractionIsUniform) {
     fit = fitSplitVoxel(w, params);
     EXPECT_TRUE(fit.uniform());
     EXPECT_EQ(fit.front, 3);
+}
+
+// The footprint decides first: an interface in the window's apron that no footprint child
+// shows leaves the parent uniform, with the children's label or rounded mean; one child past
+// the threshold (or split) hands the window to the fit.
+TEST(SplitFit, UniformFootprintIsUniformWhateverTheApronHolds) {
+    FitParams scalar;
+    FitWindow w = planeWindow(Vec3(1, 0, 0), 1.2f, 200, 40, Child::Sharp); // x > 1.2: outside
+    for (int c = 0; c < 8; ++c) // footprint values 40..47: within the threshold of 10
+        w.voxels[((2 + (c >> 2)) * 6 + 2 + ((c >> 1) & 1)) * 6 + 2 + (c & 1)] = makeUniformVoxel(std::uint16_t(40 + c));
+    SplitVoxel fit = fitSplitVoxel(w, scalar);
+    EXPECT_TRUE(fit.uniform());
+    EXPECT_EQ(fit.front, 44); // (40 + ... + 47) / 8 = 43.5, rounded up
+    SplitVoxel children[8], out;
+    footprintChildren(w, children);
+    EXPECT_TRUE(uniformFootprint(children, scalar, out));
+    children[7] = makeUniformVoxel(50); // 10 apart from 40: the threshold is reached
+    EXPECT_FALSE(uniformFootprint(children, scalar, out));
+    children[7] = makeSplitVoxel(44, 41, Vec3(0, 0, 1), 0.f); // a split child needs the fit
+    EXPECT_FALSE(uniformFootprint(children, scalar, out));
+
+    FitParams label;
+    label.label = true;
+    FitWindow l = planeWindow(normalize(Vec3(1, 1, 0)), 0.9f, 5, 9, Child::Sharp);
+    std::uint16_t value = 0;
+    ASSERT_TRUE(footprintUniform(l, label, value));
+    fit = fitSplitVoxel(l, label);
+    EXPECT_TRUE(fit.uniform());
+    EXPECT_EQ(fit.front, value);
+    footprintChildren(l, children);
+    children[0] = makeUniformVoxel(std::uint16_t(value == 5 ? 9 : 5)); // one other label
+    EXPECT_FALSE(uniformFootprint(children, label, out));
 }
 
 // The AVX2 build of the fit (chosen at run time) against the baseline build: the same bits on
