@@ -104,7 +104,7 @@ std::vector<LevelAccuracy> measureAccuracy(BrickProvider& store, VolumeSource& o
     const double slope = store.volume().mapping.slope;
 
     struct Accumulator {
-        std::int64_t samples = 0, wrong = 0;
+        std::int64_t samples = 0, wrong = 0, foreground = 0, lost = 0, gained = 0;
         double squared = 0.0;
     };
     const int levels = g.levelCount;
@@ -132,6 +132,9 @@ std::vector<LevelAccuracy> measureAccuracy(BrickProvider& store, VolumeSource& o
                         double diff = double(got) - double(truth);
                         acc.squared += diff * diff;
                         acc.wrong += got != truth;
+                        acc.foreground += truth != 0;
+                        acc.lost += truth != 0 && got == 0;
+                        acc.gained += truth == 0 && got != 0;
                         ++acc.samples;
                     }
                 }
@@ -141,6 +144,9 @@ std::vector<LevelAccuracy> measureAccuracy(BrickProvider& store, VolumeSource& o
                 totals[i].samples += local[i].samples;
                 totals[i].wrong += local[i].wrong;
                 totals[i].squared += local[i].squared;
+                totals[i].foreground += local[i].foreground;
+                totals[i].lost += local[i].lost;
+                totals[i].gained += local[i].gained;
             }
         }, 1);
         if (bar) bar->add(1);
@@ -156,6 +162,10 @@ std::vector<LevelAccuracy> measureAccuracy(BrickProvider& store, VolumeSource& o
             a.samples = acc.samples;
             a.rmse = acc.samples ? std::sqrt(acc.squared / double(acc.samples)) * std::fabs(slope) : 0.0;
             a.misclassified = acc.samples ? double(acc.wrong) / double(acc.samples) : 0.0;
+            if (acc.foreground > 0) {
+                a.foregroundLost = double(acc.lost) / double(acc.foreground);
+                a.foregroundGained = double(acc.gained) / double(acc.foreground);
+            }
             out.push_back(a);
         }
     }

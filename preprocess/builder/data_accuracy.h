@@ -17,6 +17,12 @@ struct LevelAccuracy {
     std::int64_t samples = 0;
     double rmse = 0.0;             // real units (scalar volumes)
     double misclassified = 0.0;    // fraction of samples (label volumes; also reported for scalars: value differs)
+    // Where the object's outline goes (value 0 is background, label 0 or air): of the samples
+    // whose true value is not 0, the fraction given 0 (lost), and the samples given a non-zero
+    // value where the truth is 0 (gained), as a fraction of the same true non-zero count.
+    // Lost > gained: the method shrinks the object; gained > lost: it grows it.
+    double foregroundLost = 0.0;
+    double foregroundGained = 0.0;
 };
 
 // The value each method reconstructs at a level-0 voxel centre from level `level`:

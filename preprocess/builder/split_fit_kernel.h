@@ -655,6 +655,103 @@ std::uint16_t footprintMajority(const Samples& s) {
     return foot.label[foot.heaviest(-1)];
 }
 
+// The offset along n whose F side holds `fraction` of the unit cube (the F volume decreases
+// with d): bisection to 1e-4 voxel, below the codec's offset step (0.0017). A fraction of 0 or 1
+// puts the plane outside the cube, so finish() makes the voxel uniform.
+float volumeOffset(Vec3 n, float fraction) {
+    const float h = 0.5f * (std::fabs(n.x) + std::fabs(n.y) + std::fabs(n.z));
+    if (!(fraction > 0.f)) return h;
+    if (!(fraction < 1.f)) return -h;
+    float lo = -h, hi = h;
+    for (int iteration = 0; iteration < 14; ++iteration) {
+        const float mid = 0.5f * (lo + hi);
+        if (float(cutUnitCube(n, mid).frontVolume) > fraction)
+            lo = mid;
+        else
+            hi = mid;
+    }
+    return 0.5f * (lo + hi);
+}
+
+// Moves offset d into the range of offsets that misclassify the least weight of the
+// footprint's whole uniform children of label F or B, at their centres, along n (the nearest
+// such range when several tie); inside a range bounded by children it keeps a quarter of the
+// gap from each, so that no centre lies on the plane. The parts of split children are left
+// out: their centroids say less than their volume fractions, which the offset already keeps.
+// A footprint without such children leaves d as it is.
+float footprintClamp(const Samples& s, std::uint16_t front, std::uint16_t back, Vec3 n,
+                     float d) {
+    constexpr int kMaxFoot = kLanes; // the 8 children
+    float proj[kMaxFoot], gain[kMaxFoot];
+    int m = 0;
+    for (int i = 0; i < s.count && m < kMaxFoot; ++i) {
+        const std::uint16_t l = std::uint16_t(s.v[i]);
+        if (!(s.foot[i] > 0.f) || !(s.w[i] > 0.f) || !(s.cell[i] > 0.f) ||
+            (l != front && l != back))
+            continue;
+        float p = n.x * s.x[i] + n.y * s.y[i] + n.z * s.z[i], g = l == front ? s.w[i] : -s.w[i];
+        int k = m++;
+        for (; k > 0 && proj[k - 1] > p; --k) { // insertion sort by projection
+            proj[k] = proj[k - 1];
+            gain[k] = gain[k - 1];
+        }
+        proj[k] = p;
+        gain[k] = g;
+    }
+    if (m == 0) return d;
+    // Gap g lies below sample g: it misclassifies the F weight below it and the B weight above.
+    float error[kMaxFoot + 1];
+    float below = 0.f, above = 0.f;
+    for (int k = 0; k < m; ++k)
+        above += gain[k] < 0.f ? -gain[k] : 0.f;
+    float best = INFINITY;
+    for (int g = 0; g <= m; ++g) {
+        error[g] = below + above;
+        best = error[g] < best ? error[g] : best;
+        if (g < m) {
+            below += gain[g] > 0.f ? gain[g] : 0.f;
+            above -= gain[g] < 0.f ? -gain[g] : 0.f;
+        }
+    }
+    const float h = 0.5f * (std::fabs(n.x) + std::fabs(n.y) + std::fabs(n.z));
+    float out = d, distance = INFINITY;
+    for (int g = 0; g <= m; ++g) {
+        if (error[g] > best + 1e-6f * (1.f + best)) continue;
+        const float lo = g == 0 ? -h : proj[g - 1], hi = g == m ? h : proj[g];
+        if (!(hi > lo)) continue;
+        const float margin = 0.25f * (hi - lo);
+        const float a = g == 0 ? lo : lo + margin, b = g == m ? hi : hi - margin;
+        const float c = d < a ? a : (d > b ? b : d);
+        if (std::fabs(c - d) < distance) {
+            distance = std::fabs(c - d);
+            out = c;
+        }
+    }
+    return out;
+}
+
+// The offset for a footprint whose F share (of its F and B volume) is `fraction`. It keeps that
+// share of the cube on the F side, except on the grid (every child uniform: at level 1 the
+// children are source voxels, sharp samples of the surface), where the share is only known to
+// within the children the plane crosses, and the window's own offset `d`, which sees the sharp
+// children on both sides of the surface, is kept within that margin: a quarter of a child's
+// volume per child crossed. Measured on the atlas and the label phantom (docs/EVALUATION.md).
+float footprintOffset(const Samples& s, const Cells& cells, Vec3 n, float d, float fraction) {
+    if (!s.grid || !(fraction > 0.f) || !(fraction < 1.f)) return volumeOffset(n, fraction);
+    const float half = 0.5f * kChildSide * (std::fabs(n.x) + std::fabs(n.y) + std::fabs(n.z));
+    int crossed = 0;
+    for (int lane = 0; lane < kLanes; ++lane) {
+        const int i = kFootBlock * kLanes + lane;
+        if (!(cells.w[i] > 0.f)) continue; // a child of neither label
+        const float r = n.x * kGrid.x[i] + n.y * kGrid.y[i] + n.z * kGrid.z[i] - d;
+        crossed += std::fabs(r) < half;
+    }
+    const float margin = 0.25f * float(crossed) / 8.f;
+    const float lo = volumeOffset(n, fraction + margin < 1.f ? fraction + margin : 1.f);
+    const float hi = volumeOffset(n, fraction - margin > 0.f ? fraction - margin : 0.f);
+    return d < lo ? lo : (d > hi ? hi : d);
+}
+
 SplitVoxel fitLabel(const FitWindow& window, const FitParams& params) {
     const WindowScan scan = scanWindow(window);
     if (scan.constant) return window.voxels[0];
@@ -703,6 +800,7 @@ SplitVoxel fitLabel(const FitWindow& window, const FitParams& params) {
 
     // The refinement sees each child's F membership (0 or 1, a split child's F fraction) and
     // ignores children of other labels.
+    float footFront = 0.f, footBack = 0.f;
     for (int i = 0; i < kFitWindowVoxels; ++i) {
         const SplitVoxel& v = window.voxels[kGrid.voxel[i]];
         const float f = cells.frontFraction[i];
@@ -711,10 +809,21 @@ SplitVoxel fitLabel(const FitWindow& window, const FitParams& params) {
         const float both = inFront + inBack;
         cells.ownW[i] = kGrid.w[i] * both;
         cells.ownV[i] = both > 0.f ? inFront / both : 0.f;
+        footFront += kGrid.foot[i] * inFront;
+        footBack += kGrid.foot[i] * inBack;
     }
     cells.v = cells.ownV;
     cells.w = cells.ownW;
     refinePlane(cells, n, d, 1.f, 0.f);
+    // The window gives the normal, not the offset: its apron holds 19 of its 27 units of weight,
+    // so the window's best plane follows the surface beyond the voxel: inside a convex outline
+    // (gyri, the brain's rim), outside a concave one. Silhouettes are convex outlines: split's
+    // shrank, more at every level (docs/EVALUATION.md, "The atlas silhouette"). So the offset
+    // keeps the voxel's own F volume (the F share of its children's F and B), and then
+    // classifies its uniform children best.
+    if (footFront + footBack > 0.f)
+        d = footprintOffset(s, cells, n, d, footFront / (footFront + footBack));
+    d = footprintClamp(s, front, back, n, d);
     return finish(front, back, n, d);
 }
 
