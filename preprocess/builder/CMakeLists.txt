@@ -1,6 +1,7 @@
 # The octree builder: split-voxel fitting, baseline downsampling, the streaming level pipeline.
 add_library(svr_builder STATIC
     data_accuracy.cpp
+    downsample_rows.cpp
     octree_builder.cpp
     split_fit.cpp
     split_fit_avx2.cpp

@@ -12,6 +12,7 @@
 #include <vector>
 
 #include "builder/downsample.h"
+#include "builder/downsample_rows.h"
 #include "builder/split_fit.h"
 #include "core/error.h"
 #include "core/progress.h"
@@ -53,6 +54,33 @@ public:
 
 std::int64_t clampIndex(std::int64_t v, std::int64_t size) {
     return v < 0 ? 0 : (v >= size ? size - 1 : v);
+}
+
+// lo[i] = min(a[i - 1 .. i + 1]), hi[i] = max(b[i - 1 .. i + 1]), clipped to [0, n).
+void spread3(const std::uint16_t* a, const std::uint16_t* b, std::int64_t n, std::uint16_t* lo,
+             std::uint16_t* hi) {
+    if (n == 1) {
+        lo[0] = a[0];
+        hi[0] = b[0];
+        return;
+    }
+    lo[0] = std::min(a[0], a[1]);
+    hi[0] = std::max(b[0], b[1]);
+    for (std::int64_t i = 1; i + 1 < n; ++i) {
+        lo[i] = std::min({a[i - 1], a[i], a[i + 1]});
+        hi[i] = std::max({b[i - 1], b[i], b[i + 1]});
+    }
+    lo[n - 1] = std::min(a[n - 2], a[n - 1]);
+    hi[n - 1] = std::max(b[n - 2], b[n - 1]);
+}
+
+// lo = min(lo, a), hi = max(hi, b) element-wise (a loop the compiler vectorises).
+void minMaxInto(const std::uint16_t* __restrict a, const std::uint16_t* __restrict b,
+                std::int64_t n, std::uint16_t* __restrict lo, std::uint16_t* __restrict hi) {
+    for (std::int64_t i = 0; i < n; ++i) {
+        lo[i] = std::min(lo[i], a[i]);
+        hi[i] = std::max(hi[i], b[i]);
+    }
 }
 
 // Per-slice min/max of the split-fit window in x and y (indices of the next level), so the
@@ -151,36 +179,36 @@ private:
         s.ranges.dropBelow(keep);
     }
 
+    // The window of parent x2 covers children 2 x2 - 2 .. 2 x2 + 3 (clamped), which are the
+    // child pairs x2 - 1 .. x2 + 1 clipped to the row: a clamped child repeats one already in
+    // the window, so it changes neither the minimum nor the maximum. Likewise in y.
     template <typename Voxel>
     std::shared_ptr<RangeSlice> makeRangesOf(int level, const Voxel* slice) {
         const std::int64_t w = dim(level, 0), h = dim(level, 1);
         const std::int64_t w2 = (w + 1) / 2, h2 = (h + 1) / 2;
         auto out = std::make_shared<RangeSlice>();
-        out->lo.assign(std::size_t(w2 * h2), 0xffff);
-        out->hi.assign(std::size_t(w2 * h2), 0);
+        out->lo.resize(std::size_t(w2 * h2));
+        out->hi.resize(std::size_t(w2 * h2));
         std::vector<std::uint16_t> rowLo(std::size_t(w2 * h)), rowHi(std::size_t(w2 * h));
         mPool.parallelFor(h, [&](std::int64_t y) {
             const Voxel* row = slice + y * w;
-            for (std::int64_t x2 = 0; x2 < w2; ++x2) {
-                std::uint16_t lo = 0xffff, hi = 0;
-                for (std::int64_t x = 2 * x2 - 2; x < 2 * x2 + 4; ++x) {
-                    const Voxel& v = row[clampIndex(x, w)];
-                    lo = std::min(lo, voxelLow(v));
-                    hi = std::max(hi, voxelHigh(v));
-                }
-                rowLo[std::size_t(y * w2 + x2)] = lo;
-                rowHi[std::size_t(y * w2 + x2)] = hi;
+            std::vector<std::uint16_t> pairLo(static_cast<std::size_t>(w2)), pairHi(static_cast<std::size_t>(w2));
+            for (std::int64_t p = 0; p < w2; ++p) {
+                const Voxel& a = row[2 * p];
+                const Voxel& b = row[std::min(2 * p + 1, w - 1)];
+                pairLo[std::size_t(p)] = std::min(voxelLow(a), voxelLow(b));
+                pairHi[std::size_t(p)] = std::max(voxelHigh(a), voxelHigh(b));
             }
+            spread3(pairLo.data(), pairHi.data(), w2, rowLo.data() + y * w2, rowHi.data() + y * w2);
         }, 16);
         mPool.parallelFor(h2, [&](std::int64_t y2) {
-            for (std::int64_t y = 2 * y2 - 2; y < 2 * y2 + 4; ++y) {
-                const std::int64_t yc = clampIndex(y, h);
-                for (std::int64_t x2 = 0; x2 < w2; ++x2) {
-                    std::size_t o = std::size_t(y2 * w2 + x2), i = std::size_t(yc * w2 + x2);
-                    out->lo[o] = std::min(out->lo[o], rowLo[i]);
-                    out->hi[o] = std::max(out->hi[o], rowHi[i]);
-                }
-            }
+            std::uint16_t* lo = out->lo.data() + y2 * w2;
+            std::uint16_t* hi = out->hi.data() + y2 * w2;
+            std::fill(lo, lo + w2, std::uint16_t(0xffff));
+            std::fill(hi, hi + w2, std::uint16_t(0));
+            const std::int64_t y0 = std::max<std::int64_t>(0, 2 * y2 - 2), y1 = std::min(h - 1, 2 * y2 + 3);
+            for (std::int64_t y = y0; y <= y1; ++y)
+                minMaxInto(rowLo.data() + y * w2, rowHi.data() + y * w2, w2, lo, hi);
         }, 8);
         return out;
     }
@@ -229,28 +257,29 @@ private:
         mPool.parallelFor(h2, [&](std::int64_t y2) {
             std::int64_t splitCount = 0;
             FitWindow window;
+            // Baselines of the whole row: the 8 children of each parent.
+            ChildRows nearestRows{{}, w}, linearRows{{}, w};
+            for (int r = 0; r < 4; ++r) {
+                const std::int64_t y = clampIndex(2 * y2 + (r & 1), h);
+                nearestRows.rows[r] = nearestIn[r >> 1] + y * w;
+                linearRows.rows[r] = linearIn[r >> 1] + y * w;
+            }
+            std::uint16_t* nearestRow = nearest->data() + y2 * w2;
+            std::uint16_t* linearRow = linear->data() + y2 * w2;
+            if (label) majorityAndAverageRow(nearestRows, linearRows, nearestRow, linearRow);
+            else medianAndAverageRow(nearestRows, linearRows, nearestRow, linearRow);
+            // The split-fit window's value range of every parent of the row.
+            std::vector<std::uint16_t> rowLo(std::size_t(w2), 0xffff), rowHi(std::size_t(w2), 0);
+            for (int dz = 0; dz < kFitWindow; ++dz)
+                minMaxInto(ranges[dz]->lo.data() + y2 * w2, ranges[dz]->hi.data() + y2 * w2, w2,
+                           rowLo.data(), rowHi.data());
+
             for (std::int64_t x2 = 0; x2 < w2; ++x2) {
                 const std::size_t o = std::size_t(y2 * w2 + x2);
-                // Baselines: the 8 children.
-                std::uint16_t nc[8], lc[8];
-                for (int c = 0; c < 8; ++c) {
-                    std::int64_t x = clampIndex(2 * x2 + (c & 1), w);
-                    std::int64_t y = clampIndex(2 * y2 + ((c >> 1) & 1), h);
-                    nc[c] = nearestIn[c >> 2][y * w + x];
-                    lc[c] = linearIn[c >> 2][y * w + x];
-                }
-                (*nearest)[o] = label ? majorityOf8(nc) : medianOf8(nc);
-                (*linear)[o] = averageOf8(lc);
-
-                // Split: decide the uniform case from the precomputed window range.
-                std::uint16_t lo = 0xffff, hi = 0;
-                for (int dz = 0; dz < kFitWindow; ++dz) {
-                    lo = std::min(lo, ranges[dz]->lo[o]);
-                    hi = std::max(hi, ranges[dz]->hi[o]);
-                }
+                const std::uint16_t lo = rowLo[std::size_t(x2)], hi = rowHi[std::size_t(x2)];
                 const bool flat = label ? lo == hi : float(hi - lo) < threshold;
-                if (flat && levelZero) {
-                    (*split)[o] = makeUniformVoxel(label ? lo : averageOf8(nc));
+                if (flat && levelZero) { // level 0: linear's average is the children's mean
+                    (*split)[o] = makeUniformVoxel(label ? lo : linearRow[x2]);
                     continue;
                 }
                 if (flat && label) {
