@@ -8,6 +8,8 @@
 
 #include <algorithm>
 
+#include "core/hash.h"
+
 namespace svr {
 
 bool uniformFootprint(const SplitVoxel children[8], const FitParams& params, SplitVoxel& out) {
@@ -33,14 +35,38 @@ SplitVoxel fitSplitVoxel(const FitWindow& window, const FitParams& params) {
     return avx2 ? fitSplitVoxelAvx2(window, params) : fitSplitVoxelBaseline(window, params);
 }
 
-SplitParts splitParts(const SplitVoxel& voxel) {
+namespace {
+
+SplitParts cutParts(std::uint32_t plane) {
+    const CubeCut cut = cutUnitCube(decodePlaneNormal(plane), decodePlaneOffset(plane));
     SplitParts parts;
-    if (voxel.uniform()) return parts;
-    const CubeCut cut = cutUnitCube(decodePlaneNormal(voxel.plane), decodePlaneOffset(voxel.plane));
     parts.frontFraction = float(cut.frontVolume);
     parts.frontCentroid = cut.frontCentroid;
     parts.backCentroid = cut.backCentroid;
     return parts;
+}
+
+// The parts depend on the plane word alone, and the builder asks for each split child in
+// every one of the up to 27 windows it belongs to, close together in time: a direct-mapped
+// cache per thread answers the repeats (measured: the exact cut was 15 % of a CT build).
+struct PartsCache {
+    static constexpr std::uint32_t kSlots = 1u << 14;
+    std::uint64_t key[kSlots] = {}; // plane | 1 << 32 when filled
+    SplitParts parts[kSlots];
+};
+
+} // namespace
+
+SplitParts splitParts(const SplitVoxel& voxel) {
+    if (voxel.uniform()) return SplitParts{};
+    thread_local PartsCache cache;
+    const std::uint32_t slot = mix32(voxel.plane) & (PartsCache::kSlots - 1);
+    const std::uint64_t key = std::uint64_t(voxel.plane) | (std::uint64_t(1) << 32);
+    if (cache.key[slot] != key) {
+        cache.parts[slot] = cutParts(voxel.plane);
+        cache.key[slot] = key;
+    }
+    return cache.parts[slot];
 }
 
 } // namespace svr
