@@ -126,7 +126,7 @@ int BdbDatabase::put(const DbKey& key, const std::uint8_t* data, std::size_t siz
 
 int BdbDatabase::cursorWalk(bool (*visit)(void*, const std::uint8_t*, std::size_t,
                                           const std::uint8_t*, std::size_t),
-                            void* context) {
+                            void* context, const DbKey* from) {
     if (!mDb) return EINVAL;
     Dbc* cursor = nullptr;
     int rc = mDb->cursor(nullptr, &cursor, 0);
@@ -135,8 +135,19 @@ int BdbDatabase::cursorWalk(bool (*visit)(void*, const std::uint8_t*, std::size_
     Dbt k, v;
     k.set_flags(DB_DBT_REALLOC);
     v.set_flags(DB_DBT_REALLOC);
-    for (;;) {
-        rc = cursor->get(&k, &v, DB_NEXT);
+    std::uint32_t op = DB_NEXT;
+    if (from) { // DB_SET_RANGE reads the start key from k, then fills it in
+        k.set_data(std::malloc(from->size()));
+        if (!k.get_data()) {
+            cursor->close();
+            return ENOMEM;
+        }
+        std::memcpy(k.get_data(), from->data(), from->size());
+        k.set_size(std::uint32_t(from->size()));
+        op = DB_SET_RANGE;
+    }
+    for (;; op = DB_NEXT) {
+        rc = cursor->get(&k, &v, op);
         if (rc == DB_NOTFOUND) {
             rc = 0;
             break;

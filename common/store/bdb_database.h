@@ -8,6 +8,7 @@
 #include <mutex>
 #include <stdexcept>
 #include <string>
+#include <type_traits>
 
 #include "store/store_format.h"
 
@@ -43,9 +44,10 @@ public:
     // Flushes and closes; returns the first error. The destructor closes too.
     int close();
 
-    // Walks every record in key order; `visit` returns false to stop. Returns a DB code.
+    // Walks every record in key order (from the first key >= `from` when given); `visit`
+    // returns false to stop. Returns a DB code. Several walks may run at once in read-only mode.
     template <typename Visit>
-    int forEach(Visit&& visit);
+    int forEach(Visit&& visit, const DbKey* from = nullptr);
 
     // The code's text and the last message Berkeley DB reported, for error messages.
     std::string describe(int code) const;
@@ -62,7 +64,7 @@ public:
     // Used by forEach (implemented in the .cpp to keep db_cxx.h out of this header).
     int cursorWalk(bool (*visit)(void*, const std::uint8_t*, std::size_t, const std::uint8_t*,
                                  std::size_t),
-                   void* context);
+                   void* context, const DbKey* from);
 
     void noteMessage(const char* message);
 
@@ -74,12 +76,12 @@ private:
 };
 
 template <typename Visit>
-int BdbDatabase::forEach(Visit&& visit) {
+int BdbDatabase::forEach(Visit&& visit, const DbKey* from) {
     return cursorWalk(
         [](void* c, const std::uint8_t* k, std::size_t ks, const std::uint8_t* v, std::size_t vs) {
-            return (*static_cast<Visit*>(c))(k, ks, v, vs);
+            return (*static_cast<std::remove_reference_t<Visit>*>(c))(k, ks, v, vs);
         },
-        &visit);
+        &visit, from);
 }
 
 } // namespace svr::store

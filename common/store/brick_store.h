@@ -27,7 +27,7 @@ public:
 // rename, so an interrupted rebuild keeps the previous dataset.
 struct WriterOptions {
     std::uint32_t pageSize = 4096;        // Berkeley DB page size (docs/FORMAT.md says why)
-    std::uint64_t dbCacheBytes = 64ull << 20; // Berkeley DB cache while building
+    std::uint64_t dbCacheBytes = 8ull << 20; // Berkeley DB cache while building
     bool verify = true;                   // commit() reads every record back and compares it
     // Also run Berkeley DB's own structure check (Db::verify) at commit. The read-back already
     // reads every page through its checksum and compares every record with what was written,

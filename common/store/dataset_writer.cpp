@@ -2,6 +2,9 @@
 #include <algorithm>
 #include <atomic>
 #include <mutex>
+#include <cstring>
+#include <future>
+#include <optional>
 #include <set>
 #include <unordered_map>
 
@@ -166,12 +169,21 @@ struct DatasetWriter::Impl {
         return index;
     }
 
-    // Reads the whole file back with one cursor (Berkeley DB checks every page's checksum):
-    // every brick record must be byte for byte the record written (its length and a CRC of all
-    // its bytes, taken at put), the node index and metadata must decode to what was written,
-    // and nothing may be missing or extra. Decoding every brick again proved nothing more than
-    // the byte comparison (the encoder's output is what the readers decode, and decodeBrick is
-    // tested on its own) and cost a sixth of the build.
+    // What one walk over part of the file found.
+    struct WalkResult {
+        std::size_t records = 0, bricks = 0, nodeRecords = 0;
+        bool metaSeen = false;
+        std::string problem;
+        int rc = 0;
+    };
+
+    // Reads the whole file back (Berkeley DB checks every page's checksum) with two cursors in
+    // parallel, each over half of the keys: every brick record must be byte for byte the record
+    // written (its length and a CRC of all its bytes, taken at put), the node index and
+    // metadata must decode to what was written, and nothing may be missing or extra. Decoding
+    // every brick again proved nothing more than the byte comparison (the encoder's output is
+    // what the readers decode, and decodeBrick is tested on its own) and cost a sixth of the
+    // build.
     void verify(const DatasetMetadata& m, const std::vector<std::vector<NodeInfo>>& index) {
         std::string why;
         if (options.structureCheck && BdbDatabase::verifyFile(tmp, why) != 0)
@@ -180,54 +192,75 @@ struct DatasetWriter::Impl {
         const LevelGeometry& g = m.geometry;
         std::unordered_map<std::uint64_t, RecordPrint> written;
         written.reserve(nodes.size());
-        for (const WrittenBrick& w : nodes) written.emplace(w.key, w.print);
-        std::size_t bricksSeen = 0;
-        std::size_t records = 0, nodeRecords = 0;
-        bool metaSeen = false;
-        std::string problem;
-        int rc = check.forEach([&](const std::uint8_t* k, std::size_t ks, const std::uint8_t* v,
-                                   std::size_t vs) {
-            ++records;
-            try {
-                switch (classifyDbKey(k, ks)) {
-                case KeyKind::Brick: {
-                    auto it = written.find(getBe64(k));
-                    if (it == written.end()) throw FormatError("a brick that was never written");
-                    if (!(printOf(v, vs) == it->second)) throw FormatError("differs from what was written");
-                    written.erase(it);
-                    ++bricksSeen;
-                    break;
+        std::vector<std::uint64_t> keys;
+        keys.reserve(nodes.size());
+        for (const WrittenBrick& w : nodes) {
+            written.emplace(w.key, w.print);
+            keys.push_back(w.key);
+        }
+        // The split point: the median brick key (brick keys sort before the other records).
+        std::optional<DbKey> middle;
+        if (keys.size() >= 2) {
+            std::nth_element(keys.begin(), keys.begin() + std::ptrdiff_t(keys.size() / 2), keys.end());
+            middle = brickDbKey(BrickKey::unpack(keys[keys.size() / 2]));
+        }
+        auto walk = [&](const DbKey* from, const DbKey* until) {
+            WalkResult r;
+            r.rc = check.forEach([&](const std::uint8_t* k, std::size_t ks, const std::uint8_t* v,
+                                     std::size_t vs) {
+                if (until && ks == until->size() && std::memcmp(k, until->data(), ks) >= 0) return false;
+                ++r.records;
+                try {
+                    switch (classifyDbKey(k, ks)) {
+                    case KeyKind::Brick: {
+                        auto it = written.find(getBe64(k));
+                        if (it == written.end()) throw FormatError("a brick that was never written");
+                        if (!(printOf(v, vs) == it->second)) throw FormatError("differs from what was written");
+                        ++r.bricks;
+                        break;
+                    }
+                    case KeyKind::Metadata:
+                        if (decodeMetadataRecord(v, vs).toJson() != m.toJson())
+                            throw FormatError("metadata reads back differently");
+                        r.metaSeen = true;
+                        break;
+                    case KeyKind::NodeIndex: {
+                        auto mth = Method(k[6]);
+                        int l = k[7];
+                        if (l >= g.levelCount || !storedLevel(mth, l)) throw FormatError("stray node index");
+                        auto nodesRead = decodeNodeIndexRecord(v, vs, mth, l, g.bricks[l]);
+                        const auto& want = index[std::size_t(int(mth) * g.levelCount + l)];
+                        for (std::size_t i = 0; i < want.size(); ++i)
+                            if (!sameNode(nodesRead[i], want[i])) throw FormatError("node index differs");
+                        ++r.nodeRecords;
+                        break;
+                    }
+                    case KeyKind::Unknown: throw FormatError("unknown key");
+                    }
+                } catch (const std::exception& e) {
+                    r.problem = e.what();
+                    return false;
                 }
-                case KeyKind::Metadata:
-                    if (decodeMetadataRecord(v, vs).toJson() != m.toJson())
-                        throw FormatError("metadata reads back differently");
-                    metaSeen = true;
-                    break;
-                case KeyKind::NodeIndex: {
-                    auto mth = Method(k[6]);
-                    int l = k[7];
-                    if (l >= g.levelCount || !storedLevel(mth, l)) throw FormatError("stray node index");
-                    auto nodesRead = decodeNodeIndexRecord(v, vs, mth, l, g.bricks[l]);
-                    const auto& want = index[std::size_t(int(mth) * g.levelCount + l)];
-                    for (std::size_t i = 0; i < want.size(); ++i)
-                        if (!sameNode(nodesRead[i], want[i])) throw FormatError("node index differs");
-                    ++nodeRecords;
-                    break;
-                }
-                case KeyKind::Unknown: throw FormatError("unknown key");
-                }
-            } catch (const std::exception& e) {
-                problem = "record " + std::to_string(records) + ": " + e.what();
-                return false;
-            }
-            return true;
-        });
-        if (!problem.empty()) fail("verification failed: " + problem);
-        if (rc != 0) fail("verification read failed: " + check.describe(rc));
+                return true;
+            }, from);
+            return r;
+        };
+        const DbKey* split = middle ? &*middle : nullptr;
+        auto upper = std::async(std::launch::async, [&] { return split ? walk(split, nullptr) : WalkResult{}; });
+        const WalkResult low = walk(nullptr, split);
+        const WalkResult high = upper.get();
+        for (const WalkResult* r : {&low, &high}) {
+            if (!r->problem.empty()) fail("verification failed: " + r->problem);
+            if (r->rc != 0) fail("verification read failed: " + check.describe(r->rc));
+        }
         std::size_t wantNodes = 0;
         for (int mth = 0; mth < kMethodCount; ++mth)
             for (int l = 0; l < g.levelCount; ++l) wantNodes += storedLevel(Method(mth), l) ? 1 : 0;
-        if (!metaSeen || bricksSeen != nodes.size() || nodeRecords != wantNodes)
+        // Brick keys are unique in the file and each seen one was written: equal counts mean
+        // every brick written is there.
+        const std::size_t bricksSeen = low.bricks + high.bricks;
+        if (!(low.metaSeen || high.metaSeen) || bricksSeen != nodes.size() ||
+            low.nodeRecords + high.nodeRecords != wantNodes)
             fail("verification found " + std::to_string(bricksSeen) + " bricks of " +
                  std::to_string(nodes.size()) + " written");
     }
