@@ -48,25 +48,35 @@ SplitParts cutParts(std::uint32_t plane) {
 
 // The parts depend on the plane word alone, and the builder asks for each split child in
 // every one of the up to 27 windows it belongs to, close together in time: a direct-mapped
-// cache per thread answers the repeats (measured: the exact cut was 15 % of a CT build).
-struct PartsCache {
-    static constexpr std::uint32_t kSlots = 1u << 14;
-    std::uint64_t key[kSlots] = {}; // plane | 1 << 32 when filled
-    SplitParts parts[kSlots];
+// cache per thread answers the repeats (measured: the exact cut was 15 % of a CT build, and
+// 83 % of the calls were repeats). One 32-byte entry per slot, zero-initialised (a slot with
+// frontFraction 0 is empty: every cached part has some F volume).
+struct PartsSlot {
+    std::uint32_t plane;
+    float frontFraction;
+    float front[3], back[3];
 };
+static_assert(sizeof(PartsSlot) == 32, "one slot per half cache line");
+constexpr std::uint32_t kPartsSlots = 1u << 14;
+thread_local PartsSlot tPartsCache[kPartsSlots];
 
 } // namespace
 
 SplitParts splitParts(const SplitVoxel& voxel) {
     if (voxel.uniform()) return SplitParts{};
-    thread_local PartsCache cache;
-    const std::uint32_t slot = mix32(voxel.plane) & (PartsCache::kSlots - 1);
-    const std::uint64_t key = std::uint64_t(voxel.plane) | (std::uint64_t(1) << 32);
-    if (cache.key[slot] != key) {
-        cache.parts[slot] = cutParts(voxel.plane);
-        cache.key[slot] = key;
+    PartsSlot& slot = tPartsCache[mix32(voxel.plane) & (kPartsSlots - 1)];
+    SplitParts parts;
+    if (slot.plane == voxel.plane && slot.frontFraction != 0.f) {
+        parts.frontFraction = slot.frontFraction;
+        parts.frontCentroid = Vec3(slot.front[0], slot.front[1], slot.front[2]);
+        parts.backCentroid = Vec3(slot.back[0], slot.back[1], slot.back[2]);
+        return parts;
     }
-    return cache.parts[slot];
+    parts = cutParts(voxel.plane);
+    slot = {voxel.plane, parts.frontFraction,
+            {parts.frontCentroid.x, parts.frontCentroid.y, parts.frontCentroid.z},
+            {parts.backCentroid.x, parts.backCentroid.y, parts.backCentroid.z}};
+    return parts;
 }
 
 } // namespace svr
