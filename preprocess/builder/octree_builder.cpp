@@ -6,7 +6,12 @@
 #include <chrono>
 #include <cmath>
 #include <filesystem>
+#include <condition_variable>
+#include <deque>
+#include <functional>
 #include <future>
+#include <mutex>
+#include <thread>
 #include <map>
 #include <memory>
 #include <vector>
@@ -30,8 +35,35 @@ namespace {
 // the 6-slice window of the split fit.
 int retainedSlices(int brickEdge) { return std::max(brickEdge + 2, kFitWindow) + 1; }
 
+// Brick rows queued for the row writer at most; each holds its slices (a brick row's worth of
+// one level) until it is stored.
+constexpr std::size_t kPendingRows = 2;
+
+// Slices are written in full right after they are allocated, so their allocator leaves the
+// elements default-initialised instead of zero-filling them first (memset was 5 % of a build).
 template <typename T>
-using SlicePtr = std::shared_ptr<const std::vector<T>>;
+struct NoFillAllocator : std::allocator<T> {
+    template <typename U>
+    struct rebind {
+        using other = NoFillAllocator<U>;
+    };
+    NoFillAllocator() = default;
+    template <typename U>
+    NoFillAllocator(const NoFillAllocator<U>&) noexcept {}
+    template <typename U>
+    void construct(U* p) noexcept {
+        ::new (static_cast<void*>(p)) U;
+    }
+    template <typename U, typename... Args>
+    void construct(U* p, Args&&... args) {
+        ::new (static_cast<void*>(p)) U(std::forward<Args>(args)...);
+    }
+};
+
+template <typename T>
+using Slice = std::vector<T, NoFillAllocator<T>>;
+template <typename T>
+using SlicePtr = std::shared_ptr<const Slice<T>>;
 
 // What a level retains, by z, for as long as some consumer still needs it.
 template <typename Item>
@@ -40,6 +72,7 @@ public:
     void put(std::int64_t z, std::shared_ptr<const Item> item) { mItems[z] = std::move(item); }
     // z must be within [0, depth) and still retained; callers clamp first.
     const Item& item(std::int64_t z) const { return *mItems.at(z); }
+    const std::shared_ptr<const Item>& share(std::int64_t z) const { return mItems.at(z); }
     void dropBelow(std::int64_t z) { mItems.erase(mItems.begin(), mItems.lower_bound(z)); }
 
 private:
@@ -47,7 +80,7 @@ private:
 };
 
 template <typename T>
-class SliceWindow : public ZWindow<std::vector<T>> {
+class SliceWindow : public ZWindow<Slice<T>> {
 public:
     const T* at(std::int64_t z) const { return this->item(z).data(); }
 };
@@ -103,8 +136,82 @@ std::uint16_t voxelLow(const SplitVoxel& v) { return std::min(v.front, v.back); 
 template <>
 std::uint16_t voxelHigh(const SplitVoxel& v) { return std::max(v.front, v.back); }
 
-SplitVoxel asSplit(const std::uint16_t& v) { return makeUniformVoxel(v); }
-SplitVoxel asSplit(const SplitVoxel& v) { return v; }
+
+// The slices one brick row reads (z from firstZ, clamped copies at the volume's ends), held
+// by the row's job so that the pipeline may drop them from its windows meanwhile.
+struct RowSlices {
+    std::int64_t firstZ = 0;
+    std::vector<SlicePtr<SplitVoxel>> split;
+    std::vector<SlicePtr<std::uint16_t>> values;
+};
+
+// One thread that runs posted jobs in order. post() waits while `maxPending` jobs are queued
+// (the queued rows' slices are memory the estimate counts); after a job fails the rest are
+// dropped and finish() or the next post() rethrows the failure.
+class RowWriter {
+public:
+    explicit RowWriter(std::size_t maxPending) : mMaxPending(maxPending), mThread([this] { run(); }) {}
+    ~RowWriter() {
+        {
+            std::lock_guard<std::mutex> lock(mMutex);
+            mStop = true;
+            mJobs.clear();
+        }
+        mWake.notify_all();
+        mThread.join();
+    }
+    RowWriter(const RowWriter&) = delete;
+    RowWriter& operator=(const RowWriter&) = delete;
+
+    void post(std::function<void()> job) {
+        std::unique_lock<std::mutex> lock(mMutex);
+        mRoom.wait(lock, [this] { return mJobs.size() < mMaxPending || mError; });
+        if (mError) std::rethrow_exception(mError);
+        mJobs.push_back(std::move(job));
+        mWake.notify_all();
+    }
+
+    void finish() {
+        std::unique_lock<std::mutex> lock(mMutex);
+        mRoom.wait(lock, [this] { return (mJobs.empty() && !mBusy) || mError; });
+        if (mError) std::rethrow_exception(mError);
+    }
+
+private:
+    void run() {
+        std::unique_lock<std::mutex> lock(mMutex);
+        for (;;) {
+            mWake.wait(lock, [this] { return mStop || !mJobs.empty(); });
+            if (mStop) return;
+            std::function<void()> job = std::move(mJobs.front());
+            mJobs.pop_front();
+            mBusy = true;
+            lock.unlock();
+            std::exception_ptr error;
+            try {
+                job();
+            } catch (...) {
+                error = std::current_exception();
+            }
+            job = nullptr; // release the row's slices before waking the pipeline
+            lock.lock();
+            mBusy = false;
+            if (error && !mError) {
+                mError = error;
+                mJobs.clear();
+            }
+            mRoom.notify_all();
+        }
+    }
+
+    const std::size_t mMaxPending;
+    std::mutex mMutex;
+    std::condition_variable mWake, mRoom;
+    std::deque<std::function<void()>> mJobs;
+    bool mBusy = false, mStop = false;
+    std::exception_ptr mError;
+    std::thread mThread;
+};
 
 struct LevelStats {
     std::int64_t voxels = 0;
@@ -116,7 +223,8 @@ public:
     Pipeline(const VolumeInfo& info, const LevelGeometry& geometry, const FitParams& fit,
              DatasetWriter& writer, ThreadPool& pool)
         : mInfo(info), mGeometry(geometry), mFit(fit), mWriter(writer), mPool(pool),
-          mStages(std::size_t(geometry.levelCount)), mStats(std::size_t(geometry.levelCount)) {
+          mStages(std::size_t(geometry.levelCount)), mStats(std::size_t(geometry.levelCount)),
+          mRows(kPendingRows) {
         for (int level = 0; level < geometry.levelCount; ++level) mStages[std::size_t(level)].level = level;
     }
 
@@ -227,9 +335,9 @@ private:
         Stage& s = mStages[std::size_t(level)];
         const std::int64_t w = dim(level, 0), h = dim(level, 1), d = dim(level, 2);
         const std::int64_t w2 = dim(level + 1, 0), h2 = dim(level + 1, 1);
-        auto split = std::make_shared<std::vector<SplitVoxel>>(std::size_t(w2 * h2));
-        auto nearest = std::make_shared<std::vector<std::uint16_t>>(std::size_t(w2 * h2));
-        auto linear = std::make_shared<std::vector<std::uint16_t>>(std::size_t(w2 * h2));
+        auto split = std::make_shared<Slice<SplitVoxel>>(std::size_t(w2 * h2));
+        auto nearest = std::make_shared<Slice<std::uint16_t>>(std::size_t(w2 * h2));
+        auto linear = std::make_shared<Slice<std::uint16_t>>(std::size_t(w2 * h2));
 
         const RangeSlice* ranges[kFitWindow];
         for (int dz = 0; dz < kFitWindow; ++dz)
@@ -307,17 +415,27 @@ private:
                 for (int c = 0; c < 8; ++c) {
                     std::int64_t x = clampIndex(2 * x2 + (c & 1), w);
                     std::int64_t y = clampIndex(2 * y2 + ((c >> 1) & 1), h);
-                    children[c] = levelZero ? asSplit(values[2 + (c >> 2)][y * w + x])
+                    children[c] = levelZero ? makeUniformVoxel(values[2 + (c >> 2)][y * w + x])
                                             : splits[2 + (c >> 2)][y * w + x];
                 }
                 if (uniformFootprint(children, mFit, (*split)[o])) continue;
+                // The window's x run is inside the row except at the borders (then clamped).
+                const std::int64_t x0 = 2 * x2 - 2;
+                const bool insideX = x0 >= 0 && x0 + kFitWindow <= w;
                 for (int dz = 0; dz < kFitWindow; ++dz) {
                     for (int dy = 0; dy < kFitWindow; ++dy) {
-                        std::int64_t y = clampIndex(2 * y2 - 2 + dy, h);
-                        for (int dx = 0; dx < kFitWindow; ++dx) {
-                            std::int64_t x = clampIndex(2 * x2 - 2 + dx, w);
-                            window.voxels[(dz * kFitWindow + dy) * kFitWindow + dx] =
-                                levelZero ? asSplit(values[dz][y * w + x]) : asSplit(splits[dz][y * w + x]);
+                        const std::int64_t y = clampIndex(2 * y2 - 2 + dy, h);
+                        SplitVoxel* out = window.voxels + (dz * kFitWindow + dy) * kFitWindow;
+                        if (insideX && !levelZero) {
+                            std::copy(splits[dz] + y * w + x0, splits[dz] + y * w + x0 + kFitWindow, out);
+                        } else if (insideX) {
+                            const std::uint16_t* row = values[dz] + y * w + x0;
+                            for (int dx = 0; dx < kFitWindow; ++dx) out[dx] = makeUniformVoxel(row[dx]);
+                        } else {
+                            for (int dx = 0; dx < kFitWindow; ++dx) {
+                                const std::int64_t x = clampIndex(x0 + dx, w);
+                                out[dx] = levelZero ? makeUniformVoxel(values[dz][y * w + x]) : splits[dz][y * w + x];
+                            }
                         }
                     }
                 }
@@ -342,10 +460,10 @@ private:
     }
 
     // Writes brick row `bz` of `level`: Split and Nearest (linear=false) or Linear (apron 1).
+    // The row is handed to the row writer's thread with the slices it reads, so cutting,
+    // compressing and storing it overlaps the fitting of the next slices.
     void writeRow(int level, std::int64_t bz, bool linearRow) {
         Stage& s = mStages[std::size_t(level)];
-        const std::int64_t bx = mGeometry.bricks[std::size_t(level)][0];
-        const std::int64_t by = mGeometry.bricks[std::size_t(level)][1];
         // Level 0 is stored once, as Nearest: the store serves Split and Linear level 0 from it.
         std::vector<Method> methods;
         if (linearRow) methods = {Method::Linear};
@@ -354,21 +472,40 @@ private:
         methods.erase(std::remove_if(methods.begin(), methods.end(),
                                      [level](Method m) { return !store::storedLevel(m, level); }),
                       methods.end());
-        for (Method method : methods) {
-            mPool.parallelFor(bx * by, [&](std::int64_t index) {
-                BrickKey key{method, std::uint8_t(level), std::uint32_t(index % bx),
-                             std::uint32_t(index / bx), std::uint32_t(bz)};
-                mWriter.putBrick(extractBrick(s, key));
-            }, 1);
+        if (methods.empty()) return;
+        const std::int64_t edge = mGeometry.brickEdge, depth = dim(level, 2);
+        const std::int64_t apron = linearRow ? 1 : 0;
+        RowSlices rows;
+        rows.firstZ = bz * edge - apron;
+        for (std::int64_t z = rows.firstZ; z < (bz + 1) * edge + apron; ++z) {
+            const std::int64_t zc = clampIndex(z, depth);
+            for (Method method : methods) {
+                if (method == Method::Split) rows.split.push_back(s.split.share(zc));
+                else rows.values.push_back(valueWindow(s, level, method).share(zc));
+            }
         }
+        mRows.post([this, level, bz, methods, rows = std::move(rows)] {
+            const std::int64_t bx = mGeometry.bricks[std::size_t(level)][0];
+            const std::int64_t by = mGeometry.bricks[std::size_t(level)][1];
+            for (Method method : methods)
+                for (std::int64_t index = 0; index < bx * by; ++index) {
+                    BrickKey key{method, std::uint8_t(level), std::uint32_t(index % bx),
+                                 std::uint32_t(index / bx), std::uint32_t(bz)};
+                    mWriter.putBrick(extractBrick(rows, key));
+                }
+        });
     }
 
-    // The brick's voxels, aprons included, copied row by row from the retained slices; voxels
+    const SliceWindow<std::uint16_t>& valueWindow(const Stage& s, int level, Method method) const {
+        return level == 0 ? s.values : (method == Method::Nearest ? s.nearest : s.linear);
+    }
+
+    // The brick's voxels, aprons included, copied row by row from the row's slices; voxels
     // past the volume's border repeat the border (clamp). The writer finds uniform bricks and
     // the value range itself.
-    Brick extractBrick(const Stage& s, const BrickKey& key) const {
+    Brick extractBrick(const RowSlices& rows, const BrickKey& key) const {
         const int level = key.level;
-        const std::int64_t w = dim(level, 0), h = dim(level, 1), d = dim(level, 2);
+        const std::int64_t w = dim(level, 0), h = dim(level, 1);
         Brick b;
         b.key = key;
         b.edge = mGeometry.brickEdge;
@@ -376,13 +513,12 @@ private:
         const std::int64_t stride = b.stride();
         const std::int64_t x0 = std::int64_t(key.x) * b.edge - b.apron;
         const std::int64_t y0 = std::int64_t(key.y) * b.edge - b.apron;
-        const std::int64_t z0 = std::int64_t(key.z) * b.edge - b.apron;
         // The run of x inside the volume, and the clamped voxels on either side of it.
         const std::int64_t inLo = std::max<std::int64_t>(0, -x0);
         const std::int64_t inHi = std::min(stride, w - x0);
-        auto copyRows = [&](auto* out, auto slice) {
+        auto copyRows = [&](auto* out, const auto& slices) {
             for (std::int64_t k = 0; k < stride; ++k) {
-                const auto* plane = slice(clampIndex(z0 + k, d));
+                const auto* plane = slices[std::size_t(k)]->data();
                 for (std::int64_t j = 0; j < stride; ++j, out += stride) {
                     const auto* row = plane + clampIndex(y0 + j, h) * w;
                     for (std::int64_t i = 0; i < inLo; ++i) out[i] = row[0];
@@ -393,16 +529,20 @@ private:
         };
         if (key.method == Method::Split) {
             b.split.resize(b.voxelCount());
-            copyRows(b.split.data(), [&](std::int64_t z) { return s.split.at(z); });
+            copyRows(b.split.data(), rows.split);
         } else {
             b.values.resize(b.voxelCount());
-            const SliceWindow<std::uint16_t>& window =
-                level == 0 ? s.values : (key.method == Method::Nearest ? s.nearest : s.linear);
-            copyRows(b.values.data(), [&](std::int64_t z) { return window.at(z); });
+            // Split and Nearest rows hold only Nearest values; a Linear row only Linear values.
+            copyRows(b.values.data(), rows.values);
         }
         return b;
     }
 
+public:
+    // Waits for every posted brick row to be stored; rethrows the first failure.
+    void finish() { mRows.finish(); }
+
+private:
     const VolumeInfo& mInfo;
     const LevelGeometry& mGeometry;
     FitParams mFit;
@@ -410,6 +550,7 @@ private:
     ThreadPool& mPool;
     std::vector<Stage> mStages;
     std::vector<LevelStats> mStats;
+    RowWriter mRows; // last: destroyed (joined) first, while the rest is still alive
 };
 
 std::uint64_t peakResidentBytes() {
@@ -493,25 +634,30 @@ BuildReport buildDataset(VolumeSource& source, const std::string& outputDir, con
     if (options.showProgress) bar = std::make_unique<ProgressBar>("build", sourceVoxelBytes, "MB", 1e6);
 
     source.rewind();
+    // The reader reads a slab straight into its slices and counts the histogram while the
+    // pipeline works on the previous slab. One read is in flight at a time, so the histogram
+    // is only ever touched by one thread.
+    using Slices = std::vector<std::shared_ptr<Slice<std::uint16_t>>>;
     auto readSlab = [&](std::int64_t z0) {
-        std::int64_t count = std::min(slab, info.dims[2] - z0);
-        auto buffer = std::make_shared<std::vector<std::uint16_t>>(std::size_t(count * sliceVoxels));
-        source.readSlices(z0, count, buffer->data());
-        return buffer;
-    };
-    std::future<std::shared_ptr<std::vector<std::uint16_t>>> next = std::async(std::launch::async, readSlab, 0);
-    for (std::int64_t z0 = 0; z0 < info.dims[2]; z0 += slab) {
-        auto buffer = next.get();
-        if (z0 + slab < info.dims[2]) next = std::async(std::launch::async, readSlab, z0 + slab);
-        const std::int64_t count = std::int64_t(buffer->size()) / sliceVoxels;
-        for (std::uint16_t v : *buffer) ++histogram[std::min<std::size_t>(v, histogram.size() - 1)];
+        const std::int64_t count = std::min(slab, info.dims[2] - z0);
+        Slices slices;
         for (std::int64_t i = 0; i < count; ++i) {
-            auto slice = std::make_shared<std::vector<std::uint16_t>>(
-                buffer->begin() + i * sliceVoxels, buffer->begin() + (i + 1) * sliceVoxels);
-            pipeline.pushSource(z0 + i, slice);
+            auto slice = std::make_shared<Slice<std::uint16_t>>(std::size_t(sliceVoxels));
+            source.readSlices(z0 + i, 1, slice->data());
+            for (std::uint16_t v : *slice) ++histogram[std::min<std::size_t>(v, histogram.size() - 1)];
+            slices.push_back(std::move(slice));
         }
+        return slices;
+    };
+    std::future<Slices> next = std::async(std::launch::async, readSlab, 0);
+    for (std::int64_t z0 = 0; z0 < info.dims[2]; z0 += slab) {
+        Slices slices = next.get();
+        if (z0 + slab < info.dims[2]) next = std::async(std::launch::async, readSlab, z0 + slab);
+        const std::int64_t count = std::int64_t(slices.size());
+        for (std::int64_t i = 0; i < count; ++i) pipeline.pushSource(z0 + i, std::move(slices[std::size_t(i)]));
         if (bar) bar->add(std::uint64_t(count * sliceVoxels) * std::uint64_t(bytesPerVoxel(info.sourceType)));
     }
+    pipeline.finish(); // every brick row stored
     if (bar) bar->finish();
 
     DatasetMetadata meta;
