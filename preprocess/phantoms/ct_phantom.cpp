@@ -19,6 +19,20 @@ namespace {
 
 constexpr float kNoise = 3.0f;
 
+// dst[x] = clamp(rint(row[x] + noise(x)), 0, 255): lrintf's round-half-even done with the
+// 1.5 * 2^23 trick (exact for |v| < 2^22; v stays within -3 .. 258), so that the loop, the
+// phantom's hottest, vectorises instead of calling libm per voxel. Same values, bit for bit.
+__attribute__((target_clones("avx2", "default")))
+void addNoiseAndRound(const float* __restrict row, std::int64_t w, std::uint32_t key,
+                      std::uint16_t* __restrict dst) {
+    const float magic = 12582912.f;
+    for (std::int64_t x = 0; x < w; ++x) {
+        const float v = row[x] + triangularNoise(voxelHash(key, x), kNoise);
+        const float r = (v + magic) - magic;
+        dst[x] = std::uint16_t(r < 0.f ? 0.f : (r > 255.f ? 255.f : r));
+    }
+}
+
 struct Layer {
     const char* name;
     Solid shape;   // an ellipsoid
@@ -40,12 +54,7 @@ public:
             const double yc = double(y) + 0.5;
             for (const Layer& layer : mLayers)
                 paintRow(layer, yc, zc, row.data(), w);
-            const std::uint32_t key = rowHash(seed(), y, z);
-            std::uint16_t* dst = out + y * w;
-            for (std::int64_t x = 0; x < w; ++x) {
-                float v = row[std::size_t(x)] + triangularNoise(voxelHash(key, x), kNoise);
-                dst[x] = std::uint16_t(std::clamp(std::lrintf(v), 0l, 255l));
-            }
+            addNoiseAndRound(row.data(), w, rowHash(seed(), y, z), out + y * w);
         }
     }
 
