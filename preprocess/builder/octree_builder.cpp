@@ -359,12 +359,11 @@ private:
             linearIn[dz] = levelZero ? s.values.at(z) : s.linear.at(z);
         }
 
-        std::vector<std::int64_t> splitCounts(std::size_t(h2), 0);
+        std::vector<std::vector<std::int32_t>> fitsOfRow(static_cast<std::size_t>(h2)); // x2 of fits
         const bool label = mFit.label;
         const float threshold = mFit.threshold;
         mPool.parallelFor(h2, [&](std::int64_t y2) {
-            std::int64_t splitCount = 0;
-            FitWindow window;
+            std::vector<std::int32_t>& rowFits = fitsOfRow[std::size_t(y2)];
             // Baselines of the whole row: the 8 children of each parent.
             ChildRows nearestRows{{}, w}, linearRows{{}, w};
             for (int r = 0; r < 4; ++r) {
@@ -419,36 +418,46 @@ private:
                                             : splits[2 + (c >> 2)][y * w + x];
                 }
                 if (uniformFootprint(children, mFit, (*split)[o])) continue;
-                // The window's x run is inside the row except at the borders (then clamped).
-                const std::int64_t x0 = 2 * x2 - 2;
-                const bool insideX = x0 >= 0 && x0 + kFitWindow <= w;
-                for (int dz = 0; dz < kFitWindow; ++dz) {
-                    for (int dy = 0; dy < kFitWindow; ++dy) {
-                        const std::int64_t y = clampIndex(2 * y2 - 2 + dy, h);
-                        SplitVoxel* out = window.voxels + (dz * kFitWindow + dy) * kFitWindow;
-                        if (insideX && !levelZero) {
-                            std::copy(splits[dz] + y * w + x0, splits[dz] + y * w + x0 + kFitWindow, out);
-                        } else if (insideX) {
-                            const std::uint16_t* row = values[dz] + y * w + x0;
-                            for (int dx = 0; dx < kFitWindow; ++dx) out[dx] = makeUniformVoxel(row[dx]);
-                        } else {
-                            for (int dx = 0; dx < kFitWindow; ++dx) {
-                                const std::int64_t x = clampIndex(x0 + dx, w);
-                                out[dx] = levelZero ? makeUniformVoxel(values[dz][y * w + x]) : splits[dz][y * w + x];
-                            }
+                rowFits.push_back(std::int32_t(x2));
+            }
+        }, 4);
+
+        // The fits, a few per chunk: their cost varies by far more than the rows' above, and a
+        // whole row as the last chunk left the other thread waiting.
+        std::vector<std::int64_t> fits;
+        for (std::int64_t y2 = 0; y2 < h2; ++y2)
+            for (std::int32_t x2 : fitsOfRow[std::size_t(y2)]) fits.push_back(y2 * w2 + x2);
+        mPool.parallelFor(std::int64_t(fits.size()), [&](std::int64_t i) {
+            const std::int64_t o = fits[std::size_t(i)], x2 = o % w2, y2 = o / w2;
+            FitWindow window;
+            // The window's x run is inside the row except at the borders (then clamped).
+            const std::int64_t x0 = 2 * x2 - 2;
+            const bool insideX = x0 >= 0 && x0 + kFitWindow <= w;
+            for (int dz = 0; dz < kFitWindow; ++dz) {
+                for (int dy = 0; dy < kFitWindow; ++dy) {
+                    const std::int64_t y = clampIndex(2 * y2 - 2 + dy, h);
+                    SplitVoxel* out = window.voxels + (dz * kFitWindow + dy) * kFitWindow;
+                    if (insideX && !levelZero) {
+                        std::copy(splits[dz] + y * w + x0, splits[dz] + y * w + x0 + kFitWindow, out);
+                    } else if (insideX) {
+                        const std::uint16_t* row = values[dz] + y * w + x0;
+                        for (int dx = 0; dx < kFitWindow; ++dx) out[dx] = makeUniformVoxel(row[dx]);
+                    } else {
+                        for (int dx = 0; dx < kFitWindow; ++dx) {
+                            const std::int64_t x = clampIndex(x0 + dx, w);
+                            out[dx] = levelZero ? makeUniformVoxel(values[dz][y * w + x]) : splits[dz][y * w + x];
                         }
                     }
                 }
-                SplitVoxel v = fitSplitVoxel(window, mFit);
-                (*split)[o] = v;
-                splitCount += !v.uniform();
             }
-            splitCounts[std::size_t(y2)] = splitCount;
-        }, 1);
+            (*split)[std::size_t(o)] = fitSplitVoxel(window, mFit);
+        }, 16);
+        std::int64_t splitCount = 0;
+        for (std::int64_t o : fits) splitCount += !(*split)[std::size_t(o)].uniform();
 
         LevelStats& st = mStats[std::size_t(level + 1)];
         st.voxels += w2 * h2;
-        for (auto c : splitCounts) st.splitVoxels += c;
+        st.splitVoxels += splitCount;
 
         Stage& child = mStages[std::size_t(level + 1)];
         child.split.put(k, split);
