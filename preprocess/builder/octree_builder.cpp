@@ -583,12 +583,13 @@ std::uint64_t estimateBuildMemory(const std::array<std::int64_t, 3>& dims, int b
         total += area * slices * perVoxel + area; // + the window ranges (a quarter, lo+hi)
     }
     // Also resident while building: the reader's two slabs of up to 16 slices (one being read,
-    // one being processed) and the copies of their slices, the Berkeley DB cache (64 MB), a
-    // brick row in flight per thread, and the allocator's slack; measured peaks came to 1.3-1.5x
-    // the slice buffers (176 MB for 512x512x400, 1.07 GB for 1911x1908x1813).
-    const std::uint64_t slabs = 3 * std::uint64_t(std::min<std::int64_t>(16, std::max<std::int64_t>(1, (64 << 20) / (2 * dims[0] * dims[1])))) *
-                                std::uint64_t(dims[0] * dims[1]) * sizeof(std::uint16_t);
-    return total + total / 4 + slabs + (96ull << 20);
+    // one being pushed), the brick rows the row writer holds (queued and in progress; at most
+    // a level-0 row's edge + 2 slices each), the Berkeley DB cache (8 MB), the bricks in flight
+    // and the allocator's slack.
+    const std::uint64_t sliceBytes = std::uint64_t(dims[0] * dims[1]) * sizeof(std::uint16_t);
+    const std::uint64_t slabs = 2 * std::uint64_t(std::min<std::int64_t>(16, std::max<std::int64_t>(1, (64 << 20) / (2 * dims[0] * dims[1])))) * sliceBytes;
+    const std::uint64_t rows = (kPendingRows + 1) * std::uint64_t(brickEdge + 2) * sliceBytes;
+    return total + total / 4 + slabs + rows + (96ull << 20);
 }
 
 float defaultThreshold(const VolumeInfo& info, std::uint32_t minStored, std::uint32_t maxStored) {

@@ -1,0 +1,93 @@
+// Dataset build throughput (issue 3): streams the input once as the baseline (what reading or
+// generating the source costs alone), then builds the dataset `--runs` times and prints each
+// run, the median and the ratio to the baseline. MB are 2^20 bytes of source voxels, as
+// `svr-preprocess build` prints them. Usage:
+//   build_bench [INPUT] [--runs 5] [--threads N] [--work DIR] [input options]
+// INPUT defaults to phantom:ct:512x512x400, the issue's benchmark volume.
+#include <sys/resource.h>
+
+#include <chrono>
+#include <cstdio>
+#include <filesystem>
+#include <string>
+#include <vector>
+
+#include "bench_stats.h"
+#include "builder/octree_builder.h"
+#include "commands/input.h"
+#include "core/args.h"
+#include "core/error.h"
+#include "core/tool_main.h"
+
+namespace {
+
+using namespace svr;
+namespace fs = std::filesystem;
+
+double seconds(std::chrono::steady_clock::time_point since) {
+    return std::chrono::duration<double>(std::chrono::steady_clock::now() - since).count();
+}
+
+double cpuSeconds() {
+    struct rusage u {};
+    getrusage(RUSAGE_SELF, &u);
+    return double(u.ru_utime.tv_sec + u.ru_stime.tv_sec) + 1e-6 * double(u.ru_utime.tv_usec + u.ru_stime.tv_usec);
+}
+
+int run(int argc, char** argv) {
+    Args args(argc, argv, {});
+    std::set<std::string> known = {"runs", "threads", "work"};
+    for (const auto& option : preprocess::inputOptionNames()) known.insert(option);
+    args.allowOnly(known);
+    const std::string input = args.positionals().empty() ? "phantom:ct:512x512x400" : args.positionals()[0];
+    const int runs = int(args.integer("runs", 5));
+    const unsigned threads = unsigned(args.integer("threads", 0));
+    const fs::path work = args.str("work", (fs::temp_directory_path() / "svr-build-bench").string());
+    if (runs < 1) throw Error("--runs must be at least 1");
+    fs::create_directories(work);
+    const std::string dir = (work / "dataset").string();
+
+    VolumeSourcePtr source = preprocess::openInput(input, args);
+    const VolumeInfo info = source->info();
+    const double mb = double(info.voxelCount()) * double(bytesPerVoxel(info.sourceType)) / double(1 << 20);
+
+    // Baseline: the source streamed slice by slice, as the builder's reader does.
+    std::vector<std::uint16_t> slice(std::size_t(info.sliceVoxels()));
+    auto t0 = std::chrono::steady_clock::now();
+    source->rewind();
+    for (std::int64_t z = 0; z < info.dims[2]; ++z) source->readSlices(z, 1, slice.data());
+    const double readSeconds = seconds(t0);
+
+    std::printf("build_bench: %s, %lldx%lldx%lld, %.1f MB of source, threads %s\n", input.c_str(),
+                (long long)info.dims[0], (long long)info.dims[1], (long long)info.dims[2], mb,
+                threads ? std::to_string(threads).c_str() : "one per core");
+    std::printf("%-10s %9s %9s %9s %9s %10s %10s\n", "run", "wall s", "MB/s", "CPU s", "commit s",
+                "peak MB", "dataset MB");
+    std::printf("%-10s %9.3f %9.1f %9s %9s %10s %10s\n", "read only", readSeconds, mb / readSeconds,
+                "", "", "", "");
+    std::vector<double> walls;
+    for (int r = 0; r < runs; ++r) {
+        fs::remove_all(dir);
+        BuildOptions options;
+        options.threads = threads;
+        options.showProgress = false;
+        options.sourceName = input;
+        const double cpu0 = cpuSeconds();
+        BuildReport report = buildDataset(*source, dir, options);
+        const double cpu = cpuSeconds() - cpu0;
+        walls.push_back(report.seconds);
+        std::printf("%-10d %9.3f %9.1f %9.2f %9.3f %10.0f %10.1f\n", r + 1, report.seconds,
+                    mb / report.seconds, cpu, report.commitSeconds,
+                    double(report.peakMemoryBytes) / double(1 << 20),
+                    double(report.directoryBytes) / double(1 << 20));
+    }
+    const double median = bench::median(walls);
+    std::printf("%-10s %9.3f %9.1f   (%.1fx the read-only time)\n", "median", median, mb / median,
+                median / readSeconds);
+    fs::remove_all(dir);
+    return 0;
+}
+
+} // namespace
+
+int main(int argc, char** argv) { return runTool("build_bench", argc, argv, run); }
