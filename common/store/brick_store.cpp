@@ -94,7 +94,7 @@ struct BrickStore::Impl {
                  std::to_string(g.levelCount) + " levels");
         for (int m = 0; m < kMethodCount; ++m) {
             for (int l = 0; l < g.levelCount; ++l) {
-                if (!storedLevel(Method(m), l)) continue;
+                if (!hasNodeIndex(Method(m), l)) continue;
                 const std::string what = std::string("node index of ") + toString(Method(m)) +
                                          " level " + std::to_string(l);
                 std::optional<Bytes> rec = readRecord(nodeIndexDbKey(Method(m), l), what);
@@ -107,9 +107,8 @@ struct BrickStore::Impl {
                 }
             }
         }
-        // Level 0 of split and linear is derived from nearest level 0 (store_format.h).
+        // Split level 0 is nearest level 0 (store_format.h).
         nodes[int(Method::Split)][0] = nodes[int(Method::Nearest)][0];
-        nodes[int(Method::Linear)][0] = linearLevelZeroNodes(g, nodes[int(Method::Nearest)][0]);
         // Subtree ranges for empty-space skipping.
         for (int m = 0; m < kMethodCount; ++m) fillSubtreeRanges(g, nodes[m]);
     }
@@ -129,8 +128,8 @@ struct BrickStore::Impl {
     BrickPtr loadLinearLevelZero(const BrickKey& key, const NodeInfo& expected) {
         Brick brick = linearFromNearest(metadata.geometry, key,
                                         [this](const BrickKey& k) { return this->brick(k); });
-        const bool inRange = brick.minValue >= expected.minValue && brick.maxValue <= expected.maxValue;
-        if (brick.uniform != expected.uniform() || !inRange)
+        if (brick.uniform != expected.uniform() || brick.minValue != expected.minValue ||
+            brick.maxValue != expected.maxValue)
             failBrick(key, "brick disagrees with the node index (damaged database)");
         return std::make_shared<const Brick>(std::move(brick));
     }

@@ -46,6 +46,9 @@ public:
     // Thread-safe. Encodes, LZO-compresses and checksums the brick; a uniform brick is stored as
     // its value only. Also records the brick's NodeInfo for the node index.
     void putBrick(const Brick& brick);
+    // Thread-safe. The node of a brick that has no record (linear level 0, which the store
+    // assembles from nearest level 0): its exact range, the apron included.
+    void putNode(const BrickKey& key, const NodeInfo& node);
 
     // Writes metadata, node index, verifies every record, fsyncs and renames into place.
     // `metadata.levels[*].storedBytes` and brick counts are filled in from what was written.

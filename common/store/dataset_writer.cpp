@@ -43,6 +43,7 @@ struct WrittenBrick {
     std::uint64_t key;
     NodeInfo node;
     RecordPrint print;
+    bool hasRecord; // false: a node of linear level 0, which has no brick records
 };
 
 struct LevelCounts {
@@ -111,6 +112,17 @@ struct DatasetWriter::Impl {
         }
     }
 
+    // A node of a level that has a node index but no brick records (linear level 0).
+    void putNode(const BrickKey& key, const NodeInfo& node) {
+        if (storedLevel(key.method, key.level) || !hasNodeIndex(key.method, key.level))
+            fail("brick " + brickName(key) + ": only linear level 0 takes a node without a brick");
+        if (!node.exists()) fail("brick " + brickName(key) + ": a node that does not exist");
+        std::lock_guard<std::mutex> lock(mutex);
+        if (done || !db) fail("putNode after commit");
+        nodes.push_back({key.pack(), node, RecordPrint{}, false});
+        ++counts[int(key.method)][key.level].bricks;
+    }
+
     void put(const Brick& brick) {
         EncodedBrick e;
         try {
@@ -125,7 +137,7 @@ struct DatasetWriter::Impl {
         int rc = db->put(brickDbKey(brick.key), e.record.data(), e.record.size());
         if (rc == DB_KEYEXIST) fail("brick " + brickName(brick.key) + " written twice");
         if (rc != 0) fail("cannot write brick " + brickName(brick.key) + ": " + db->describe(rc));
-        nodes.push_back({packed, e.node, print});
+        nodes.push_back({packed, e.node, print, true});
         edges.insert(brick.edge);
         LevelCounts& c = counts[int(brick.key.method)][brick.key.level];
         ++c.bricks;
@@ -195,6 +207,7 @@ struct DatasetWriter::Impl {
         std::vector<std::uint64_t> keys;
         keys.reserve(nodes.size());
         for (const WrittenBrick& w : nodes) {
+            if (!w.hasRecord) continue;
             written.emplace(w.key, w.print);
             keys.push_back(w.key);
         }
@@ -227,7 +240,7 @@ struct DatasetWriter::Impl {
                     case KeyKind::NodeIndex: {
                         auto mth = Method(k[6]);
                         int l = k[7];
-                        if (l >= g.levelCount || !storedLevel(mth, l)) throw FormatError("stray node index");
+                        if (l >= g.levelCount || !hasNodeIndex(mth, l)) throw FormatError("stray node index");
                         auto nodesRead = decodeNodeIndexRecord(v, vs, mth, l, g.bricks[l]);
                         const auto& want = index[std::size_t(int(mth) * g.levelCount + l)];
                         for (std::size_t i = 0; i < want.size(); ++i)
@@ -255,14 +268,14 @@ struct DatasetWriter::Impl {
         }
         std::size_t wantNodes = 0;
         for (int mth = 0; mth < kMethodCount; ++mth)
-            for (int l = 0; l < g.levelCount; ++l) wantNodes += storedLevel(Method(mth), l) ? 1 : 0;
+            for (int l = 0; l < g.levelCount; ++l) wantNodes += hasNodeIndex(Method(mth), l) ? 1 : 0;
         // Brick keys are unique in the file and each seen one was written: equal counts mean
         // every brick written is there.
         const std::size_t bricksSeen = low.bricks + high.bricks;
-        if (!(low.metaSeen || high.metaSeen) || bricksSeen != nodes.size() ||
+        if (!(low.metaSeen || high.metaSeen) || bricksSeen != written.size() ||
             low.nodeRecords + high.nodeRecords != wantNodes)
             fail("verification found " + std::to_string(bricksSeen) + " bricks of " +
-                 std::to_string(nodes.size()) + " written");
+                 std::to_string(written.size()) + " written");
     }
 
     void commit(DatasetMetadata m) {
@@ -281,7 +294,7 @@ struct DatasetWriter::Impl {
         const LevelGeometry& g = m.geometry;
         for (int mth = 0; mth < kMethodCount; ++mth) {
             for (int l = 0; l < g.levelCount; ++l) {
-                if (!storedLevel(Method(mth), l)) continue;
+                if (!hasNodeIndex(Method(mth), l)) continue;
                 Bytes rec = encodeNodeIndexRecord(Method(mth), l, g.bricks[l],
                                                   index[std::size_t(mth * g.levelCount + l)]);
                 int rc = db->put(nodeIndexDbKey(Method(mth), l), rec.data(), rec.size());
@@ -346,6 +359,7 @@ DatasetWriter::~DatasetWriter() {
 }
 
 void DatasetWriter::putBrick(const Brick& brick) { mImpl->put(brick); }
+void DatasetWriter::putNode(const BrickKey& key, const NodeInfo& node) { mImpl->putNode(key, node); }
 
 void DatasetWriter::commit(DatasetMetadata metadata) {
     try {

@@ -2,6 +2,7 @@
 
 #include <algorithm>
 #include <array>
+#include <vector>
 
 namespace svr::store {
 
@@ -25,35 +26,18 @@ int slot(int ox, int oy, int oz) { return ((oz + 1) * 3 + (oy + 1)) * 3 + (ox + 
 
 } // namespace
 
-std::vector<NodeInfo> linearLevelZeroNodes(const LevelGeometry& geometry,
-                                           const std::vector<NodeInfo>& nearest) {
-    const auto& b = geometry.bricks[0];
-    auto index = [&](std::int64_t x, std::int64_t y, std::int64_t z) {
-        return std::size_t((z * b[1] + y) * b[0] + x);
-    };
-    std::vector<NodeInfo> out(nearest.size());
-    for (std::int64_t z = 0; z < b[2]; ++z)
-        for (std::int64_t y = 0; y < b[1]; ++y)
-            for (std::int64_t x = 0; x < b[0]; ++x) {
-                NodeInfo n;
-                n.flags = NodeInfo::kNodeExists;
-                std::uint16_t lo = 0xffff, hi = 0;
-                bool present = true;
-                for (std::int64_t k = std::max<std::int64_t>(0, z - 1); k <= std::min(b[2] - 1, z + 1); ++k)
-                    for (std::int64_t j = std::max<std::int64_t>(0, y - 1); j <= std::min(b[1] - 1, y + 1); ++j)
-                        for (std::int64_t i = std::max<std::int64_t>(0, x - 1); i <= std::min(b[0] - 1, x + 1); ++i) {
-                            const NodeInfo& m = nearest[index(i, j, k)];
-                            present = present && m.exists();
-                            lo = std::min(lo, m.minValue);
-                            hi = std::max(hi, m.maxValue);
-                        }
-                if (!present) continue; // a damaged index: the brick's read reports it
-                n.minValue = lo;
-                n.maxValue = hi;
-                if (lo == hi) n.flags |= NodeInfo::kNodeUniform;
-                out[index(x, y, z)] = n;
-            }
-    return out;
+NodeInfo linearLevelZeroNode(const Brick& brick) {
+    NodeInfo n;
+    n.flags = NodeInfo::kNodeExists;
+    if (brick.uniform) {
+        n.minValue = n.maxValue = brick.uniformValue;
+    } else {
+        const auto [lo, hi] = std::minmax_element(brick.values.begin(), brick.values.end());
+        n.minValue = *lo;
+        n.maxValue = *hi;
+    }
+    if (n.minValue == n.maxValue) n.flags |= NodeInfo::kNodeUniform;
+    return n;
 }
 
 Brick linearFromNearest(const LevelGeometry& geometry, const BrickKey& key,
@@ -116,6 +100,12 @@ Brick linearFromNearest(const LevelGeometry& geometry, const BrickKey& key,
     const auto [lo, hi] = std::minmax_element(b.values.begin(), b.values.end());
     b.minValue = *lo;
     b.maxValue = *hi;
+    if (b.minValue == b.maxValue) { // neighbours not uniform, but the apron they lend is
+        b.uniform = true;
+        b.uniformValue = b.minValue;
+        b.values.clear();
+        b.values.shrink_to_fit();
+    }
     return b;
 }
 

@@ -75,9 +75,14 @@ std::vector<NodeInfo> decodeNodeIndexRecord(const std::uint8_t* data, std::size_
                                             Method method, int level,
                                             const std::array<std::int64_t, 3>& bricks);
 
-// Whether (method, level) has its own records. Level 0 is the source values, stored once as
-// Nearest level 0: Split level 0 is served from it voxel for voxel, Linear level 0 from it and
-// its neighbours' apron voxels (store/linear_apron.h).
+// Whether (method, level) has its own brick records. Level 0 is the source values, stored once
+// as Nearest level 0: Split level 0 is served from it voxel for voxel, Linear level 0 from it
+// and its neighbours' apron voxels (store/linear_apron.h).
 inline bool storedLevel(Method method, int level) { return level > 0 || method == Method::Nearest; }
+
+// Whether (method, level) has its own node index record: every stored level, and Linear level
+// 0, whose exact ranges (the apron included) the builder records so that empty-space skipping
+// keeps its precision; Split level 0 answers from Nearest's.
+inline bool hasNodeIndex(Method method, int level) { return level > 0 || method != Method::Split; }
 
 } // namespace svr::store

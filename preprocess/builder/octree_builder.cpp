@@ -24,6 +24,7 @@
 #include "core/thread_pool.h"
 #include "octree/level_geometry.h"
 #include "store/brick_store.h"
+#include "store/linear_apron.h"
 #include "store/store_format.h"
 #include "volume/volume_stats.h"
 
@@ -478,10 +479,8 @@ private:
         if (linearRow) methods = {Method::Linear};
         else if (level == 0) methods = {Method::Nearest};
         else methods = {Method::Split, Method::Nearest};
-        methods.erase(std::remove_if(methods.begin(), methods.end(),
-                                     [level](Method m) { return !store::storedLevel(m, level); }),
-                      methods.end());
-        if (methods.empty()) return;
+        // Linear level 0 has no records, only its nodes (store/linear_apron.h).
+        const bool nodesOnly = linearRow && !store::storedLevel(Method::Linear, level);
         const std::int64_t edge = mGeometry.brickEdge, depth = dim(level, 2);
         const std::int64_t apron = linearRow ? 1 : 0;
         RowSlices rows;
@@ -493,14 +492,15 @@ private:
                 else rows.values.push_back(valueWindow(s, level, method).share(zc));
             }
         }
-        mRows.post([this, level, bz, methods, rows = std::move(rows)] {
+        mRows.post([this, level, bz, methods, nodesOnly, rows = std::move(rows)] {
             const std::int64_t bx = mGeometry.bricks[std::size_t(level)][0];
             const std::int64_t by = mGeometry.bricks[std::size_t(level)][1];
             for (Method method : methods)
                 for (std::int64_t index = 0; index < bx * by; ++index) {
                     BrickKey key{method, std::uint8_t(level), std::uint32_t(index % bx),
                                  std::uint32_t(index / bx), std::uint32_t(bz)};
-                    mWriter.putBrick(extractBrick(rows, key));
+                    if (nodesOnly) mWriter.putNode(key, store::linearLevelZeroNode(extractBrick(rows, key)));
+                    else mWriter.putBrick(extractBrick(rows, key));
                 }
         });
     }

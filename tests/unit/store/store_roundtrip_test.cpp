@@ -67,15 +67,6 @@ TEST(StoreRoundTrip, SplitLevelZeroIsServedFromNearest) {
     EXPECT_EQ(checked, 3 * 3 * 2);
 }
 
-// Level-0 voxel (x, y, z) of the volume as the nearest bricks written hold it.
-std::uint16_t sourceVoxel(const TestDataset& t, std::int64_t x, std::int64_t y, std::int64_t z) {
-    const int e = t.metadata.geometry.brickEdge;
-    BrickKey k{Method::Nearest, 0, std::uint32_t(x / e), std::uint32_t(y / e), std::uint32_t(z / e)};
-    const Brick& b = t.bricks.at(k.pack());
-    if (b.uniform) return b.uniformValue;
-    return b.values[std::size_t(((z % e) * e + y % e) * e + x % e)];
-}
-
 TEST(StoreRoundTrip, LinearLevelZeroIsNearestWithTheNeighboursApron) {
     ScratchDir scratch;
     // 33 and 20 are not multiples of 8: the last bricks are partial, so the clamp at the
@@ -113,18 +104,19 @@ TEST(StoreRoundTrip, LinearLevelZeroIsNearestWithTheNeighboursApron) {
                 EXPECT_EQ(b->maxValue, hi);
                 NodeInfo n = store->node(key);
                 EXPECT_TRUE(n.exists());
-                EXPECT_LE(n.minValue, lo) << "the node must bound the apron too";
-                EXPECT_GE(n.maxValue, hi);
-                EXPECT_EQ(n.uniform(), b->uniform);
+                EXPECT_EQ(n.minValue, lo) << "the node is the exact range, apron included";
+                EXPECT_EQ(n.maxValue, hi);
+                EXPECT_EQ(n.uniform(), lo == hi);
+                EXPECT_EQ(b->uniform, lo == hi);
                 ++checked;
             }
     EXPECT_EQ(checked, 3 * 5 * 2);
 }
 
-TEST(StoreRoundTrip, LinearLevelZeroIsUniformOnlyWhenItsNeighbourhoodIs) {
+TEST(StoreRoundTrip, LinearLevelZeroIsUniformWhenItsApronIs) {
     ScratchDir scratch;
     DatasetMetadata m = makeMetadata(makeVolume({24, 8, 8}, 8), 8);
-    auto uniform = [](std::uint32_t x, std::uint16_t value) {
+    auto nearest = [](std::uint32_t x, std::uint16_t value) {
         Brick b;
         b.key = {Method::Nearest, 0, x, 0, 0};
         b.edge = 8;
@@ -132,29 +124,65 @@ TEST(StoreRoundTrip, LinearLevelZeroIsUniformOnlyWhenItsNeighbourhoodIs) {
         b.uniformValue = b.minValue = b.maxValue = value;
         return b;
     };
+    // The third brick is 9 but for its first x column, which is 7 like its neighbour.
+    Brick third;
+    third.key = {Method::Nearest, 0, 2, 0, 0};
+    third.edge = 8;
+    third.values.assign(512, 9);
+    for (int i = 0; i < 512; i += 8) third.values[std::size_t(i)] = 7;
+    auto node = [](std::uint16_t lo, std::uint16_t hi) {
+        NodeInfo n;
+        n.flags = std::uint8_t(NodeInfo::kNodeExists | (lo == hi ? NodeInfo::kNodeUniform : 0));
+        n.minValue = lo;
+        n.maxValue = hi;
+        return n;
+    };
     {
         DatasetWriter w(scratch / "ds", false);
-        w.putBrick(uniform(0, 7));
-        w.putBrick(uniform(1, 7));
-        w.putBrick(uniform(2, 9));
+        w.putBrick(nearest(0, 7));
+        w.putBrick(nearest(1, 7));
+        w.putBrick(third);
+        w.putNode({Method::Linear, 0, 0, 0, 0}, node(7, 7));
+        w.putNode({Method::Linear, 0, 1, 0, 0}, node(7, 7)); // its apron reaches only the 7s
+        w.putNode({Method::Linear, 0, 2, 0, 0}, node(7, 9));
         w.commit(m);
     }
     auto store = BrickStore::open(scratch / "ds");
-    BrickPtr first = store->brick({Method::Linear, 0, 0, 0, 0});
-    EXPECT_TRUE(first->uniform);
-    EXPECT_EQ(first->uniformValue, 7);
-    EXPECT_TRUE(store->node({Method::Linear, 0, 0, 0, 0}).uniform());
-    // The middle brick's apron reaches the 9s of its right neighbour.
-    BrickPtr middle = store->brick({Method::Linear, 0, 1, 0, 0});
-    ASSERT_FALSE(middle->uniform);
-    EXPECT_EQ(middle->values[std::size_t(9 * 10 * 10 + 5 * 10 + 9)], 9);
-    EXPECT_EQ(middle->values[std::size_t(9 * 10 * 10 + 5 * 10 + 8)], 7);
-    EXPECT_EQ(middle->minValue, 7);
-    EXPECT_EQ(middle->maxValue, 9);
-    NodeInfo n = store->node({Method::Linear, 0, 1, 0, 0});
-    EXPECT_FALSE(n.uniform());
-    EXPECT_EQ(n.minValue, 7);
-    EXPECT_EQ(n.maxValue, 9);
+    for (std::uint32_t x : {0u, 1u}) {
+        BrickPtr b = store->brick({Method::Linear, 0, x, 0, 0});
+        EXPECT_TRUE(b->uniform) << x;
+        EXPECT_EQ(b->uniformValue, 7);
+    }
+    BrickPtr last = store->brick({Method::Linear, 0, 2, 0, 0});
+    ASSERT_FALSE(last->uniform);
+    EXPECT_EQ(last->values[std::size_t(5 * 10 * 10 + 5 * 10 + 0)], 7); // the apron: brick 1
+    EXPECT_EQ(last->values[std::size_t(5 * 10 * 10 + 5 * 10 + 2)], 9);
+    EXPECT_EQ(last->values[std::size_t(5 * 10 * 10 + 5 * 10 + 9)], 9); // clamped at the end
+}
+
+TEST(StoreRoundTrip, LinearLevelZeroNodeThatDisagreesIsAnError) {
+    ScratchDir scratch;
+    DatasetMetadata m = makeMetadata(makeVolume({8, 8, 8}, 8), 8);
+    std::mt19937 rng(3);
+    {
+        DatasetWriter w(scratch / "ds", false);
+        w.putBrick(makeBrick({Method::Nearest, 0, 0, 0, 0}, 8, 8, BrickStyle::Random, rng));
+        NodeInfo wrong;
+        wrong.flags = NodeInfo::kNodeExists;
+        wrong.minValue = 0;
+        wrong.maxValue = 1;
+        w.putNode({Method::Linear, 0, 0, 0, 0}, wrong);
+        EXPECT_THROW(w.putNode({Method::Linear, 1, 0, 0, 0}, wrong), Error);
+        EXPECT_THROW(w.putNode({Method::Nearest, 0, 0, 0, 0}, wrong), Error);
+        w.commit(m);
+    }
+    auto store = BrickStore::open(scratch / "ds");
+    try {
+        store->brick({Method::Linear, 0, 0, 0, 0});
+        FAIL() << "no error";
+    } catch (const StoreError& e) {
+        EXPECT_NE(std::string(e.what()).find("disagrees with the node index"), std::string::npos) << e.what();
+    }
 }
 
 TEST(StoreRoundTrip, KeysOutsideTheGeometry) {

@@ -174,8 +174,40 @@ TestDataset writeDataset(const std::string& dir, std::array<std::int64_t, 3> dim
                         t.bricks[key.pack()] = b;
                     }
         }
+    // Linear level 0's nodes: the range over each brick and its one-voxel apron, clamped.
+    auto clamp = [](std::int64_t v, std::int64_t n) { return v < 0 ? 0 : (v >= n ? n - 1 : v); };
+    for (std::uint32_t z = 0; z < g.bricks[0][2]; ++z)
+        for (std::uint32_t y = 0; y < g.bricks[0][1]; ++y)
+            for (std::uint32_t x = 0; x < g.bricks[0][0]; ++x) {
+                NodeInfo n;
+                n.flags = NodeInfo::kNodeExists;
+                std::uint16_t lo = 0xffff, hi = 0;
+                for (int k = 0; k < edge + 2; ++k)
+                    for (int j = 0; j < edge + 2; ++j)
+                        for (int i = 0; i < edge + 2; ++i) {
+                            const std::uint16_t v = sourceVoxel(t, clamp(std::int64_t(x) * edge + i - 1, dims[0]),
+                                                                clamp(std::int64_t(y) * edge + j - 1, dims[1]),
+                                                                clamp(std::int64_t(z) * edge + k - 1, dims[2]));
+                            lo = std::min(lo, v);
+                            hi = std::max(hi, v);
+                        }
+                n.minValue = lo;
+                n.maxValue = hi;
+                if (lo == hi) n.flags |= NodeInfo::kNodeUniform;
+                BrickKey key{Method::Linear, 0, x, y, z};
+                writer.putNode(key, n);
+                t.linearLevelZero[key.pack()] = n;
+            }
     writer.commit(t.metadata);
     return t;
+}
+
+std::uint16_t sourceVoxel(const TestDataset& t, std::int64_t x, std::int64_t y, std::int64_t z) {
+    const int e = t.metadata.geometry.brickEdge;
+    BrickKey k{Method::Nearest, 0, std::uint32_t(x / e), std::uint32_t(y / e), std::uint32_t(z / e)};
+    const Brick& b = t.bricks.at(k.pack());
+    if (b.uniform) return b.uniformValue;
+    return b.values[std::size_t(((z % e) * e + y % e) * e + x % e)];
 }
 
 } // namespace svr::test

@@ -45,12 +45,17 @@ struct TestDataset {
     std::string dir;
     DatasetMetadata metadata;             // as given to commit
     std::map<std::uint64_t, Brick> bricks; // every brick written, by packed key
+    std::map<std::uint64_t, NodeInfo> linearLevelZero; // the nodes put for linear level 0
 };
+
+// Level-0 voxel (x, y, z), inside the volume, as the nearest bricks written hold it.
+std::uint16_t sourceVoxel(const TestDataset& t, std::int64_t x, std::int64_t y, std::int64_t z);
 
 VolumeInfo makeVolume(std::array<std::int64_t, 3> dims, int bits);
 DatasetMetadata makeMetadata(const VolumeInfo& volume, int edge);
 
-// Writes every stored brick (store::storedLevel) of every method and level with a mix of styles.
+// Writes every stored brick (store::storedLevel) of every method and level with a mix of styles,
+// and the exact nodes of linear level 0 (computed here from those bricks, apron included).
 TestDataset writeDataset(const std::string& dir, std::array<std::int64_t, 3> dims, int edge,
                          int bits, unsigned seed, bool overwrite = false);
 
