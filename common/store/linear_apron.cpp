@@ -26,20 +26,6 @@ int slot(int ox, int oy, int oz) { return ((oz + 1) * 3 + (oy + 1)) * 3 + (ox + 
 
 } // namespace
 
-NodeInfo linearLevelZeroNode(const Brick& brick) {
-    NodeInfo n;
-    n.flags = NodeInfo::kNodeExists;
-    if (brick.uniform) {
-        n.minValue = n.maxValue = brick.uniformValue;
-    } else {
-        const auto [lo, hi] = std::minmax_element(brick.values.begin(), brick.values.end());
-        n.minValue = *lo;
-        n.maxValue = *hi;
-    }
-    if (n.minValue == n.maxValue) n.flags |= NodeInfo::kNodeUniform;
-    return n;
-}
-
 Brick linearFromNearest(const LevelGeometry& geometry, const BrickKey& key,
                         const std::function<BrickPtr(const BrickKey&)>& nearestAt) {
     const int edge = geometry.brickEdge;

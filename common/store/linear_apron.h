@@ -1,8 +1,8 @@
 // Linear level 0 is not stored: it is nearest level 0 (the source values) with the one-voxel
 // apron that seamless trilinear sampling needs, taken from the neighbouring bricks. Storing it
 // was a second full copy of the volume (about 45 % of a dataset and a fifth of the build's CPU).
-// Its node index is stored (the exact ranges, apron included, which the builder computes), so
-// empty-space skipping is as precise as with stored bricks.
+// Its node index is stored (the exact ranges, apron included, which the builder computes from
+// its slices), so empty-space skipping is as precise as with stored bricks.
 #pragma once
 
 #include <functional>
@@ -19,9 +19,5 @@ namespace svr::store {
 // included, are equal.
 Brick linearFromNearest(const LevelGeometry& geometry, const BrickKey& key,
                         const std::function<BrickPtr(const BrickKey&)>& nearestAt);
-
-// The node the builder records for linear level-0 brick `brick` (apron 1): its exact range,
-// uniform when the range is one value.
-NodeInfo linearLevelZeroNode(const Brick& brick);
 
 } // namespace svr::store
