@@ -9,6 +9,7 @@
 #include <unordered_map>
 
 #include <db.h>
+#include <fcntl.h>
 #include <unistd.h>
 #include <zlib.h>
 
@@ -78,6 +79,9 @@ struct DatasetWriter::Impl {
     LevelCounts counts[kMethodCount][kMaxLevels];
     std::atomic<std::uint64_t> bytes{0}, bricks{0};
     bool done = false; // committed, or commit failed
+    int writeBack = -1;            // read-only descriptor of bricks.db (startWriteBack)
+    std::uint64_t writeBackAt = 0; // bytes put when write-back was last started
+    static constexpr std::uint64_t kWriteBackBytes = 16ull << 20;
 
     [[noreturn]] void fail(const std::string& message) const { throw Error(name + ": " + message); }
 
@@ -110,6 +114,19 @@ struct DatasetWriter::Impl {
         } catch (const BdbError& e) {
             fail(e.what());
         }
+        // Our own descriptor of the file, only to start its write-back early (below).
+        writeBack = ::open((tmp / kDatabaseFile).c_str(), O_RDONLY | O_CLOEXEC);
+    }
+
+    // Starts the kernel writing the pages Berkeley DB has written so far (asynchronously):
+    // otherwise the fsync at close waited for all of them at once (0.12 s of a 2 s build).
+    void startWriteBack() {
+        if (writeBack >= 0) ::sync_file_range(writeBack, 0, 0, SYNC_FILE_RANGE_WRITE);
+    }
+
+    void closeWriteBack() {
+        if (writeBack >= 0) ::close(writeBack);
+        writeBack = -1;
     }
 
     // A node of a level that has a node index but no brick records (linear level 0).
@@ -144,6 +161,10 @@ struct DatasetWriter::Impl {
         c.uniform += e.node.uniform() ? 1 : 0;
         c.bytes += e.record.size();
         bytes += e.record.size();
+        if (bytes - writeBackAt >= kWriteBackBytes) {
+            writeBackAt = bytes;
+            startWriteBack();
+        }
         ++bricks;
     }
 
@@ -306,6 +327,7 @@ struct DatasetWriter::Impl {
         if (rc != 0) fail("cannot write the metadata: " + db->describe(rc));
         rc = db->close();
         db.reset();
+        closeWriteBack();
         if (rc != 0) fail("cannot close bricks.db: " + std::string(db_strerror(rc)));
         try {
             if (options.verify) verify(m, index);
@@ -327,6 +349,7 @@ struct DatasetWriter::Impl {
             if (db) db->close();
         } catch (...) {
         }
+        closeWriteBack();
         db.reset();
         if (!tmp.empty()) {
             removeTree(tmp);
