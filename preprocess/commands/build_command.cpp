@@ -1,4 +1,6 @@
 // svr-preprocess build INPUT -o DATASET_DIR: the split-voxel octree database of a volume.
+#include <malloc.h>
+
 #include <cstdio>
 #include <cstring>
 #include <filesystem>
@@ -27,11 +29,12 @@ const char* kBuildHelp =
     "  --quiet               no progress bar\n"
     "Input options (raw files, kind and unit overrides):\n";
 
+// Decimal units (MB = 10^6 bytes), as the MB/s figure is.
 std::string humanBytes(std::uint64_t bytes) {
     char text[64];
-    if (bytes >= (1ull << 30)) std::snprintf(text, sizeof text, "%.2f GB", double(bytes) / double(1ull << 30));
-    else if (bytes >= (1ull << 20)) std::snprintf(text, sizeof text, "%.1f MB", double(bytes) / double(1ull << 20));
-    else std::snprintf(text, sizeof text, "%.1f KB", double(bytes) / 1024.0);
+    if (bytes >= 1000000000ull) std::snprintf(text, sizeof text, "%.2f GB", double(bytes) / 1e9);
+    else if (bytes >= 1000000ull) std::snprintf(text, sizeof text, "%.1f MB", double(bytes) / 1e6);
+    else std::snprintf(text, sizeof text, "%.1f KB", double(bytes) / 1e3);
     return text;
 }
 
@@ -69,6 +72,11 @@ int buildCommand(int argc, const char* const* argv) {
     options.showProgress = !parsed.flag("quiet");
     options.sourceName = input;
 
+    // The builder allocates and frees slices and bricks of a few hundred KB all the time; with
+    // glibc's defaults freed memory went back to the kernel and every reuse faulted its pages in
+    // again (measured: 39 k page faults, 2.30 s; kept: 29 k, 2.18 s on the CT phantom).
+    mallopt(M_MMAP_THRESHOLD, 256 << 20);
+    mallopt(M_TRIM_THRESHOLD, 1 << 30);
     VolumeSourcePtr source = openInput(input, parsed);
     // Like mkdir -p for the folder that will hold the dataset; the dataset itself is atomic.
     std::filesystem::path parent = std::filesystem::absolute(output).parent_path();
