@@ -11,8 +11,8 @@
 #include <db.h>
 #include <fcntl.h>
 #include <unistd.h>
-#include <zlib.h>
 
+#include "core/hash.h"
 #include "store/bdb_database.h"
 #include "store/brick_codec.h"
 #include "store/brick_store.h"
@@ -29,16 +29,15 @@ namespace {
 std::mutex gActiveMutex;
 std::set<std::string> gActive;
 
-// What the read-back compares a brick record with: its length and a CRC of all its bytes.
+// What the read-back compares a brick record with: its length and a 64-bit hash of all its
+// bytes (core/hash.h; zlib's crc32 here was 2 % of a build, half of it in the commit).
 struct RecordPrint {
     std::size_t size = 0;
-    std::uint32_t crc = 0;
-    bool operator==(const RecordPrint& o) const { return size == o.size && crc == o.crc; }
+    std::uint64_t hash = 0;
+    bool operator==(const RecordPrint& o) const { return size == o.size && hash == o.hash; }
 };
 
-RecordPrint printOf(const std::uint8_t* data, std::size_t size) {
-    return {size, std::uint32_t(crc32_z(0, data, size))};
-}
+RecordPrint printOf(const std::uint8_t* data, std::size_t size) { return {size, hashBytes(data, size)}; }
 
 struct WrittenBrick {
     std::uint64_t key;
@@ -212,7 +211,7 @@ struct DatasetWriter::Impl {
 
     // Reads the whole file back (Berkeley DB checks every page's checksum) with two cursors in
     // parallel, each over half of the keys: every brick record must be byte for byte the record
-    // written (its length and a CRC of all its bytes, taken at put), the node index and
+    // written (its length and a hash of all its bytes, taken at put), the node index and
     // metadata must decode to what was written, and nothing may be missing or extra. Decoding
     // every brick again proved nothing more than the byte comparison (the encoder's output is
     // what the readers decode, and decodeBrick is tested on its own) and cost a sixth of the

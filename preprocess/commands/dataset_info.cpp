@@ -22,13 +22,18 @@ nlohmann::json accuracyJson(BrickStore& store, const std::string& sourcePath, co
     auto rows = measureAccuracy(store, *source, stride, 0, !args.flag("quiet"));
     const bool label = store.volume().kind == VolumeKind::Label;
     nlohmann::json out = nlohmann::json::array();
-    std::fprintf(stderr, "%-6s %-8s %14s %14s\n", "level", "method", label ? "misclassified" : "rmse",
-                 label ? "" : "differs");
+    if (label)
+        std::fprintf(stderr, "%-6s %-8s %14s %14s %14s\n", "level", "method", "misclassified",
+                     "fg lost", "fg gained");
+    else
+        std::fprintf(stderr, "%-6s %-8s %14s %14s\n", "level", "method", "rmse", "differs");
     for (const auto& r : rows) {
         out.push_back({{"level", r.level}, {"method", toString(r.method)}, {"samples", r.samples},
-                       {"rmse", r.rmse}, {"misclassified", r.misclassified}});
+                       {"rmse", r.rmse}, {"misclassified", r.misclassified},
+                       {"foregroundLost", r.foregroundLost}, {"foregroundGained", r.foregroundGained}});
         if (label)
-            std::fprintf(stderr, "%-6d %-8s %13.4f%%\n", r.level, toString(r.method), 100.0 * r.misclassified);
+            std::fprintf(stderr, "%-6d %-8s %13.4f%% %13.4f%% %13.4f%%\n", r.level, toString(r.method),
+                         100.0 * r.misclassified, 100.0 * r.foregroundLost, 100.0 * r.foregroundGained);
         else
             std::fprintf(stderr, "%-6d %-8s %14.3f %13.2f%%\n", r.level, toString(r.method), r.rmse,
                          100.0 * r.misclassified);
