@@ -28,35 +28,45 @@ void ThreadPool::parallelFor(std::int64_t count, const std::function<void(std::i
         mCount = count;
         mChunk = chunk;
         mNext = 0;
+        mRemaining = count;
         mError = nullptr;
         ++mGeneration;
-        mBusy = unsigned(mWorkers.size());
     }
     mWake.notify_all();
     runChunks();
+    // Wait for the items, not for the workers: a worker that wakes after the caller took every
+    // chunk has nothing to do, and waiting for it to be scheduled (behind the builder's reader
+    // and row writer on two cores) was most of the callers' waiting.
     std::unique_lock<std::mutex> lock(mMutex);
-    mDone.wait(lock, [this] { return mBusy == 0; });
+    mDone.wait(lock, [this] { return mRemaining == 0; });
     mItem = nullptr;
     if (mError) std::rethrow_exception(mError);
 }
 
 void ThreadPool::runChunks() {
+    std::unique_lock<std::mutex> lock(mMutex);
     for (;;) {
-        std::int64_t begin;
-        {
-            std::lock_guard<std::mutex> lock(mMutex);
-            if (mNext >= mCount || mError) return;
-            begin = mNext;
-            mNext = std::min(mCount, mNext + mChunk);
-        }
-        std::int64_t end = std::min(mCount, begin + mChunk);
-        try {
-            for (std::int64_t i = begin; i < end; ++i) (*mItem)(i);
-        } catch (...) {
-            std::lock_guard<std::mutex> lock(mMutex);
-            if (!mError) mError = std::current_exception();
+        if (mNext >= mCount) return;
+        if (mError) { // the rest is abandoned: count it as done
+            mRemaining -= mCount - mNext;
+            mNext = mCount;
+            if (mRemaining == 0) mDone.notify_all();
             return;
         }
+        const std::int64_t begin = mNext, end = std::min(mCount, mNext + mChunk);
+        mNext = end;
+        const std::function<void(std::int64_t)>& item = *mItem;
+        lock.unlock();
+        std::exception_ptr error;
+        try {
+            for (std::int64_t i = begin; i < end; ++i) item(i);
+        } catch (...) {
+            error = std::current_exception();
+        }
+        lock.lock();
+        if (error && !mError) mError = error;
+        mRemaining -= end - begin;
+        if (mRemaining == 0) mDone.notify_all();
     }
 }
 
@@ -70,10 +80,6 @@ void ThreadPool::workerLoop() {
             seen = mGeneration;
         }
         runChunks();
-        {
-            std::lock_guard<std::mutex> lock(mMutex);
-            if (--mBusy == 0) mDone.notify_all();
-        }
     }
 }
 

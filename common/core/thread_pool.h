@@ -38,8 +38,8 @@ private:
     const std::function<void(std::int64_t)>* mItem = nullptr;
     std::int64_t mCount = 0;
     std::int64_t mChunk = 1;
-    std::int64_t mNext = 0;
-    unsigned mBusy = 0;
+    std::int64_t mNext = 0;      // first item not yet claimed
+    std::int64_t mRemaining = 0; // items claimed or not whose call has not returned
     std::uint64_t mGeneration = 0;
     bool mStop = false;
     std::exception_ptr mError;
