@@ -6,18 +6,14 @@
 #include <chrono>
 #include <cmath>
 #include <filesystem>
-#include <condition_variable>
-#include <deque>
-#include <functional>
 #include <future>
-#include <mutex>
-#include <thread>
 #include <map>
 #include <memory>
 #include <vector>
 
 #include "builder/downsample.h"
 #include "builder/downsample_rows.h"
+#include "builder/ordered_job_thread.h"
 #include "builder/split_fit.h"
 #include "core/error.h"
 #include "core/progress.h"
@@ -147,74 +143,6 @@ struct RowSlices {
     std::int64_t firstZ = 0;
     std::vector<SlicePtr<SplitVoxel>> split;
     std::vector<SlicePtr<std::uint16_t>> values;
-};
-
-// One thread that runs posted jobs in order. post() waits while `maxPending` jobs are queued
-// (the queued rows' slices are memory the estimate counts); after a job fails the rest are
-// dropped and finish() or the next post() rethrows the failure.
-class RowWriter {
-public:
-    explicit RowWriter(std::size_t maxPending) : mMaxPending(maxPending), mThread([this] { run(); }) {}
-    ~RowWriter() {
-        {
-            std::lock_guard<std::mutex> lock(mMutex);
-            mStop = true;
-            mJobs.clear();
-        }
-        mWake.notify_all();
-        mThread.join();
-    }
-    RowWriter(const RowWriter&) = delete;
-    RowWriter& operator=(const RowWriter&) = delete;
-
-    void post(std::function<void()> job) {
-        std::unique_lock<std::mutex> lock(mMutex);
-        mRoom.wait(lock, [this] { return mJobs.size() < mMaxPending || mError; });
-        if (mError) std::rethrow_exception(mError);
-        mJobs.push_back(std::move(job));
-        mWake.notify_all();
-    }
-
-    void finish() {
-        std::unique_lock<std::mutex> lock(mMutex);
-        mRoom.wait(lock, [this] { return (mJobs.empty() && !mBusy) || mError; });
-        if (mError) std::rethrow_exception(mError);
-    }
-
-private:
-    void run() {
-        std::unique_lock<std::mutex> lock(mMutex);
-        for (;;) {
-            mWake.wait(lock, [this] { return mStop || !mJobs.empty(); });
-            if (mStop) return;
-            std::function<void()> job = std::move(mJobs.front());
-            mJobs.pop_front();
-            mBusy = true;
-            lock.unlock();
-            std::exception_ptr error;
-            try {
-                job();
-            } catch (...) {
-                error = std::current_exception();
-            }
-            job = nullptr; // release the row's slices before waking the pipeline
-            lock.lock();
-            mBusy = false;
-            if (error && !mError) {
-                mError = error;
-                mJobs.clear();
-            }
-            mRoom.notify_all();
-        }
-    }
-
-    const std::size_t mMaxPending;
-    std::mutex mMutex;
-    std::condition_variable mWake, mRoom;
-    std::deque<std::function<void()>> mJobs;
-    bool mBusy = false, mStop = false;
-    std::exception_ptr mError;
-    std::thread mThread;
 };
 
 struct LevelStats {
@@ -627,7 +555,7 @@ private:
     std::vector<Stage> mStages;
     std::vector<LevelStats> mStats;
     std::map<std::int64_t, std::vector<ValueRange>> mCoreRanges; // the row writer's only
-    RowWriter mRows; // last: destroyed (joined) first, while the rest is still alive
+    OrderedJobThread mRows; // last: destroyed (joined) first, while the rest is still alive
 };
 
 std::uint64_t peakResidentBytes() {
