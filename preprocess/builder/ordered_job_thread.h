@@ -28,7 +28,7 @@ public:
         mThread.join();
     }
     OrderedJobThread(const OrderedJobThread&) = delete;
-    RowWriter& operator=(const OrderedJobThread&) = delete;
+    OrderedJobThread& operator=(const OrderedJobThread&) = delete;
 
     void post(std::function<void()> job) {
         std::unique_lock<std::mutex> lock(mMutex);
