@@ -13,7 +13,7 @@
 
 #include "builder/downsample.h"
 #include "builder/downsample_rows.h"
-#include "builder/ordered_job_thread.h"
+#include "builder/job_thread.h"
 #include "builder/split_fit.h"
 #include "core/error.h"
 #include "core/progress.h"
@@ -132,10 +132,6 @@ std::uint16_t voxelLow(const SplitVoxel& v) { return std::min(v.front, v.back); 
 template <>
 std::uint16_t voxelHigh(const SplitVoxel& v) { return std::max(v.front, v.back); }
 
-
-struct ValueRange {
-    std::uint16_t lo, hi;
-};
 
 // The slices one brick row reads (z from firstZ, clamped copies at the volume's ends), held
 // by the row's job so that the pipeline may drop them from its windows meanwhile.
@@ -423,74 +419,36 @@ private:
                 else rows.values.push_back(valueWindow(s, level, method).share(zc));
             }
         }
-        mRows.post([this, level, bz, linearRow, methods, nodesOnly, rows = std::move(rows)] {
+        mRows.post([this, level, bz, methods, nodesOnly, rows = std::move(rows)] {
             const std::int64_t bx = mGeometry.bricks[std::size_t(level)][0];
             const std::int64_t by = mGeometry.bricks[std::size_t(level)][1];
-            // Level 0's nearest rows keep each brick's range for the linear nodes of the same
-            // row, which come one slice later (jobs run in order on one thread).
-            std::vector<ValueRange>* coreRanges = nullptr;
-            if (level == 0 && !linearRow) coreRanges = &mCoreRanges[bz];
             for (Method method : methods)
                 for (std::int64_t index = 0; index < bx * by; ++index) {
                     BrickKey key{method, std::uint8_t(level), std::uint32_t(index % bx),
                                  std::uint32_t(index / bx), std::uint32_t(bz)};
-                    if (nodesOnly) {
-                        mWriter.putNode(key, linearLevelZeroNode(rows, key, mCoreRanges.at(bz)[std::size_t(index)]));
-                        continue;
-                    }
-                    Brick brick = extractBrick(rows, key);
-                    if (coreRanges) coreRanges->push_back(rangeOf(brick.values));
-                    mWriter.putBrick(brick);
+                    if (nodesOnly) mWriter.putNode(key, linearLevelZeroNode(rows, key));
+                    else mWriter.putBrick(extractBrick(rows, key));
                 }
-            if (nodesOnly) mCoreRanges.erase(bz);
         });
     }
 
-    static ValueRange rangeOf(const std::vector<std::uint16_t>& values) {
+    // The node of linear level-0 brick `key`: the range of its voxels and its one-voxel apron,
+    // read from the row's slices (clamped at the volume's border) without copying them.
+    NodeInfo linearLevelZeroNode(const RowSlices& rows, const BrickKey& key) const {
+        const std::int64_t w = dim(0, 0), h = dim(0, 1), s = mGeometry.brickEdge + 2;
+        const std::int64_t x0 = std::int64_t(key.x) * mGeometry.brickEdge - 1;
+        const std::int64_t y0 = std::int64_t(key.y) * mGeometry.brickEdge - 1;
+        // The run of x inside the volume; the clamped ends repeat its first and last voxel.
+        const std::int64_t xa = std::max<std::int64_t>(0, x0), xb = std::min(w, x0 + s);
         std::uint16_t lo = 0xffff, hi = 0;
-        for (std::uint16_t v : values) { // min/max values, not iterators: this vectorises
-            lo = std::min(lo, v);
-            hi = std::max(hi, v);
-        }
-        return {lo, hi};
-    }
-
-    // The node of linear level-0 brick `key`: its own voxels' range (kept by its nearest row)
-    // and that of its one-voxel apron shell, read from the row's slices (apron 1, clamped).
-    NodeInfo linearLevelZeroNode(const RowSlices& rows, const BrickKey& key, ValueRange core) const {
-        const std::int64_t w = dim(0, 0), h = dim(0, 1), e = mGeometry.brickEdge, s = e + 2;
-        const std::int64_t x0 = std::int64_t(key.x) * e - 1, y0 = std::int64_t(key.y) * e - 1;
-        std::uint16_t lo = core.lo, hi = core.hi;
-        auto take = [&](const std::uint16_t* plane, std::int64_t i, std::int64_t j) {
-            const std::uint16_t v = plane[clampIndex(y0 + j, h) * w + clampIndex(x0 + i, w)];
-            lo = std::min(lo, v);
-            hi = std::max(hi, v);
-        };
-        const bool inside = x0 >= 0 && y0 >= 0 && x0 + s <= w && y0 + s <= h;
         for (std::int64_t k = 0; k < s; ++k) {
             const std::uint16_t* plane = rows.values[std::size_t(k)]->data();
-            if ((k == 0 || k == s - 1) && inside) { // the whole face, row by row
-                for (std::int64_t j = 0; j < s; ++j) {
-                    const std::uint16_t* row = plane + (y0 + j) * w + x0;
-                    for (std::int64_t i = 0; i < s; ++i) {
-                        lo = std::min(lo, row[i]);
-                        hi = std::max(hi, row[i]);
-                    }
+            for (std::int64_t j = 0; j < s; ++j) {
+                const std::uint16_t* row = plane + clampIndex(y0 + j, h) * w;
+                for (std::int64_t x = xa; x < xb; ++x) { // vectorises
+                    lo = std::min(lo, row[x]);
+                    hi = std::max(hi, row[x]);
                 }
-                continue;
-            }
-            if (k == 0 || k == s - 1) {
-                for (std::int64_t j = 0; j < s; ++j)
-                    for (std::int64_t i = 0; i < s; ++i) take(plane, i, j);
-                continue;
-            }
-            for (std::int64_t i = 0; i < s; ++i) {
-                take(plane, i, 0);
-                take(plane, i, s - 1);
-            }
-            for (std::int64_t j = 1; j + 1 < s; ++j) {
-                take(plane, 0, j);
-                take(plane, s - 1, j);
             }
         }
         NodeInfo n;
@@ -554,8 +512,7 @@ private:
     ThreadPool& mPool;
     std::vector<Stage> mStages;
     std::vector<LevelStats> mStats;
-    std::map<std::int64_t, std::vector<ValueRange>> mCoreRanges; // the row writer's only
-    OrderedJobThread mRows; // last: destroyed (joined) first, while the rest is still alive
+    JobThread mRows; // last: destroyed (joined) first, while the rest is still alive
 };
 
 std::uint64_t peakResidentBytes() {

@@ -1,5 +1,5 @@
-// One thread that runs posted jobs in order, with a bounded queue: the builder's row writer
-// (brick rows cut, compressed and stored while the pipeline fits the next slices).
+// A thread that runs posted jobs, with a bounded queue: the builder's row writer (brick rows
+// cut, compressed and stored while the pipeline fits the next slices).
 #pragma once
 
 #include <condition_variable>
@@ -12,13 +12,16 @@
 
 namespace svr {
 
-// post() waits while `maxPending` jobs are queued (what queued jobs hold is memory the caller
-// must count); after a job fails the rest are dropped and finish() or the next post() rethrows
-// the failure. The destructor drops what is queued and joins.
-class OrderedJobThread {
+// Jobs start in the order posted. When `maxPending` are queued, post() runs the oldest on the
+// caller's thread instead of waiting for the thread (measured: the pipeline waited 0.3 s of a
+// 2.1 s build for the row writer), so two may run at once: jobs must not depend on each other.
+// What queued jobs hold is memory the caller must count. After a job on the thread fails the
+// rest are dropped and finish() or the next post() rethrows the failure; one the caller runs
+// throws from post(). The destructor drops what is queued and joins.
+class JobThread {
 public:
-    explicit OrderedJobThread(std::size_t maxPending) : mMaxPending(maxPending), mThread([this] { run(); }) {}
-    ~OrderedJobThread() {
+    explicit JobThread(std::size_t maxPending) : mMaxPending(maxPending), mThread([this] { run(); }) {}
+    ~JobThread() {
         {
             std::lock_guard<std::mutex> lock(mMutex);
             mStop = true;
@@ -27,19 +30,35 @@ public:
         mWake.notify_all();
         mThread.join();
     }
-    OrderedJobThread(const OrderedJobThread&) = delete;
-    OrderedJobThread& operator=(const OrderedJobThread&) = delete;
+    JobThread(const JobThread&) = delete;
+    JobThread& operator=(const JobThread&) = delete;
 
     void post(std::function<void()> job) {
         std::unique_lock<std::mutex> lock(mMutex);
-        mRoom.wait(lock, [this] { return mJobs.size() < mMaxPending || mError; });
+        while (mJobs.size() >= mMaxPending && !mError) {
+            std::function<void()> oldest = std::move(mJobs.front());
+            mJobs.pop_front();
+            lock.unlock();
+            oldest();
+            oldest = nullptr; // what it held goes before the next one starts
+            lock.lock();
+        }
         if (mError) std::rethrow_exception(mError);
         mJobs.push_back(std::move(job));
         mWake.notify_all();
     }
 
+    // Runs what is still queued on the caller's thread too, then waits for the thread's job.
     void finish() {
         std::unique_lock<std::mutex> lock(mMutex);
+        while (!mJobs.empty() && !mError) {
+            std::function<void()> oldest = std::move(mJobs.front());
+            mJobs.pop_front();
+            lock.unlock();
+            oldest();
+            oldest = nullptr;
+            lock.lock();
+        }
         mRoom.wait(lock, [this] { return (mJobs.empty() && !mBusy) || mError; });
         if (mError) std::rethrow_exception(mError);
     }
