@@ -8,13 +8,11 @@
 
 namespace svr {
 
-// A sorting network's first part: 19 compare-exchanges sort all 8, the lower median is v[3].
-// (nth_element costs several times more, and the builder calls this for every coarse voxel.)
-inline std::uint16_t medianOf8(const std::uint16_t* children) {
-    std::uint16_t v[8];
-    std::copy(children, children + 8, v);
-    auto cx = [&v](int a, int b) {
-        std::uint16_t lo = std::min(v[a], v[b]), hi = std::max(v[a], v[b]);
+// A sorting network: 19 compare-exchanges sort all 8 in place (branch-free, so a loop of these
+// over a row vectorises: downsample_rows.cpp).
+inline void sortEight(std::uint16_t v[8]) {
+    auto cx = [v](int a, int b) {
+        const std::uint16_t lo = std::min(v[a], v[b]), hi = std::max(v[a], v[b]);
         v[a] = lo;
         v[b] = hi;
     };
@@ -24,6 +22,14 @@ inline std::uint16_t medianOf8(const std::uint16_t* children) {
     cx(2, 4); cx(3, 5);
     cx(1, 4); cx(3, 6);
     cx(1, 2); cx(3, 4); cx(5, 6);
+}
+
+// The lower median of the 8 children, v[3] once sorted. (nth_element costs several times more,
+// and the builder calls this for every coarse voxel.)
+inline std::uint16_t medianOf8(const std::uint16_t* children) {
+    std::uint16_t v[8];
+    std::copy(children, children + 8, v);
+    sortEight(v);
     return v[3];
 }
 

@@ -20,8 +20,8 @@ void childrenOf(const ChildRows& in, std::int64_t x2, std::uint16_t out[8]) {
 // Parents whose two children in x both lie inside the row: [0, width / 2).
 std::int64_t innerParents(const ChildRows& in) { return in.width / 2; }
 
-// One loop over the inner parents without branches, so the compiler vectorises it; the
-// sorting network is medianOf8's.
+// One loop over the inner parents without branches, so the compiler vectorises it (the
+// sorting network is medianOf8's).
 __attribute__((target_clones("avx2", "default")))
 void medianInner(const std::uint16_t* __restrict r0, const std::uint16_t* __restrict r1,
                  const std::uint16_t* __restrict r2, const std::uint16_t* __restrict r3,
@@ -29,17 +29,7 @@ void medianInner(const std::uint16_t* __restrict r0, const std::uint16_t* __rest
     for (std::int64_t i = 0; i < n; ++i) {
         std::uint16_t v[8] = {r0[2 * i], r0[2 * i + 1], r1[2 * i], r1[2 * i + 1],
                               r2[2 * i], r2[2 * i + 1], r3[2 * i], r3[2 * i + 1]};
-        auto cx = [&v](int a, int b) {
-            const std::uint16_t lo = std::min(v[a], v[b]), hi = std::max(v[a], v[b]);
-            v[a] = lo;
-            v[b] = hi;
-        };
-        cx(0, 2); cx(1, 3); cx(4, 6); cx(5, 7);
-        cx(0, 4); cx(1, 5); cx(2, 6); cx(3, 7);
-        cx(0, 1); cx(2, 3); cx(4, 5); cx(6, 7);
-        cx(2, 4); cx(3, 5);
-        cx(1, 4); cx(3, 6);
-        cx(1, 2); cx(3, 4); cx(5, 6);
+        sortEight(v);
         out[i] = v[3];
     }
 }
