@@ -133,10 +133,9 @@ template <>
 std::uint16_t voxelHigh(const SplitVoxel& v) { return std::max(v.front, v.back); }
 
 
-// The slices one brick row reads (z from firstZ, clamped copies at the volume's ends), held
-// by the row's job so that the pipeline may drop them from its windows meanwhile.
+// The slices one brick row reads, in z order from its first (apron included; clamped copies
+// at the volume's ends), held by the row's job so the pipeline may drop them meanwhile.
 struct RowSlices {
-    std::int64_t firstZ = 0;
     std::vector<SlicePtr<SplitVoxel>> split;
     std::vector<SlicePtr<std::uint16_t>> values;
 };
@@ -411,8 +410,7 @@ private:
         const std::int64_t edge = mGeometry.brickEdge, depth = dim(level, 2);
         const std::int64_t apron = linearRow ? 1 : 0;
         RowSlices rows;
-        rows.firstZ = bz * edge - apron;
-        for (std::int64_t z = rows.firstZ; z < (bz + 1) * edge + apron; ++z) {
+        for (std::int64_t z = bz * edge - apron; z < (bz + 1) * edge + apron; ++z) {
             const std::int64_t zc = clampIndex(z, depth);
             for (Method method : methods) {
                 if (method == Method::Split) rows.split.push_back(s.split.share(zc));
