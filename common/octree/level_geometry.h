@@ -25,6 +25,13 @@ struct LevelGeometry {
     std::int64_t brickCount(int level) const {
         return bricks[level][0] * bricks[level][1] * bricks[level][2];
     }
+    // The same levels (the arrays past levelCount are not compared).
+    bool sameAs(const LevelGeometry& o) const {
+        if (brickEdge != o.brickEdge || levelCount != o.levelCount) return false;
+        for (int l = 0; l < levelCount; ++l)
+            if (voxels[l] != o.voxels[l] || bricks[l] != o.bricks[l]) return false;
+        return true;
+    }
     bool contains(int level, std::int64_t x, std::int64_t y, std::int64_t z) const {
         return level >= 0 && level < levelCount && x >= 0 && y >= 0 && z >= 0 &&
                x < bricks[level][0] && y < bricks[level][1] && z < bricks[level][2];

@@ -19,13 +19,6 @@ using namespace store;
 
 namespace {
 
-bool sameGeometry(const LevelGeometry& a, const LevelGeometry& b) {
-    if (a.brickEdge != b.brickEdge || a.levelCount != b.levelCount) return false;
-    for (int l = 0; l < a.levelCount; ++l)
-        if (a.voxels[l] != b.voxels[l] || a.bricks[l] != b.bricks[l]) return false;
-    return true;
-}
-
 std::size_t brickBytes(const Brick& b) { return sizeof(Brick) + b.payloadBytes(); }
 
 } // namespace
@@ -87,7 +80,7 @@ struct BrickStore::Impl {
         } catch (const Error& e) {
             throw StoreError(e.what());
         }
-        if (!sameGeometry(g, makeLevelGeometry(metadata.volume.dims, g.brickEdge)))
+        if (!g.sameAs(makeLevelGeometry(metadata.volume.dims, g.brickEdge)))
             fail("metadata geometry does not match the volume's dimensions");
         if (int(metadata.levels.size()) != g.levelCount)
             fail("metadata has " + std::to_string(metadata.levels.size()) + " level summaries for " +

@@ -51,13 +51,6 @@ struct LevelCounts {
     std::uint64_t bytes = 0;
 };
 
-bool sameGeometry(const LevelGeometry& a, const LevelGeometry& b) {
-    if (a.brickEdge != b.brickEdge || a.levelCount != b.levelCount) return false;
-    for (int l = 0; l < a.levelCount; ++l)
-        if (a.voxels[l] != b.voxels[l] || a.bricks[l] != b.bricks[l]) return false;
-    return true;
-}
-
 bool sameNode(const NodeInfo& a, const NodeInfo& b) {
     return a.flags == b.flags && a.minValue == b.minValue && a.maxValue == b.maxValue &&
            a.splitPercent == b.splitPercent;
@@ -304,7 +297,7 @@ struct DatasetWriter::Impl {
         done = true;
         m.formatVersion = kFormatVersion;
         validate(m.volume, name);
-        if (!sameGeometry(m.geometry, makeLevelGeometry(m.volume.dims, m.geometry.brickEdge)))
+        if (!m.geometry.sameAs(makeLevelGeometry(m.volume.dims, m.geometry.brickEdge)))
             fail("metadata geometry does not match the volume's dimensions and brick edge");
         for (int edge : edges)
             if (edge != m.geometry.brickEdge)

@@ -320,23 +320,9 @@ private:
                     (*split)[o] = makeUniformVoxel(lo);
                     continue;
                 }
-                if (flat) { // uniform children: the footprint mean, as fitSplitVoxel would give
-                    bool allUniform = true;
-                    std::uint32_t sum = 4;
-                    for (int c = 0; c < 8 && allUniform; ++c) {
-                        std::int64_t x = clampIndex(2 * x2 + (c & 1), w);
-                        std::int64_t y = clampIndex(2 * y2 + ((c >> 1) & 1), h);
-                        const SplitVoxel& child = splits[2 + (c >> 2)][y * w + x];
-                        allUniform = child.uniform();
-                        sum += child.front;
-                    }
-                    if (allUniform) {
-                        (*split)[o] = makeUniformVoxel(std::uint16_t(sum / 8));
-                        continue;
-                    }
-                }
                 // Most windows that reach the threshold hold an interface outside the
-                // footprint: decided from the 8 children, without gathering the window.
+                // footprint: decided from the 8 children, without gathering the window (a
+                // flat window of uniform children, at levels >= 1, is decided here too).
                 SplitVoxel children[8];
                 for (int c = 0; c < 8; ++c) {
                     std::int64_t x = clampIndex(2 * x2 + (c & 1), w);

@@ -395,6 +395,15 @@ float sweepOffset(const float* proj, const float* gain, int count, float range) 
     return (0.5f * float(runStart + runEnd) + 0.5f) / scale - range;
 }
 
+// One side's mean from its weight and weighted sum in the footprint, else in the whole window;
+// with neither, `mean` keeps its previous value.
+inline void sideMean(float footW, float footWV, float windowW, float windowWV, float& mean) {
+    if (footW > 0.f)
+        mean = footWV / footW;
+    else if (windowW > 0.f)
+        mean = windowWV / windowW;
+}
+
 // Means of the footprint samples wholly on each side of the plane (a child cube the plane
 // crosses holds a mix); falls back to the whole window, then keeps the previous value.
 void sideMeans(const Samples& s, const float* proj, float d, float cellHalf, float& front,
@@ -414,16 +423,8 @@ void sideMeans(const Samples& s, const float* proj, float d, float cellHalf, flo
         bw += wb * foot;
         bwv += wb * foot * v;
     }
-    const float footFront = sum8(fw), footBack = sum8(bw);
-    const float winFront = sum8(wfw), winBack = sum8(wbw);
-    if (footFront > 0.f)
-        front = sum8(fwv) / footFront;
-    else if (winFront > 0.f)
-        front = sum8(wfwv) / winFront;
-    if (footBack > 0.f)
-        back = sum8(bwv) / footBack;
-    else if (winBack > 0.f)
-        back = sum8(wbwv) / winBack;
+    sideMean(sum8(fw), sum8(fwv), sum8(wfw), sum8(wfwv), front);
+    sideMean(sum8(bw), sum8(bwv), sum8(wbw), sum8(wbwv), back);
 }
 
 // The same on the grid, where every sample is a whole cell and the footprint is one block.
@@ -447,16 +448,8 @@ void gridSideMeans(const Samples& s, Vec3 n, float d, float& front, float& back)
             footBwv = wb * v;
         }
     }
-    const float footFront = sum8(footFw), footBack = sum8(footBw);
-    const float winFront = sum8(fw), winBack = sum8(bw);
-    if (footFront > 0.f)
-        front = sum8(footFwv) / footFront;
-    else if (winFront > 0.f)
-        front = sum8(fwv) / winFront;
-    if (footBack > 0.f)
-        back = sum8(footBwv) / footBack;
-    else if (winBack > 0.f)
-        back = sum8(bwv) / winBack;
+    sideMean(sum8(footFw), sum8(footFwv), sum8(fw), sum8(fwv), front);
+    sideMean(sum8(footBw), sum8(footBwv), sum8(bw), sum8(bwv), back);
 }
 
 // At most 0.1 (radian or child side) per step: the model is only locally linear.

@@ -71,6 +71,11 @@ int run(int argc, char** argv) {
     std::printf("%-10s %9.3f %9.1f %9s %9s %10s %10s\n", "read only", readSeconds, mb / readSeconds,
                 "", "", "", "");
     std::vector<double> walls;
+    auto row = [&](int run, double wall, double cpu, double commit, double peakMB, double datasetMB) {
+        walls.push_back(wall);
+        std::printf("%-10d %9.3f %9.1f %9.2f %9.3f %10.0f %10.1f\n", run, wall, mb / wall, cpu,
+                    commit, peakMB, datasetMB);
+    };
     for (int r = 0; r < runs; ++r) {
         fs::remove_all(dir);
         if (!tool.empty()) { // a fresh process, as a user runs it
@@ -91,9 +96,7 @@ int run(int argc, char** argv) {
             if (at != std::string::npos) commit = std::atof(out.c_str() + at + 7);
             const auto pk = out.find("peak memory ");
             if (pk != std::string::npos) peak = std::atof(out.c_str() + pk + 12);
-            walls.push_back(wall);
-            std::printf("%-10d %9.3f %9.1f %9.2f %9.3f %10.0f %10.1f\n", r + 1, wall, mb / wall, cpu,
-                        commit, peak, double(datasetDiskBytes(dir)) / 1e6);
+            row(r + 1, wall, cpu, commit, peak, double(datasetDiskBytes(dir)) / 1e6);
             continue;
         }
         BuildOptions options;
@@ -103,10 +106,8 @@ int run(int argc, char** argv) {
         const double cpu0 = cpuSeconds();
         BuildReport report = buildDataset(*source, dir, options);
         const double cpu = cpuSeconds() - cpu0;
-        walls.push_back(report.seconds);
-        std::printf("%-10d %9.3f %9.1f %9.2f %9.3f %10.0f %10.1f\n", r + 1, report.seconds,
-                    mb / report.seconds, cpu, report.commitSeconds,
-                    double(report.peakMemoryBytes) / 1e6, double(report.directoryBytes) / 1e6);
+        row(r + 1, report.seconds, cpu, report.commitSeconds, double(report.peakMemoryBytes) / 1e6,
+            double(report.directoryBytes) / 1e6);
     }
     const double median = bench::median(walls);
     std::printf("%-10s %9.3f %9.1f   (%.1fx the read-only time)\n", "median", median, mb / median,
