@@ -10,6 +10,7 @@ set_target_properties(svr_cuda PROPERTIES CUDA_SEPARABLE_COMPILATION OFF POSITIO
 add_library(svr_cuda_render STATIC
     brick_loader.cpp
     brick_pool.cpp
+    slot_table.cpp
     cuda_renderer.cu)
 target_link_libraries(svr_cuda_render PUBLIC svr_cuda svr_render PRIVATE svr::warnings)
 # Float maths of the renderer's kernels, shared with the dense baseline so benchmarks compare

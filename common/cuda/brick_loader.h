@@ -1,23 +1,29 @@
-// Background brick loading for the CUDA backend: worker threads take keys (coarsest level
-// first), get the decoded brick from the provider (LZO decoding happens there, on these CPU
-// threads), copy it into their pinned staging buffer and upload it into a pool slot on their
-// own stream. A brick becomes usable once its upload has completed. Frames never wait unless
-// they ask to (waitIdle).
+// Background brick loading for the CUDA backend, shared by every session of a renderer: worker
+// threads take keys (newest request first, coarsest level first within it), get the decoded
+// brick from its provider (LZO decoding happens there, on these CPU threads), copy it into
+// their pinned staging buffer and upload it into a pool slot on their own stream. A brick is
+// usable once its upload has completed. The queue is indexed by key, so a re-requested key
+// moves to the front in O(1). A brick whose provider throws is remembered as broken (with the
+// error) and never asked for again; frames draw its ancestor. Frames never wait unless they ask
+// to (waitFor).
 #pragma once
 
 #include <atomic>
 #include <condition_variable>
 #include <cstdint>
-#include <deque>
 #include <exception>
-#include <mutex>
-#include <thread>
+#include <list>
 #include <memory>
+#include <mutex>
+#include <string>
+#include <thread>
 #include <unordered_map>
+#include <unordered_set>
 #include <vector>
 
 #include "cuda/brick_pool.h"
 #include "octree/brick_provider.h"
+#include "render/renderer.h"
 
 namespace svr::cuda {
 
@@ -31,16 +37,20 @@ public:
     BrickLoader(const BrickLoader&) = delete;
     BrickLoader& operator=(const BrickLoader&) = delete;
 
-    // Queues the keys not yet resident or loading; loads that would evict a brick used by
-    // `frame` (or later) are skipped. A key queued already takes the newer frame and moves to
-    // the front. The provider must stay alive until cancel() (or the loader's end) returns.
+    // Queues the keys not yet resident, loading or broken, ahead of everything queued before;
+    // loads that would evict a brick wanted by `frame` (or later) are skipped. The provider must
+    // stay alive until cancel(provider) (or the loader's end) returns.
     int request(BrickProvider& provider, std::vector<BrickKey> keys, std::uint64_t frame);
-    // Blocks until the queue is empty and no upload is in flight.
-    void waitIdle();
-    // Drops queued work, waits for the loads in flight and forgets their errors (before the
-    // provider changes or goes away).
-    void cancel();
-    // The first error a worker met since the last call (rethrown by the renderer).
+    // Blocks until none of `keys` of `provider` is queued or being loaded (each is resident,
+    // broken or skipped for want of room), or `cancel` says stop (then returns false).
+    bool waitFor(const BrickProvider& provider, const std::vector<BrickKey>& keys,
+                 const CancelToken* cancel);
+    // Drops the queued loads of `provider`, waits for its loads in flight, and forgets which of
+    // its bricks were broken (before the provider goes away).
+    void cancel(const BrickProvider& provider);
+    // True (and the error in *why) for a brick whose load failed.
+    bool broken(const PoolKey& key, std::string* why = nullptr) const;
+    // A CUDA error a worker met (the device is unusable), rethrown by the renderer.
     std::exception_ptr takeError();
 
     std::uint64_t bytesUploaded() const { return mBytesUploaded; }
@@ -50,6 +60,7 @@ public:
 private:
     struct Job {
         BrickKey key;
+        PoolKey poolKey;
         std::uint64_t frame;
         BrickProvider* provider;
     };
@@ -59,16 +70,19 @@ private:
     };
     void work(Worker& worker);
     void load(const Job& job, Worker& worker);
+    bool pending(const PoolKey& key) const; // queued or loading; the lock is held
 
     DeviceBrickPool* mPools[kMethodCount];
     int mDevice = 0;
     std::vector<Worker> mWorkers;
     std::vector<std::thread> mThreads;
-    std::mutex mMutex;
-    std::condition_variable mWake, mIdle;
-    std::deque<Job> mQueue;
-    std::unordered_map<std::uint64_t, std::uint64_t> mQueued; // key in mQueue -> newest frame
-    int mBusy = 0;
+    mutable std::mutex mMutex;
+    std::condition_variable mWake, mProgress;
+    std::list<Job> mQueue; // front first
+    std::unordered_map<PoolKey, std::list<Job>::iterator, PoolKeyHash> mQueued;
+    std::unordered_map<PoolKey, int, PoolKeyHash> mLoading; // in flight (count per key)
+    std::unordered_map<std::uint64_t, int> mLoadingPerDataset;
+    std::unordered_map<PoolKey, std::string, PoolKeyHash> mBroken;
     bool mStop = false;
     std::exception_ptr mError;
     std::atomic<std::uint64_t> mBytesUploaded{0}, mBricksUploaded{0}, mNoRoom{0};

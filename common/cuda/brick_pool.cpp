@@ -4,90 +4,60 @@
 
 namespace svr::cuda {
 
+namespace {
+int slotsFor(std::size_t slotBytes, std::size_t capacityBytes) {
+    return int(std::max<std::size_t>(1, capacityBytes / slotBytes));
+}
+} // namespace
+
 DeviceBrickPool::DeviceBrickPool(std::size_t slotBytes, std::size_t capacityBytes)
-    : mSlotBytes(slotBytes) {
-    std::size_t count = std::max<std::size_t>(1, capacityBytes / slotBytes);
-    mMemory.reserve(count * slotBytes);
-    mSlots.resize(count);
-    for (std::size_t i = count; i-- > 0;) mFree.push_back(int(i));
+    : mSlotBytes(slotBytes), mSlotCount(slotsFor(slotBytes, capacityBytes)), mTable(mSlotCount) {
+    mMemory.reserve(std::size_t(mSlotCount) * slotBytes);
 }
 
-int DeviceBrickPool::residentSlot(std::uint64_t key, std::uint64_t frame) {
+int DeviceBrickPool::acquire(const PoolKey& key, std::uint64_t frame, bool pin) {
     std::lock_guard<std::mutex> lock(mMutex);
-    auto it = mByKey.find(key);
-    if (it == mByKey.end()) return -1;
-    Slot& s = mSlots[std::size_t(it->second)];
-    s.lastFrame = std::max(s.lastFrame, frame); // a brick still loading is wanted too
-    return s.state == State::Resident ? it->second : -1;
+    return mTable.acquire(key, frame, pin);
 }
 
-bool DeviceBrickPool::resident(std::uint64_t key) const {
+void DeviceBrickPool::unpin(const std::vector<int>& slots) {
     std::lock_guard<std::mutex> lock(mMutex);
-    auto it = mByKey.find(key);
-    return it != mByKey.end() && mSlots[std::size_t(it->second)].state == State::Resident;
+    for (int s : slots) mTable.unpin(s);
 }
 
-bool DeviceBrickPool::known(std::uint64_t key) const {
+bool DeviceBrickPool::known(const PoolKey& key) const {
     std::lock_guard<std::mutex> lock(mMutex);
-    return mByKey.count(key) != 0;
+    return mTable.known(key);
 }
 
-int DeviceBrickPool::reserve(std::uint64_t key, std::uint64_t protectFrom) {
+int DeviceBrickPool::reserve(const PoolKey& key, std::uint64_t protectFrom) {
     std::lock_guard<std::mutex> lock(mMutex);
-    if (mByKey.count(key)) return -1;
-    int slot = -1;
-    if (!mFree.empty()) {
-        slot = mFree.back();
-        mFree.pop_back();
-    } else {
-        std::uint64_t oldest = protectFrom;
-        for (std::size_t i = 0; i < mSlots.size(); ++i) {
-            const Slot& s = mSlots[i];
-            if (s.state == State::Resident && s.lastFrame < oldest) {
-                oldest = s.lastFrame;
-                slot = int(i);
-            }
-        }
-        if (slot < 0) return -1;
-        mByKey.erase(mSlots[std::size_t(slot)].key);
-        --mResident;
-    }
-    Slot& s = mSlots[std::size_t(slot)];
-    s.key = key;
-    s.state = State::Loading;
-    s.lastFrame = protectFrom;
-    mByKey[key] = slot;
-    return slot;
+    return mTable.reserve(key, protectFrom);
 }
 
-void DeviceBrickPool::finishLoad(int slot) {
+void DeviceBrickPool::finishLoad(int slot, SlotInfo info) {
     std::lock_guard<std::mutex> lock(mMutex);
-    mSlots[std::size_t(slot)].state = State::Resident;
-    ++mResident;
+    mTable.finishLoad(slot, info);
 }
 
 void DeviceBrickPool::abortLoad(int slot) {
     std::lock_guard<std::mutex> lock(mMutex);
-    Slot& s = mSlots[std::size_t(slot)];
-    mByKey.erase(s.key);
-    s.state = State::Free;
-    mFree.push_back(slot);
+    mTable.abortLoad(slot);
+}
+
+void DeviceBrickPool::forgetDataset(std::uint64_t dataset) {
+    std::lock_guard<std::mutex> lock(mMutex);
+    mTable.forgetDataset(dataset);
+}
+
+SlotInfo DeviceBrickPool::info(int slot) const {
+    std::lock_guard<std::mutex> lock(mMutex);
+    return mTable.info(slot);
 }
 
 std::size_t DeviceBrickPool::residentBytes() const {
     std::lock_guard<std::mutex> lock(mMutex);
-    return mResident * mSlotBytes;
-}
-
-void DeviceBrickPool::clear() {
-    std::lock_guard<std::mutex> lock(mMutex);
-    mByKey.clear();
-    mFree.clear();
-    for (std::size_t i = mSlots.size(); i-- > 0;) {
-        mSlots[i] = Slot{};
-        mFree.push_back(int(i));
-    }
-    mResident = 0;
+    return mTable.residentCount() * mSlotBytes;
 }
 
 } // namespace svr::cuda

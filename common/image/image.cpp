@@ -152,24 +152,59 @@ Image8 readPng(const std::string& path) {
     return decodePng(bytes.data(), bytes.size(), path);
 }
 
-std::vector<std::uint8_t> encodeJpeg(const std::uint8_t* rgba, int width, int height, int quality) {
-    checkSize(width, height, "jpeg");
-    if (quality < 1 || quality > 100) throw Error("jpeg: quality must be 1..100");
-    tjhandle handle = tjInitCompress();
-    if (!handle) throw Error("jpeg: cannot initialise libjpeg-turbo");
-    unsigned char* buffer = nullptr;
-    unsigned long size = 0;
-    int rc = tjCompress2(handle, rgba, width, 0, height, TJPF_RGBA, &buffer, &size, TJSAMP_420,
-                         quality, TJFLAG_FASTDCT);
-    std::string message = rc != 0 ? tjGetErrorStr2(handle) : "";
-    tjDestroy(handle);
+namespace {
+
+// One compressor per thread, made on first use: tjInitCompress allocates, and a server encodes
+// every frame.
+tjhandle threadCompressor() {
+    struct Handle {
+        tjhandle h = tjInitCompress();
+        ~Handle() {
+            if (h) tjDestroy(h);
+        }
+    };
+    thread_local Handle handle;
+    if (!handle.h) throw Error("jpeg: cannot initialise libjpeg-turbo");
+    return handle.h;
+}
+
+std::vector<std::uint8_t> takeJpeg(tjhandle handle, int rc, unsigned char* buffer, unsigned long size) {
     if (rc != 0) {
+        std::string message = tjGetErrorStr2(handle);
         tjFree(buffer);
         throw Error("jpeg: " + message);
     }
     std::vector<std::uint8_t> out(buffer, buffer + size);
     tjFree(buffer);
     return out;
+}
+
+} // namespace
+
+std::vector<std::uint8_t> encodeJpeg(const std::uint8_t* rgba, int width, int height, int quality) {
+    checkSize(width, height, "jpeg");
+    if (quality < 1 || quality > 100) throw Error("jpeg: quality must be 1..100");
+    tjhandle handle = threadCompressor();
+    unsigned char* buffer = nullptr;
+    unsigned long size = 0;
+    int rc = tjCompress2(handle, rgba, width, 0, height, TJPF_RGBA, &buffer, &size, TJSAMP_420,
+                         quality, TJFLAG_FASTDCT);
+    return takeJpeg(handle, rc, buffer, size);
+}
+
+std::vector<std::uint8_t> encodeJpegFromYuv420(const std::uint8_t* const planes[3], int width,
+                                               int height, int quality) {
+    checkSize(width, height, "jpeg");
+    if (quality < 1 || quality > 100) throw Error("jpeg: quality must be 1..100");
+    if (!planes[0] || !planes[1] || !planes[2]) throw Error("jpeg: a YCbCr frame needs three planes");
+    tjhandle handle = threadCompressor();
+    unsigned char* buffer = nullptr;
+    unsigned long size = 0;
+    const unsigned char* src[3] = {planes[0], planes[1], planes[2]};
+    const int strides[3] = {width, (width + 1) / 2, (width + 1) / 2};
+    int rc = tjCompressFromYUVPlanes(handle, src, width, strides, height, TJSAMP_420, &buffer, &size,
+                                     quality, TJFLAG_FASTDCT);
+    return takeJpeg(handle, rc, buffer, size);
 }
 
 } // namespace svr

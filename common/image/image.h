@@ -24,5 +24,10 @@ Image8 decodePng(const std::uint8_t* data, std::size_t size, const std::string& 
 
 // Encodes RGB from the RGBA pixels (alpha dropped) at quality 1..100.
 std::vector<std::uint8_t> encodeJpeg(const std::uint8_t* rgba, int width, int height, int quality);
+// Encodes a frame already in YCbCr 4:2:0 planes (render/yuv.h, FrameOutput Yuv420: Y is
+// width x height, Cb and Cr ceil(width/2) x ceil(height/2), tightly packed): the colour
+// conversion and chroma subsampling are skipped.
+std::vector<std::uint8_t> encodeJpegFromYuv420(const std::uint8_t* const planes[3], int width,
+                                               int height, int quality);
 
 } // namespace svr

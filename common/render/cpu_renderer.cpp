@@ -7,6 +7,7 @@
 #include "render/cut.h"
 #include "render/frame_plan.h"
 #include "render/ray_caster.h"
+#include "render/yuv.h"
 
 namespace svr {
 
@@ -16,69 +17,160 @@ double msSince(std::chrono::steady_clock::time_point t) {
     return std::chrono::duration<double, std::milli>(std::chrono::steady_clock::now() - t).count();
 }
 
-constexpr int kTile = 8;
+constexpr int kTile = 8; // even, so a tile holds whole 2x2 chroma blocks
+
+struct CpuFrameContext : FrameContext {
+    std::uint64_t datasetId = 0;
+    std::unordered_map<std::uint64_t, BrickPtr> bricks; // the last frame's payload bricks
+    std::vector<std::uint8_t> scratch;                  // RGBA behind a Yuv420 output
+};
+
+bool isCancelled(const RenderOptions& options) {
+    return options.cancel && options.cancel->cancelled();
+}
 
 } // namespace
 
+struct CpuRenderer::Fetched {
+    std::vector<BrickPtr> bricks;    // per cut slot; null where it failed
+    std::vector<std::string> errors; // per cut slot
+    std::int64_t loaded = 0;
+    bool anyFailed = false;
+};
+
 CpuRenderer::CpuRenderer(unsigned threads) : mPool(threads) {}
 
-void CpuRenderer::forget(const BrickProvider& provider) {
-    std::lock_guard<std::mutex> lock(mMutex);
-    if (&provider != mLastProvider) return;
-    mBricks.clear();
-    mLastProvider = nullptr;
+std::unique_ptr<FrameContext> CpuRenderer::makeContext() {
+    return std::make_unique<CpuFrameContext>();
 }
 
-RenderResult CpuRenderer::render(BrickProvider& provider, const View& view,
-                                 const RenderOptions& options) {
-    std::lock_guard<std::mutex> lock(mMutex);
-    auto start = std::chrono::steady_clock::now();
-    const LevelGeometry& geometry = provider.geometry();
-    if (&provider != mLastProvider) {
-        mBricks.clear();
-        mLastProvider = &provider;
-        mRange = storedValueRange(provider, view.method);
-    }
-    FramePlan plan = planFrame(provider, view, options, mRange);
+void CpuRenderer::forget(const BrickProvider& provider) {
+    // Contexts hold decoded bricks only (never the provider); they let go at their next frame.
+    std::lock_guard<std::mutex> lock(mBrokenMutex);
+    mBroken.erase(provider.datasetId());
+}
 
-    RenderResult result;
-    RenderStats& stats = result.stats;
-    stats.tolerance = view.tolerance;
-    result.image.width = view.width;
-    result.image.height = view.height;
-    std::size_t pixels = std::size_t(view.width) * std::size_t(view.height);
-    result.image.rgba.assign(pixels * 4, 0);
-    if (options.floatImage) result.image.rgbaF.assign(pixels * 4, 0.f);
+bool CpuRenderer::broken(std::uint64_t datasetId, std::uint64_t key, std::string* why) const {
+    std::lock_guard<std::mutex> lock(mBrokenMutex);
+    auto dataset = mBroken.find(datasetId);
+    if (dataset == mBroken.end()) return false;
+    auto found = dataset->second.find(key);
+    if (found == dataset->second.end()) return false;
+    if (why) *why = found->second;
+    return true;
+}
 
-    Cut cut = plan.hasData ? buildCut(provider, plan.tf, plan.camera, plan.cutParams) : Cut{};
-    stats.cutMs = msSince(start);
+bool CpuRenderer::anyBroken(std::uint64_t datasetId) const {
+    std::lock_guard<std::mutex> lock(mBrokenMutex);
+    auto dataset = mBroken.find(datasetId);
+    return dataset != mBroken.end() && !dataset->second.empty();
+}
 
-    // Fetch the cut's payload bricks, reusing the previous frame's.
-    auto fetchStart = std::chrono::steady_clock::now();
-    std::vector<BrickPtr> bricks(cut.slots.size());
+CpuRenderer::Fetched CpuRenderer::fetch(BrickProvider& provider, const Cut& cut,
+                                        const BrickMap& previous, const BrickMap& fetchedBefore) {
+    Fetched f;
+    f.bricks.resize(cut.slots.size());
+    f.errors.resize(cut.slots.size());
     std::atomic<std::int64_t> loaded{0};
-    mPool.parallelFor(std::int64_t(bricks.size()), [&](std::int64_t i) {
+    mPool.parallelFor(std::int64_t(cut.slots.size()), [&](std::int64_t i) {
         const BrickKey& key = cut.slots[std::size_t(i)];
-        auto found = mBricks.find(key.pack());
-        if (found != mBricks.end()) {
-            bricks[std::size_t(i)] = found->second;
-        } else {
-            bricks[std::size_t(i)] = provider.brick(key);
+        for (const BrickMap* map : {&previous, &fetchedBefore}) {
+            auto found = map->find(key.pack());
+            if (found != map->end()) {
+                f.bricks[std::size_t(i)] = found->second;
+                return;
+            }
+        }
+        try {
+            BrickPtr b = provider.brick(key);
+            if (!b) throw Error("the provider returned no brick for a brick its node index lists");
+            f.bricks[std::size_t(i)] = std::move(b);
             ++loaded;
+        } catch (const std::exception& e) {
+            f.errors[std::size_t(i)] = e.what();
         }
     }, 1);
-    std::unordered_map<std::uint64_t, BrickPtr> held;
-    std::vector<const SplitVoxel*> splitTable(bricks.size(), nullptr);
-    std::vector<const std::uint16_t*> valueTable(bricks.size(), nullptr);
-    std::vector<std::int32_t> uniformSlot(bricks.size(), -1);
+    f.loaded = loaded;
+    const std::uint64_t id = provider.datasetId();
+    for (std::size_t i = 0; i < cut.slots.size(); ++i) {
+        if (f.bricks[i]) continue;
+        f.anyFailed = true;
+        std::lock_guard<std::mutex> lock(mBrokenMutex);
+        mBroken[id].emplace(cut.slots[i].pack(), f.errors[i]);
+    }
+    return f;
+}
+
+RenderStats CpuRenderer::render(FrameContext& frameContext, BrickProvider& provider, const View& view,
+                                const RenderOptions& options, const FrameOutput& output) {
+    auto start = std::chrono::steady_clock::now();
+    validate(output, false);
+    auto& context = dynamic_cast<CpuFrameContext&>(frameContext);
+    const LevelGeometry& geometry = provider.geometry();
+    const std::uint64_t id = provider.datasetId();
+    if (context.datasetId != id) {
+        context.bricks.clear();
+        context.datasetId = id;
+    }
+    FramePlan plan = planFrame(provider, view, options, cachedStoredRange(provider, view.method));
+    RenderStats stats;
+    stats.tolerance = view.tolerance;
+    auto cancelled = [&] {
+        stats.cancelled = true;
+        stats.final = false;
+        stats.timeMs = msSince(start);
+        return stats;
+    };
+
+    // The cut, with bricks known to be broken drawn from their ancestors; a brick that fails
+    // now is remembered and the cut is made again, until every brick it names has loaded.
+    CutParams params = plan.cutParams;
+    std::unordered_map<std::uint64_t, std::string> brokenSeen; // broken bricks the cut asked for
+    auto availableUnlessBroken = [this, id, &brokenSeen](const BrickKey& key) {
+        std::string why;
+        if (!broken(id, key.pack(), &why)) return true;
+        brokenSeen.emplace(key.pack(), why);
+        return false;
+    };
+    if (anyBroken(id)) params.available = availableUnlessBroken;
+    Cut cut;
+    Fetched fetched;
+    BrickMap held; // bricks fetched by this frame's passes
+    double fetchMs = 0;
+    for (int pass = 0;; ++pass) {
+        cut = plan.hasData ? buildCut(provider, plan.tf, plan.camera, params) : Cut{};
+        if (pass == 0) stats.cutMs = msSince(start);
+        if (isCancelled(options)) return cancelled();
+        auto fetchStart = std::chrono::steady_clock::now();
+        fetched = fetch(provider, cut, context.bricks, held);
+        stats.bricksLoaded += fetched.loaded;
+        fetchMs += msSince(fetchStart);
+        for (std::size_t i = 0; i < cut.slots.size(); ++i)
+            if (fetched.bricks[i]) held.emplace(cut.slots[i].pack(), fetched.bricks[i]);
+        if (!fetched.anyFailed) break;
+        if (pass > geometry.levelCount) throw Error("internal: broken bricks keep failing the cut");
+        params.available = availableUnlessBroken;
+    }
+    stats.fetchMs = fetchMs;
+    stats.bricksBroken = std::int64_t(brokenSeen.size());
+    if (!brokenSeen.empty()) { // the lowest key's error: the same every frame
+        auto first = brokenSeen.begin();
+        for (auto it = brokenSeen.begin(); it != brokenSeen.end(); ++it)
+            if (it->first < first->first) first = it;
+        stats.problem = first->second;
+    }
+
+    std::vector<const SplitVoxel*> splitTable(cut.slots.size(), nullptr);
+    std::vector<const std::uint16_t*> valueTable(cut.slots.size(), nullptr);
+    std::vector<std::int32_t> uniformSlot(cut.slots.size(), -1);
+    std::unordered_map<std::uint64_t, BrickPtr> kept;
     int apron = -1;
-    for (std::size_t i = 0; i < bricks.size(); ++i) {
-        const BrickPtr& b = bricks[i];
-        if (!b) throw Error("brick provider returned no brick for a brick the node index lists");
+    for (std::size_t i = 0; i < cut.slots.size(); ++i) {
+        const BrickPtr& b = fetched.bricks[i];
         if (b->edge != geometry.brickEdge)
             throw Error("brick edge " + std::to_string(b->edge) + " differs from the dataset's " +
                         std::to_string(geometry.brickEdge));
-        held.emplace(cut.slots[i].pack(), b);
+        kept.emplace(cut.slots[i].pack(), b);
         stats.cutBytes += b->payloadBytes();
         if (b->uniform) { // the node index said otherwise; draw it as the constant it is
             uniformSlot[i] = b->uniformValue;
@@ -101,31 +193,46 @@ RenderResult CpuRenderer::render(BrickProvider& provider, const View& view,
             n.uniformValue = std::uint16_t(uniformSlot[std::size_t(n.slot)]);
             n.slot = -1;
         }
-    mBricks.swap(held);
-    stats.fetchMs = msSince(fetchStart);
+    context.bricks.swap(kept);
 
     auto traceStart = std::chrono::steady_clock::now();
+    const bool yuv = output.format == PixelFormat::Yuv420;
+    const std::size_t pixels = std::size_t(view.width) * std::size_t(view.height);
+    if (yuv && context.scratch.size() < pixels * 4) context.scratch.resize(pixels * 4);
     RenderFrame frame = frameTemplate(plan, view, geometry.brickEdge, apron < 0 ? 0 : apron);
     frame.nodes = cut.nodes.data();
     frame.nodeCount = int(cut.nodes.size());
     frame.splitBricks = splitTable.data();
     frame.valueBricks = valueTable.data();
-    frame.rgba8 = result.image.rgba.data();
-    frame.rgbaF = options.floatImage ? result.image.rgbaF.data() : nullptr;
+    frame.rgba8 = yuv ? context.scratch.data() : output.rgba;
+    frame.rgbaF = output.rgbaF;
+    const YuvPlanes planes{output.planes[0], output.planes[1], output.planes[2], view.width, view.height};
     RayCaster caster{frame};
-    int tilesX = (view.width + kTile - 1) / kTile, tilesY = (view.height + kTile - 1) / kTile;
+    const int tilesX = (view.width + kTile - 1) / kTile, tilesY = (view.height + kTile - 1) / kTile;
+    std::atomic<bool> stopped{false};
     mPool.parallelFor(std::int64_t(tilesX) * tilesY, [&](std::int64_t tile) {
-        int tx = int(tile % tilesX) * kTile, ty = int(tile / tilesX) * kTile;
-        for (int y = ty; y < ty + kTile && y < view.height; ++y)
-            for (int x = tx; x < tx + kTile && x < view.width; ++x) caster(y * view.width + x);
+        if (stopped.load(std::memory_order_relaxed)) return;
+        if (isCancelled(options)) {
+            stopped = true;
+            return;
+        }
+        const int tx = int(tile % tilesX) * kTile, ty = int(tile / tilesX) * kTile;
+        const int xEnd = std::min(tx + kTile, view.width), yEnd = std::min(ty + kTile, view.height);
+        for (int y = ty; y < yEnd; ++y)
+            for (int x = tx; x < xEnd; ++x) caster(y * view.width + x);
+        if (yuv)
+            for (int by = ty / 2; by < (yEnd + 1) / 2; ++by)
+                for (int bx = tx / 2; bx < (xEnd + 1) / 2; ++bx)
+                    rgbaBlockToYuv420(frame.rgba8, planes, bx, by);
     }, 4);
+    if (stopped) return cancelled();
     stats.traceMs = msSince(traceStart);
 
     addCutStats(cut, stats);
-    stats.bricksLoaded = loaded;
-    for (const auto& kv : mBricks) stats.bytesResident += kv.second->payloadBytes();
+    if (stats.bricksBroken) stats.final = false;
+    for (const auto& kv : context.bricks) stats.bytesResident += kv.second->payloadBytes();
     stats.timeMs = msSince(start);
-    return result;
+    return stats;
 }
 
 } // namespace svr

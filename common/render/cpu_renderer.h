@@ -1,11 +1,14 @@
 // The CPU backend: builds the cut, fetches its bricks from the provider (synchronously, in
-// parallel, so every frame is final), and runs the per-pixel RayCaster over a thread pool.
-// Bricks of the previous frame stay referenced, so a frame that needs the same bricks (a
-// transfer-function change, a small camera move) does not ask the provider again.
+// parallel), and runs the per-pixel RayCaster over a thread pool that every session shares
+// fairly. Each session's context keeps the previous frame's bricks referenced, so a frame that
+// needs the same bricks (a transfer-function change, a small camera move) does not ask the
+// provider again. A brick that fails to load is remembered and drawn as missing: its nearest
+// ancestor stands in and the frame is not final.
 #pragma once
 
 #include <cstdint>
 #include <mutex>
+#include <string>
 #include <unordered_map>
 
 #include "core/thread_pool.h"
@@ -18,16 +21,24 @@ class CpuRenderer : public Renderer {
 public:
     explicit CpuRenderer(unsigned threads = 0);
     const char* name() const override { return "cpu"; }
-    RenderResult render(BrickProvider& provider, const View& view,
-                        const RenderOptions& options = {}) override;
+    std::unique_ptr<FrameContext> makeContext() override;
+    using Renderer::render;
+    RenderStats render(FrameContext& context, BrickProvider& provider, const View& view,
+                       const RenderOptions& options, const FrameOutput& output) override;
     void forget(const BrickProvider& provider) override;
 
 private:
+    using BrickMap = std::unordered_map<std::uint64_t, BrickPtr>;
+    struct Fetched;
+    Fetched fetch(BrickProvider& provider, const Cut& cut, const BrickMap& previous,
+                  const BrickMap& fetchedBefore);
+    bool broken(std::uint64_t datasetId, std::uint64_t key, std::string* why = nullptr) const;
+    bool anyBroken(std::uint64_t datasetId) const;
+
     ThreadPool mPool;
-    std::mutex mMutex;
-    const BrickProvider* mLastProvider = nullptr;
-    ValueRange mRange; // the last provider's stored value range
-    std::unordered_map<std::uint64_t, BrickPtr> mBricks; // the last frame's payload bricks
+    mutable std::mutex mBrokenMutex;
+    // Per dataset id: bricks that failed to load, with the error, never asked for again.
+    std::unordered_map<std::uint64_t, std::unordered_map<std::uint64_t, std::string>> mBroken;
 };
 
 } // namespace svr

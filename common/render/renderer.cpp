@@ -1,6 +1,9 @@
 #include "render/renderer.h"
 
 #include <cmath>
+#include <map>
+#include <mutex>
+#include <utility>
 
 #include <nlohmann/json.hpp>
 
@@ -35,6 +38,53 @@ std::unique_ptr<Renderer> makeRenderer(const std::string& backend, unsigned thre
 namespace {
 bool finite(float v) { return std::isfinite(v); }
 } // namespace
+
+HostBuffer Renderer::allocateHost(std::size_t bytes) {
+    return HostBuffer(new std::uint8_t[std::max<std::size_t>(bytes, 1)], bytes,
+                      [](std::uint8_t* p) { delete[] p; });
+}
+
+RenderResult Renderer::render(BrickProvider& provider, const View& view, const RenderOptions& options) {
+    validate(view, "view");
+    std::lock_guard<std::mutex> lock(mOwnMutex);
+    if (!mOwnContext) mOwnContext = makeContext();
+    RenderResult result;
+    const std::size_t pixels = std::size_t(view.width) * std::size_t(view.height);
+    result.image.width = view.width;
+    result.image.height = view.height;
+    result.image.rgba.assign(pixels * 4, 0);
+    if (options.floatImage) result.image.rgbaF.assign(pixels * 4, 0.f);
+    FrameOutput output;
+    output.rgba = result.image.rgba.data();
+    output.rgbaF = options.floatImage ? result.image.rgbaF.data() : nullptr;
+    result.stats = render(*mOwnContext, provider, view, options, output);
+    return result;
+}
+
+ValueRange cachedStoredRange(const BrickProvider& provider, Method method) {
+    // Ids are never reused, so an entry never goes stale; it is a few bytes per dataset opened.
+    static std::mutex mutex;
+    static std::map<std::pair<std::uint64_t, int>, ValueRange> ranges;
+    const auto key = std::make_pair(provider.datasetId(), int(method));
+    {
+        std::lock_guard<std::mutex> lock(mutex);
+        auto found = ranges.find(key);
+        if (found != ranges.end()) return found->second;
+    }
+    ValueRange range = storedValueRange(provider, method); // outside the lock: it walks level 0
+    std::lock_guard<std::mutex> lock(mutex);
+    return ranges.emplace(key, range).first->second;
+}
+
+void validate(const FrameOutput& output, bool deviceAllowed) {
+    if (output.memory == MemoryKind::Device && !deviceAllowed)
+        throw Error("this backend renders into host memory only (the output is device memory)");
+    if (output.format == PixelFormat::Rgba8 && !output.rgba)
+        throw Error("an RGBA output needs its pixel buffer");
+    if (output.format == PixelFormat::Yuv420 &&
+        (!output.planes[0] || !output.planes[1] || !output.planes[2]))
+        throw Error("a YCbCr 4:2:0 output needs its three planes");
+}
 
 void validate(const View& v, const char* what) {
     validate(v.camera, what);
@@ -100,6 +150,9 @@ std::string statsToJson(const RenderStats& s) {
     j["cutBytes"] = s.cutBytes;
     j["bytesResident"] = s.bytesResident;
     j["bytesUploaded"] = s.bytesUploaded;
+    j["bricksBroken"] = s.bricksBroken;
+    if (!s.problem.empty()) j["problem"] = s.problem;
+    j["cancelled"] = s.cancelled;
     j["final"] = s.final;
     return j.dump();
 }

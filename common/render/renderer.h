@@ -1,14 +1,22 @@
-// The render API both backends implement and the server calls: render(dataset, view) gives an
-// RGBA image and the frame's statistics. makeRenderer() is the one place backends are chosen.
+// The render API both backends implement and the server calls. One renderer serves many
+// sessions: each session owns a cheap FrameContext, frames of different contexts run
+// concurrently, and the image goes into memory the caller owns (RGBA, or the YCbCr 4:2:0
+// planes a JPEG encoder takes). makeRenderer() is the one place backends are chosen.
 #pragma once
 
+#include <atomic>
+#include <chrono>
 #include <cstdint>
+#include <functional>
+#include <limits>
+#include <mutex>
 #include <memory>
 #include <string>
 #include <vector>
 
 #include "octree/brick_provider.h"
 #include "render/camera.h"
+#include "render/cut.h"
 #include "render/geometry.h"
 #include "render/shading.h"
 #include "render/transfer_function.h"
@@ -30,6 +38,25 @@ struct View {
     Box clipBox;
 };
 
+// Ends a frame early. Another thread cancels it (the latest input wins) or a deadline passes;
+// the backends look at it between tiles (CPU) and while waiting for bricks (GPU).
+class CancelToken {
+public:
+    using Clock = std::chrono::steady_clock;
+    void cancel() { mCancelled.store(true, std::memory_order_relaxed); }
+    void setDeadline(Clock::time_point when) {
+        mDeadline.store(when.time_since_epoch().count(), std::memory_order_relaxed);
+    }
+    bool cancelled() const {
+        return mCancelled.load(std::memory_order_relaxed) ||
+               Clock::now().time_since_epoch().count() >= mDeadline.load(std::memory_order_relaxed);
+    }
+
+private:
+    std::atomic<bool> mCancelled{false};
+    std::atomic<Clock::rep> mDeadline{std::numeric_limits<Clock::rep>::max()};
+};
+
 // Options that are not part of what the user sees.
 struct RenderOptions {
     bool floatImage = false; // also return the premultiplied float accumulation (evaluation)
@@ -38,6 +65,58 @@ struct RenderOptions {
     // so the frame is final. Off for interactive frames: draw missing bricks from resident
     // ancestors now, keep loading in the background, and say the frame is not final.
     bool waitForBricks = true;
+    const CancelToken* cancel = nullptr; // null: the frame runs to its end
+};
+
+// Where a frame's pixels go: memory the caller owns. Rgba8 is straight alpha composited over
+// the background, top row first (PNG, tests). Yuv420 is full-range BT.601 YCbCr as JFIF and
+// libjpeg-turbo's tjCompressFromYUVPlanes take it: Y is width x height, Cb and Cr are
+// ceil(width/2) x ceil(height/2), each chroma sample the mean of its 2x2 pixels; the planes are
+// tightly packed (stride = plane width). Device memory only on the CUDA backend.
+enum class PixelFormat { Rgba8, Yuv420 };
+enum class MemoryKind { Host, Device };
+
+struct FrameOutput {
+    PixelFormat format = PixelFormat::Rgba8;
+    MemoryKind memory = MemoryKind::Host;
+    std::uint8_t* rgba = nullptr;      // Rgba8: width * height * 4 bytes
+    std::uint8_t* planes[3] = {};      // Yuv420: Y, Cb, Cr
+    float* rgbaF = nullptr;            // optional host, premultiplied, without background
+};
+
+// Bytes of the Y plane and of each chroma plane of a width x height Yuv420 frame.
+inline std::size_t lumaBytes(int width, int height) { return std::size_t(width) * std::size_t(height); }
+inline std::size_t chromaBytes(int width, int height) {
+    return std::size_t((width + 1) / 2) * std::size_t((height + 1) / 2);
+}
+
+// Host memory for frame outputs: page-locked on the CUDA backend (so the planes cross PCIe at
+// full speed), plain on the CPU backend.
+class HostBuffer {
+public:
+    HostBuffer() = default;
+    HostBuffer(std::uint8_t* data, std::size_t bytes, std::function<void(std::uint8_t*)> release)
+        : mData(data), mBytes(bytes), mRelease(std::move(release)) {}
+    ~HostBuffer() { reset(); }
+    HostBuffer(HostBuffer&& o) noexcept { *this = std::move(o); }
+    HostBuffer& operator=(HostBuffer&& o) noexcept {
+        std::swap(mData, o.mData);
+        std::swap(mBytes, o.mBytes);
+        std::swap(mRelease, o.mRelease);
+        return *this;
+    }
+    void reset() {
+        if (mData && mRelease) mRelease(mData);
+        mData = nullptr;
+        mBytes = 0;
+    }
+    std::uint8_t* data() const { return mData; }
+    std::size_t size() const { return mBytes; }
+
+private:
+    std::uint8_t* mData = nullptr;
+    std::size_t mBytes = 0;
+    std::function<void(std::uint8_t*)> mRelease;
 };
 
 struct RenderImage {
@@ -59,7 +138,10 @@ struct RenderStats {
     std::uint64_t cutBytes = 0;     // payload bytes the cut needed
     std::uint64_t bytesResident = 0; // payload bytes the backend holds after the frame
     std::uint64_t bytesUploaded = 0; // GPU: bytes copied to the device for this frame
-    bool final = true;
+    std::int64_t bricksBroken = 0;   // bricks that failed to read or decode: drawn as missing
+    std::string problem;             // why bricks are broken (the first one's error), or empty
+    bool cancelled = false;          // the CancelToken ended it: the pixels are not a frame
+    bool final = true;               // every brick of the cut drawn, and not cancelled
 };
 
 struct RenderResult {
@@ -67,17 +149,40 @@ struct RenderResult {
     RenderStats stats;
 };
 
+// One session's state on a renderer: the previous frame's bricks, output scratch, and on the
+// GPU its stream and device buffers. Cheap to make; one frame at a time per context.
+class FrameContext {
+public:
+    virtual ~FrameContext() = default;
+};
+
 class Renderer {
 public:
     virtual ~Renderer() = default;
     virtual const char* name() const = 0;
-    // Throws svr::Error for an invalid view (validate(View)); thread-safe (calls serialise).
-    virtual RenderResult render(BrickProvider& provider, const View& view,
-                                const RenderOptions& options = {}) = 0;
+
+    virtual std::unique_ptr<FrameContext> makeContext() = 0;
+    // Renders one frame into `output` (sized for view.width x view.height). Frames of different
+    // contexts run concurrently and share the renderer's bricks; a context must not be used by
+    // two calls at once. Throws svr::Error for an invalid view (validate(View)) or an output
+    // that does not fit; bricks that fail to load are drawn as missing (RenderStats), not thrown.
+    virtual RenderStats render(FrameContext& context, BrickProvider& provider, const View& view,
+                               const RenderOptions& options, const FrameOutput& output) = 0;
+    // Memory for host outputs (pinned where the backend benefits).
+    virtual HostBuffer allocateHost(std::size_t bytes);
+
+    // The RGBA image in vectors, on the renderer's own context (these calls serialise): for
+    // tools and tests.
+    RenderResult render(BrickProvider& provider, const View& view, const RenderOptions& options = {});
+
     // Call before destroying (or reopening) a provider this renderer has drawn: it drops what
-    // the backend keeps of it (cached bricks; on the GPU, the pool and the loads in flight,
-    // which still read from it). Backends recognise a provider by its address until then.
+    // the backend keeps of it (on the GPU its resident bricks, and the loads queued or in
+    // flight, which still read from it). Frames of it in flight finish first.
     virtual void forget(const BrickProvider& provider) = 0;
+
+private:
+    std::mutex mOwnMutex;
+    std::unique_ptr<FrameContext> mOwnContext;
 };
 
 // "cpu" or "cuda". Asking for cuda in a build without the CUDA backend is an svr::Error.
@@ -96,6 +201,12 @@ View defaultView(const VolumeInfo& volume);
 // the front of the patient in RAS-like data), at `distanceScale` times the distance at which
 // the bounding sphere fills the view; the same preset choice as defaultView.
 View orbitView(const VolumeInfo& volume, float azimuthDeg, float elevationDeg, float distanceScale);
+
+// The stored value range of a provider for a method, computed once per dataset (by its id).
+ValueRange cachedStoredRange(const BrickProvider& provider, Method method);
+
+// Checks that `output` has the buffers its format needs (svr::Error otherwise).
+void validate(const FrameOutput& output, bool deviceAllowed);
 
 // Stats as the JSON object svr-render prints and the server reports.
 std::string statsToJson(const RenderStats& stats);

@@ -1,6 +1,6 @@
 // The CUDA backend against the CPU backend on real datasets (built here from phantoms, and the
 // sample CT when SVR_SAMPLE_CT names its .nhdr): the same picture within 2/255 for 99.9% of the
-// pixels and never beyond 8/255. And the pool: small pools draw ancestors, then converge.
+// pixels and never beyond 2/255 (every run has measured at most 1/255). And the pool: small pools draw ancestors, then converge.
 #include <gtest/gtest.h>
 
 #include <unistd.h>
@@ -105,7 +105,7 @@ TEST(CudaRenderer, AgreesWithTheCpuBackend) {
                 std::printf("%-8s %-8s %4.0f %10lld %11.4f%% %6d\n", ds.name.c_str(), toString(method), tau,
                             (long long)agreement.pixels, 100.0 * fraction, agreement.worst);
                 EXPECT_GE(fraction, 0.999) << ds.name << " " << toString(method) << " tau " << tau;
-                EXPECT_LE(agreement.worst, 8) << ds.name << " " << toString(method) << " tau " << tau;
+                EXPECT_LE(agreement.worst, 2) << ds.name << " " << toString(method) << " tau " << tau;
             }
         }
     }
@@ -138,7 +138,7 @@ TEST(CudaRenderer, ColdSmallPoolDrawsAncestorsThenBecomesFinal) {
     Agreement agreement;
     compare(reference.image, last.image, agreement);
     EXPECT_GE(double(agreement.within2) / double(agreement.pixels), 0.999);
-    EXPECT_LE(agreement.worst, 8);
+    EXPECT_LE(agreement.worst, 2);
     std::printf("cold start: final after %d interactive frames\n", frames + 1);
 }
 
@@ -146,7 +146,7 @@ TEST(CudaRenderer, PoolSmallerThanTheWorkingSetStillDrawsTheWholeVolume) {
     if (!haveGpu()) GTEST_SKIP() << "no CUDA device on this machine";
     Dataset& ds = datasets()[0];
     cuda::CudaRendererOptions options;
-    options.poolBytes = 2ull << 20; // 8 split bricks of 32^3
+    options.poolBytes = 2ull << 20; // 60 % for split bricks: 4 of 32^3
     auto gpu = cuda::makeCudaRenderer(options);
     View view = orbitView(ds.store->volume(), 40.f, 20.f, 1.f);
     view.tolerance = 1.f;

@@ -127,6 +127,24 @@ TEST(Cut, ClipBoxAndFrustumDropNodes) {
     auto away = test::prepare(p, v);
     EXPECT_TRUE(away->cut.nodes.empty());
     EXPECT_GT(all->cut.leaves, 0);
+
+    // A clip box: leaves lie inside it, and a box round part of the data keeps fewer of them.
+    v = viewFrom(Vec3(11.f, -30.f, 4.f), 0.f);
+    CutParams params;
+    params.method = v.method;
+    params.tolerance = v.tolerance;
+    params.clip = Box{Vec3(14.f, 2.f, 1.f), Vec3(20.f, 9.f, 6.f)};
+    Cut clipped = buildCut(p, all->tf, Camera::make(v.camera, v.width, v.height), params);
+    EXPECT_GT(clipped.leaves, 0);
+    EXPECT_LT(clipped.leaves, all->cut.leaves);
+    for (const CutNode& n : clipped.nodes)
+        for (int a = 0; a < 3; ++a) {
+            EXPECT_GE(n.lo[a], params.clip.lo[a]);
+            EXPECT_LE(n.hi[a], params.clip.hi[a]);
+        }
+    // A box beside the volume: nothing is left.
+    params.clip = Box{Vec3(30.f, 0.f, 0.f), Vec3(40.f, 17.f, 9.f)};
+    EXPECT_TRUE(buildCut(p, all->tf, Camera::make(v.camera, v.width, v.height), params).nodes.empty());
 }
 
 } // namespace

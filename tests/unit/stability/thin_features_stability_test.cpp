@@ -51,13 +51,11 @@ TEST(Stability, OneVoxelSheetsAndTubesAtCoarseLevels) {
     }
 }
 
-// SPEC §6: empty-space skipping must change nothing. It does today: the cut drops a node, and
-// with it its whole subtree, when the node's OWN value range has no opacity (cut.cpp), but a
-// coarse nearest brick (the median of mostly empty children) is uniform 0 and a coarse linear
-// brick's mean stays below the TF threshold, so the one-voxel sheets below them vanish at EVERY
-// tau, level 0 included (measured: nearest and linear draw 0 pixels here, split draws only the
-// sheets its coarse range happens to cover). Disabled until the cut skips on the subtree's range
-// (the fix is in docs/EVALUATION.md, "Known problems"); enable it with that change.
+// SPEC §6: empty-space skipping must change nothing. A coarse nearest brick (the median of
+// mostly empty children) is uniform 0 and a coarse linear brick's mean stays below the TF
+// threshold, so a cut that dropped subtrees on a node's own range would lose the one-voxel
+// sheets below them at every tau; the cut drops a subtree only when its subtree range has no
+// opacity (cut.h), and this checks that skipping leaves every pixel as it is.
 TEST(Stability, EmptySpaceSkippingKeepsThinFeatures) {
     PhantomPtr sheets = createPhantom("sheets", {64, 64, 64});
     auto d = buildTemp(*sheets, 8);
