@@ -163,47 +163,6 @@ int BdbDatabase::cursorWalk(bool (*visit)(void*, const std::uint8_t*, std::size_
     return rc != 0 ? rc : closeRc;
 }
 
-void BdbDatabase::checkFile(const std::filesystem::path& file, bool scanPages) {
-    std::FILE* f = std::fopen(file.c_str(), "rb");
-    if (!f) throw BdbError(errno, "cannot open bricks.db: " + std::string(std::strerror(errno)));
-    std::unique_ptr<std::FILE, int (*)(std::FILE*)> closer(f, std::fclose);
-    // The btree meta page (page 0), host byte order: magic at 12, page size at 20, last page
-    // number at 32 (Berkeley DB's DBMETA).
-    std::uint8_t meta[64];
-    if (std::fread(meta, 1, sizeof meta, f) != sizeof meta)
-        throw BdbError(EINVAL, "bricks.db is shorter than a Berkeley DB meta page");
-    auto field = [&](int at) {
-        std::uint32_t v;
-        std::memcpy(&v, meta + at, 4);
-        return v;
-    };
-    if (field(12) != DB_BTREEMAGIC) throw BdbError(EINVAL, "bricks.db is not a Berkeley DB btree");
-    const std::uint32_t pageSize = field(20);
-    const std::uint64_t pages = std::uint64_t(field(32)) + 1;
-    if (pageSize < 512 || pageSize > 65536 || (pageSize & (pageSize - 1)) != 0)
-        throw BdbError(EINVAL, "bricks.db has an impossible page size");
-    std::error_code ec;
-    const std::uint64_t size = std::filesystem::file_size(file, ec);
-    if (ec || size != pages * pageSize)
-        throw BdbError(EINVAL, "bricks.db is " + std::to_string(size) + " bytes but its meta page says " +
-                                   std::to_string(pages * pageSize) + " (truncated or damaged copy)");
-    if (!scanPages) return;
-    std::rewind(f);
-    std::vector<std::uint8_t> chunk(std::size_t(pageSize) * std::max<std::uint32_t>(1, (1u << 20) / pageSize));
-    std::uint64_t page = 0;
-    for (;;) {
-        std::size_t got = std::fread(chunk.data(), 1, chunk.size(), f);
-        for (std::size_t at = 0; at + pageSize <= got; at += pageSize, ++page) {
-            const std::uint8_t* p = chunk.data() + at;
-            if (p[0] == 0 && std::memcmp(p, p + 1, pageSize - 1) == 0)
-                throw BdbError(EINVAL, "bricks.db page " + std::to_string(page) +
-                                           " is all zeros (damaged or incompletely copied)");
-        }
-        if (got < chunk.size()) break;
-    }
-    if (std::ferror(f)) throw BdbError(EIO, "cannot read bricks.db: " + std::string(std::strerror(errno)));
-}
-
 int BdbDatabase::verifyFile(const std::filesystem::path& dir, std::string& message) {
     BdbDatabase holder(dir, Mode::ReadOnly, 8u << 20);
     // Db::verify needs a handle that was never opened, in the same environment.

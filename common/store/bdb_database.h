@@ -52,12 +52,6 @@ public:
     // The code's text and the last message Berkeley DB reported, for error messages.
     std::string describe(int code) const;
 
-    // Checks what Berkeley DB's page checksums do not: the file is as long as its meta page
-    // says (a truncated copy) and, with `scanPages`, no page is all zeros (Berkeley DB takes
-    // such a page for one never written and skips its checksum; a btree search through one
-    // can loop forever). Throws BdbError with the reason.
-    static void checkFile(const std::filesystem::path& file, bool scanPages);
-
     // Db::verify over the closed file (structure, page checksums, key order).
     static int verifyFile(const std::filesystem::path& dir, std::string& message);
 

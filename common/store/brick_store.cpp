@@ -1,7 +1,7 @@
 #include "store/brick_store.h"
 
+#include <atomic>
 #include <future>
-#include <list>
 #include <optional>
 #include <mutex>
 #include <unordered_map>
@@ -19,7 +19,16 @@ using namespace store;
 
 namespace {
 
-std::size_t brickBytes(const Brick& b) { return sizeof(Brick) + b.payloadBytes(); }
+// Cache keys: a counter, not the store's address, so that a store opened where a closed one
+// lived never meets the closed one's bricks in a shared cache.
+std::atomic<std::uint64_t> sNextDatasetId{1};
+
+// A read that waited too long for a reader thread: load, not damage, so the brick is not
+// remembered as broken and the next request reads it again.
+class QueueWaitError : public StoreError {
+public:
+    using StoreError::StoreError;
+};
 
 } // namespace
 
@@ -30,15 +39,10 @@ struct BrickStore::Impl {
     DatasetMetadata metadata;
     std::vector<NodeInfo> nodes[kMethodCount][kMaxLevels];
     std::unique_ptr<DbReader> reader;
+    const std::uint64_t datasetId = sNextDatasetId.fetch_add(1);
+    std::shared_ptr<BrickCache> cache; // the shared one, or this store's own
 
-    struct Entry {
-        std::uint64_t key;
-        BrickPtr brick;
-        std::size_t bytes;
-    };
-    mutable std::mutex mutex; // cache, in-flight loads, stats
-    std::list<Entry> lru;     // most recent first
-    std::unordered_map<std::uint64_t, std::list<Entry>::iterator> cached;
+    mutable std::mutex mutex; // in-flight loads, broken bricks, stats; taken before the cache's
     std::unordered_map<std::uint64_t, std::shared_future<BrickPtr>> loading;
     // Bricks that failed to read or decode: answered again without touching Berkeley DB (a
     // damaged page would panic the environment once more).
@@ -55,6 +59,8 @@ struct BrickStore::Impl {
         ReadResult r;
         try {
             r = reader->read(key);
+        } catch (const QueueTimeout& e) {
+            throw QueueWaitError(dir + ": " + what + ": " + e.what());
         } catch (const ReadTimeout& e) {
             fail(what + ": " + e.what());
         }
@@ -152,19 +158,6 @@ struct BrickStore::Impl {
         return std::make_shared<const Brick>(std::move(brick));
     }
 
-    void insert(std::uint64_t packed, const BrickPtr& brick) {
-        const std::size_t bytes = brickBytes(*brick);
-        if (bytes > options.cacheBytes) return;
-        while (stats.bytesCached + bytes > options.cacheBytes && !lru.empty()) {
-            stats.bytesCached -= lru.back().bytes;
-            cached.erase(lru.back().key);
-            lru.pop_back();
-        }
-        lru.push_front({packed, brick, bytes});
-        cached[packed] = lru.begin();
-        stats.bytesCached += bytes;
-    }
-
     BrickPtr brick(const BrickKey& key) {
         if (unsigned(key.method) >= unsigned(kMethodCount)) fail("brick with an unknown method");
         if (!metadata.geometry.contains(key.level, key.x, key.y, key.z))
@@ -172,16 +165,14 @@ struct BrickStore::Impl {
         const NodeInfo expected = node(key);
         if (!expected.exists()) failBrick(key, "not in the dataset (the node index has no such brick)");
         if (reader->failed())
-            fail("an earlier read did not finish in time; the dataset is closed (open it again)");
+            fail("too many reads did not finish in time; the dataset is closed (open it again)");
         const std::uint64_t packed = key.pack();
         std::promise<BrickPtr> promise;
         {
             std::unique_lock<std::mutex> lock(mutex);
-            auto hit = cached.find(packed);
-            if (hit != cached.end()) {
-                lru.splice(lru.begin(), lru, hit->second);
+            if (BrickPtr hit = cache->find(datasetId, packed)) {
                 ++stats.cacheHits;
-                return hit->second->brick;
+                return hit;
             }
             auto bad = broken.find(packed);
             if (bad != broken.end()) throw StoreError(bad->second);
@@ -198,7 +189,13 @@ struct BrickStore::Impl {
         BrickPtr result;
         try {
             result = load(key, expected);
+        } catch (const QueueWaitError&) {
+            std::lock_guard<std::mutex> lock(mutex);
+            loading.erase(packed);
+            promise.set_exception(std::current_exception());
+            throw;
         } catch (const StoreError& e) {
+            // A timed-out read is remembered too: it would hang a reader thread every frame.
             std::lock_guard<std::mutex> lock(mutex);
             if (!reader->failed()) broken.emplace(packed, e.what());
             loading.erase(packed);
@@ -211,7 +208,7 @@ struct BrickStore::Impl {
             throw;
         }
         std::lock_guard<std::mutex> lock(mutex);
-        insert(packed, result);
+        cache->insert(datasetId, packed, result);
         loading.erase(packed);
         promise.set_value(result);
         return result;
@@ -219,7 +216,11 @@ struct BrickStore::Impl {
 };
 
 BrickStore::BrickStore() : mImpl(std::make_unique<Impl>()) {}
-BrickStore::~BrickStore() = default;
+
+BrickStore::~BrickStore() {
+    // A shared cache outlives the store: its bricks would only take budget from the others.
+    if (mImpl->cache) mImpl->cache->eraseDataset(mImpl->datasetId);
+}
 
 std::shared_ptr<BrickStore> BrickStore::open(const std::string& dir, StoreOptions options) {
     std::shared_ptr<BrickStore> store(new BrickStore());
@@ -237,14 +238,17 @@ std::shared_ptr<BrickStore> BrickStore::open(const std::string& dir, StoreOption
     if (!fs::is_directory(s.path, ec)) s.fail("not an svr dataset (not a folder)");
     if (!fs::is_regular_file(s.path / kDatabaseFile, ec))
         s.fail(std::string("not an svr dataset (no ") + kDatabaseFile + ")");
+    s.cache = s.options.cache ? s.options.cache
+                              : std::make_shared<BrickCache>(s.options.cacheBytes);
     DbReader::Options ro;
     ro.threads = s.options.readerThreads;
     ro.timeoutMs = s.options.readTimeoutMs;
+    ro.queueTimeoutMs = s.options.queueTimeoutMs;
     ro.cacheBytes = s.options.dbCacheBytes;
     ro.maxReopens = s.options.maxReopens;
+    ro.scanPages = s.options.scanPages;
     ro.beforeRead = s.options.beforeRead;
     try {
-        store::BdbDatabase::checkFile(s.path / kDatabaseFile, s.options.scanPages);
         s.reader = std::make_unique<DbReader>(s.path, ro);
     } catch (const std::exception& e) {
         s.fail(std::string("not a readable svr dataset: ") + e.what());
@@ -260,12 +264,15 @@ NodeInfo BrickStore::node(const BrickKey& key) const { return mImpl->node(key); 
 BrickPtr BrickStore::brick(const BrickKey& key) { return mImpl->brick(key); }
 const std::string& BrickStore::dir() const { return mImpl->dir; }
 bool BrickStore::failed() const { return mImpl->reader->failed(); }
+std::uint64_t BrickStore::datasetId() const { return mImpl->datasetId; }
 
 StoreStats BrickStore::stats() const {
     std::lock_guard<std::mutex> lock(mImpl->mutex);
     StoreStats s = mImpl->stats;
+    s.bytesCached = mImpl->cache->bytes();
     s.reopens = mImpl->reader->reopens();
     s.timeouts = mImpl->reader->timeouts();
+    s.queueTimeouts = mImpl->reader->queueTimeouts();
     return s;
 }
 

@@ -10,6 +10,7 @@
 
 #include "core/error.h"
 #include "octree/brick_provider.h"
+#include "store/brick_cache.h"
 #include "store/dataset_metadata.h"
 
 namespace svr {
@@ -67,27 +68,37 @@ private:
 std::uint64_t datasetDiskBytes(const std::string& dir);
 
 struct StoreOptions {
-    std::uint64_t cacheBytes = 512ull << 20; // decoded bricks kept (LRU); 0 disables the cache
-    int readTimeoutMs = 5000;                // watchdog on one Berkeley DB read
-    int readerThreads = 4;                   // threads that perform the Berkeley DB reads
+    std::uint64_t cacheBytes = 512ull << 20; // private cache of decoded bricks; 0 disables it
+    // A cache shared with other stores (one budget for many datasets); when set, cacheBytes is
+    // ignored and this store keeps its bricks there.
+    std::shared_ptr<BrickCache> cache;
+    // Watchdog on one Berkeley DB read, from the moment a reader thread starts it. A read past
+    // it fails alone; its thread is abandoned and replaced (docs/FORMAT.md, "Watchdog").
+    int readTimeoutMs = 5000;
+    // Longest wait for a reader thread to start a read; past it that read fails (load, the
+    // store stays usable). Generous: a queue of slow reads is not a fault.
+    int queueTimeoutMs = 60000;
+    int readerThreads = 4; // threads that perform the Berkeley DB reads
     // Reopens after DB_RUNRECOVERY before the store gives up (each leaks the pages Berkeley DB
     // had cached in the panicked environment; docs/FORMAT.md).
     int maxReopens = 32;
     std::uint64_t dbCacheBytes = 16ull << 20; // Berkeley DB's own page cache (per process)
-    // Read the whole file once at open to find all-zero pages, which Berkeley DB's checksums
-    // do not cover (docs/FORMAT.md, "Corruption"). Costs one sequential read of bricks.db.
-    bool scanPages = true;
+    // Also read every page of bricks.db at open (one sequential read of the whole file) and
+    // refuse the dataset there, rather than at the first read, if one is zeroed or misplaced.
+    // Off: the page guard checks the pages each read touches (docs/FORMAT.md, "Zero pages").
+    bool scanPages = false;
     // Fault injection for tests: called on the reader thread before each database read.
     std::function<void(std::uint64_t packedKey)> beforeRead;
 };
 
 struct StoreStats {
-    std::uint64_t cacheHits = 0, cacheMisses = 0;
+    std::uint64_t cacheHits = 0, cacheMisses = 0; // this store's brick() calls
     std::uint64_t bytesRead = 0;    // compressed bytes read from the database
-    std::uint64_t bytesCached = 0;  // decoded bytes in the cache now
+    std::uint64_t bytesCached = 0;  // decoded bytes in the cache now (a shared cache: all stores')
     std::uint64_t reopens = 0;      // environment reopened after DB_RUNRECOVERY
     std::uint64_t joins = 0;        // requests that waited for another thread's read of the key
-    std::uint64_t timeouts = 0;     // reads abandoned by the watchdog (the store is then failed)
+    std::uint64_t timeouts = 0;     // reads abandoned by the watchdog (each failed alone)
+    std::uint64_t queueTimeouts = 0; // reads refused after queueTimeoutMs waiting for a thread
 };
 
 class BrickStore : public BrickProvider {
@@ -103,7 +114,10 @@ public:
     BrickPtr brick(const BrickKey& key) override;
     StoreStats stats() const;
     const std::string& dir() const;
-    // True after a read timed out: every later brick() throws StoreError (docs/FORMAT.md).
+    // This store's key in its BrickCache: unique in the process, never reused.
+    std::uint64_t datasetId() const;
+    // True once 2 × readerThreads reads timed out: every later brick() throws StoreError (a
+    // single timeout fails only that brick; docs/FORMAT.md, "Watchdog").
     bool failed() const;
 
 private:

@@ -1,9 +1,12 @@
 // The decoded-brick cache: bounded in bytes, LRU, counted; one read per key however many
-// threads ask at once; concurrent readers get the right bricks.
+// threads ask at once; concurrent readers get the right bricks; stores sharing one cache
+// share its budget.
 #include <gtest/gtest.h>
 
 #include <atomic>
 #include <chrono>
+#include <mutex>
+#include <set>
 #include <thread>
 
 #include "store/store_format.h"
@@ -100,29 +103,137 @@ TEST(StoreCache, EightThreadsReadRandomBricks) {
     StoreOptions options;
     options.cacheBytes = 40 * 1024; // a few bricks: evictions and misses all the time
     auto store = BrickStore::open(t.dir, options);
-    std::atomic<int> wrong{0}, done{0};
+    const StoreStats s0 = store->stats();
+    std::atomic<int> wrong{0};
+    std::atomic<std::uint64_t> calls{0}, overBudget{0};
+    std::mutex keysMutex;
+    std::set<std::uint64_t> distinct;
     std::vector<std::thread> threads;
     for (int i = 0; i < 8; ++i)
         threads.emplace_back([&, i] {
             std::mt19937 rng(unsigned(100 + i));
+            std::set<std::uint64_t> mine;
             for (int n = 0; n < 300; ++n) {
                 const Brick& want = *all[rng() % all.size()];
                 BrickKey k = want.key;
                 if (!sameBrick(want, *store->brick(k))) ++wrong;
+                ++calls;
+                mine.insert(k.pack());
                 if (rng() % 4 == 0) { // split level 0 too, derived from nearest
                     k.method = Method::Split;
                     k.level = 0;
                     k.x = k.y = k.z = 0;
                     BrickPtr b = store->brick(k);
                     if (b->key != k) ++wrong;
+                    ++calls;
+                    mine.insert(k.pack());
                 }
-                ++done;
+                if (store->stats().bytesCached > options.cacheBytes) ++overBudget;
+            }
+            std::lock_guard<std::mutex> lock(keysMutex);
+            distinct.insert(mine.begin(), mine.end());
+        });
+    for (auto& th : threads) th.join();
+    EXPECT_EQ(wrong.load(), 0);
+    EXPECT_EQ(overBudget.load(), 0u);
+    const StoreStats s = store->stats();
+    // Every call is one hit, one miss or one join; each distinct key missed at least once.
+    EXPECT_EQ(s.cacheHits + s.cacheMisses + s.joins - s0.cacheHits - s0.cacheMisses - s0.joins,
+              calls.load());
+    EXPECT_GE(s.cacheMisses - s0.cacheMisses, distinct.size());
+    EXPECT_GT(s.cacheHits - s0.cacheHits, 0u);
+    EXPECT_LE(s.bytesCached, options.cacheBytes);
+}
+
+// Two stores on one budget: the least recently used brick goes, whichever dataset it is of.
+TEST(StoreCache, SharedCacheEvictsAcrossStoresLru) {
+    ScratchDir scratch;
+    TestDataset ta = writeDataset(scratch / "a", {40, 33, 20}, 8, 16, 25);
+    TestDataset tb = writeDataset(scratch / "b", {40, 33, 20}, 8, 16, 26);
+    std::vector<BrickKey> ka = nonUniformKeys(ta, Method::Nearest);
+    std::vector<BrickKey> kb = nonUniformKeys(tb, Method::Nearest);
+    ASSERT_GE(std::min(ka.size(), kb.size()), 3u);
+    const std::uint64_t one = sizeof(Brick) + 8 * 8 * 8 * 2; // a decoded nearest brick
+    auto cache = std::make_shared<BrickCache>(3 * one);
+    StoreOptions options;
+    options.cache = cache;
+    options.cacheBytes = 0; // ignored when a cache is given
+    auto a = BrickStore::open(ta.dir, options);
+    auto b = BrickStore::open(tb.dir, options);
+    EXPECT_NE(a->datasetId(), b->datasetId());
+    const StoreStats a0 = a->stats(), b0 = b->stats();
+    auto missesA = [&] { return a->stats().cacheMisses - a0.cacheMisses; };
+    auto missesB = [&] { return b->stats().cacheMisses - b0.cacheMisses; };
+
+    a->brick(ka[0]);
+    b->brick(kb[0]);
+    a->brick(ka[1]); // full: a0 b0 a1
+    EXPECT_EQ(cache->bytes(), 3 * one);
+    EXPECT_EQ(a->stats().bytesCached, 3 * one); // the shared total
+    a->brick(ka[0]); // hit; b0 is now the least recent
+    EXPECT_EQ(a->stats().cacheHits - a0.cacheHits, 1u);
+    b->brick(kb[1]); // evicts b0, the other store's own brick
+    EXPECT_EQ(cache->bytes(), 3 * one);
+    b->brick(kb[0]);
+    EXPECT_EQ(missesB(), 3u); // b0 was gone; now a1 went
+    a->brick(ka[0]);
+    a->brick(ka[1]);
+    EXPECT_EQ(missesA(), 3u); // a0 stayed (recent), a1 was evicted
+    EXPECT_EQ(a->stats().cacheHits - a0.cacheHits, 2u);
+    EXPECT_LE(cache->bytes(), cache->capacityBytes());
+
+    std::mt19937 rng(5);
+    for (int i = 0; i < 300; ++i) {
+        if (rng() % 2) {
+            const BrickKey& k = ka[rng() % ka.size()];
+            EXPECT_TRUE(sameBrick(ta.bricks.at(k.pack()), *a->brick(k)));
+        } else {
+            const BrickKey& k = kb[rng() % kb.size()];
+            EXPECT_TRUE(sameBrick(tb.bricks.at(k.pack()), *b->brick(k)));
+        }
+        ASSERT_LE(cache->bytes(), cache->capacityBytes());
+    }
+    // A closed store's bricks leave the shared budget at once.
+    a->brick(ka[0]);
+    a->brick(ka[1]);
+    b->brick(kb[0]); // the cache holds a0, a1, b0
+    EXPECT_EQ(cache->count(), 3u);
+    a.reset();
+    EXPECT_EQ(cache->count(), 1u);
+    EXPECT_EQ(cache->bytes(), one);
+    EXPECT_EQ(b->stats().bytesCached, one);
+}
+
+TEST(StoreCache, EightThreadsOnTwoStoresSharingACache) {
+    ScratchDir scratch;
+    TestDataset ta = writeDataset(scratch / "a", {40, 33, 20}, 8, 16, 27);
+    TestDataset tb = writeDataset(scratch / "b", {33, 40, 20}, 8, 8, 28);
+    auto cache = std::make_shared<BrickCache>(60 * 1024);
+    StoreOptions options;
+    options.cache = cache;
+    std::shared_ptr<BrickStore> stores[2] = {BrickStore::open(ta.dir, options),
+                                            BrickStore::open(tb.dir, options)};
+    const TestDataset* data[2] = {&ta, &tb};
+    std::vector<const Brick*> all[2];
+    for (int d = 0; d < 2; ++d)
+        for (const auto& [packed, b] : data[d]->bricks) all[d].push_back(&b);
+    std::atomic<int> wrong{0};
+    std::atomic<std::uint64_t> overBudget{0};
+    std::vector<std::thread> threads;
+    for (int i = 0; i < 8; ++i)
+        threads.emplace_back([&, i] {
+            std::mt19937 rng(unsigned(200 + i));
+            for (int n = 0; n < 250; ++n) {
+                const int d = int(rng() % 2);
+                const Brick& want = *all[d][rng() % all[d].size()];
+                if (!sameBrick(want, *stores[d]->brick(want.key))) ++wrong;
+                if (cache->bytes() > cache->capacityBytes()) ++overBudget;
             }
         });
     for (auto& th : threads) th.join();
     EXPECT_EQ(wrong.load(), 0);
-    EXPECT_EQ(done.load(), 2400);
-    EXPECT_LE(store->stats().bytesCached, options.cacheBytes);
+    EXPECT_EQ(overBudget.load(), 0u);
+    EXPECT_GT(stores[0]->stats().cacheHits + stores[1]->stats().cacheHits, 0u);
 }
 
 } // namespace

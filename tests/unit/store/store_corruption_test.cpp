@@ -2,10 +2,13 @@
 // flips, zeroed and swapped pages and truncation all end in identical bricks or StoreError.
 #include <gtest/gtest.h>
 
+#include <algorithm>
 #include <chrono>
 #include <cstdlib>
 #include <fstream>
 
+#include "store/bdb_database.h"
+#include "store/page_guard.h"
 #include "store/store_format.h"
 #include "store_test_util.h"
 
@@ -75,7 +78,7 @@ Outcome readAll(const std::string& dir, const TestDataset& t, StoreOptions optio
             }
         }
     }
-    o.timedOut = store->failed();
+    o.timedOut = store->stats().timeouts > 0;
     o.reopens = store->stats().reopens;
     return o;
 }
@@ -147,24 +150,63 @@ TEST_F(StoreCorruption, RandomByteFlips) {
     EXPECT_GT(openFailed + damagedTrials, trials() / 2);
 }
 
+// Berkeley DB skips the checksum of a page whose LSN, number and type are zero, and loops on
+// or overreads such a page; the page guard must see every one before Berkeley DB reads it.
 TEST_F(StoreCorruption, ZeroedAndSwappedPages) {
     const std::size_t page = WriterOptions{}.pageSize;
     const std::size_t pages = sOriginal->size() / page;
     ASSERT_GE(pages, 4u);
+    StoreOptions scan;
+    scan.scanPages = true;
     for (std::size_t p = 0; p < pages; ++p) {
+        const auto at = std::ptrdiff_t(p * page);
         std::vector<char> d = *sOriginal;
-        std::fill(d.begin() + std::ptrdiff_t(p * page), d.begin() + std::ptrdiff_t((p + 1) * page), 0);
+        std::fill(d.begin() + at, d.begin() + at + std::ptrdiff_t(page), 0);
         Outcome zeroed = trial(d);
-        EXPECT_TRUE(zeroed.openFailed) << "zeroed page " << p << " not found by the page scan";
         ASSERT_EQ(zeroed.wrong, 0) << "zeroed page " << p;
+        EXPECT_TRUE(zeroed.openFailed || zeroed.errors > 0) << "zeroed page " << p << " unseen";
+        EXPECT_FALSE(zeroed.timedOut) << "zeroed page " << p << " reached Berkeley DB";
+        EXPECT_TRUE(trial(d, scan).openFailed) << "zeroed page " << p << " passed the full scan";
+        // Only the header zeroed: the same hole to Berkeley DB, not an all-zero page.
+        std::vector<char> h = *sOriginal;
+        std::fill(h.begin() + at, h.begin() + at + 32, 0);
+        Outcome header = trial(h);
+        ASSERT_EQ(header.wrong, 0) << "zeroed header of page " << p;
+        EXPECT_TRUE(header.openFailed || header.errors > 0) << "zeroed header " << p << " unseen";
+        EXPECT_FALSE(header.timedOut) << "zeroed header of page " << p << " reached Berkeley DB";
         for (std::size_t q : {(p + 1) % pages, (p * 7 + 3) % pages}) {
             if (q == p) continue;
             std::vector<char> s = *sOriginal;
-            std::swap_ranges(s.begin() + std::ptrdiff_t(p * page), s.begin() + std::ptrdiff_t((p + 1) * page),
+            std::swap_ranges(s.begin() + at, s.begin() + at + std::ptrdiff_t(page),
                              s.begin() + std::ptrdiff_t(q * page));
             ASSERT_EQ(trial(s).wrong, 0) << "swapped pages " << p << " and " << q;
         }
     }
+}
+
+TEST_F(StoreCorruption, GuardPassesEveryRecordOfAnUndamagedFile) {
+    const fs::path file = fs::path(sData->dir) / store::kDatabaseFile;
+    store::PageGuard guard(file);
+    EXPECT_NO_THROW(guard.scanAll());
+    store::BdbDatabase db(sData->dir, store::BdbDatabase::Mode::ReadOnly, 1 << 20);
+    int records = 0;
+    std::string first;
+    db.forEach([&](const std::uint8_t* k, std::size_t ks, const std::uint8_t*, std::size_t) {
+        store::DbKey key{};
+        std::copy(k, k + std::min(ks, key.size()), key.begin());
+        const std::string why = guard.check(key);
+        if (!why.empty() && first.empty()) first = why;
+        ++records;
+        return true;
+    });
+    EXPECT_EQ(first, "");
+    int indexes = 0;
+    for (int m = 0; m < kMethodCount; ++m)
+        for (int l = 0; l < sData->metadata.geometry.levelCount; ++l)
+            indexes += store::hasNodeIndex(Method(m), l);
+    EXPECT_EQ(records, int(sData->bricks.size()) + 1 + indexes); // bricks, metadata, indexes
+    // Keys that are not there walk to a leaf and stop: not an error.
+    EXPECT_EQ(guard.check(store::brickDbKey({Method::Split, 0, 0, 0, 0})), "");
 }
 
 TEST_F(StoreCorruption, TruncatedFileIsAnErrorNotAHang) {

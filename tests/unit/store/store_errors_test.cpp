@@ -1,10 +1,8 @@
-// Opening what is not a usable dataset is a StoreError that says why; a read that hangs is
-// cut off by the watchdog.
+// Opening what is not a usable dataset is a StoreError that says why (the watchdog's cases are
+// in store_watchdog_test.cpp).
 #include <gtest/gtest.h>
 
-#include <chrono>
 #include <fstream>
-#include <thread>
 
 #include "store/bdb_database.h"
 #include "store/store_format.h"
@@ -79,35 +77,6 @@ TEST(StoreErrors, MissingNodeIndex) {
     }
     std::string e = openError(t.dir);
     EXPECT_NE(e.find("node index of linear level 1"), std::string::npos) << e;
-}
-
-TEST(StoreErrors, WatchdogCutsOffAHangingRead) {
-    ScratchDir scratch;
-    TestDataset t = writeDataset(scratch / "ds", {20, 12, 9}, 8, 8, 34);
-    BrickKey slow = t.bricks.begin()->second.key;
-    StoreOptions options;
-    options.readTimeoutMs = 200;
-    options.cacheBytes = 0;
-    options.beforeRead = [slow](std::uint64_t packed) {
-        if (packed == slow.pack()) std::this_thread::sleep_for(std::chrono::milliseconds(1500));
-    };
-    auto store = BrickStore::open(t.dir, options);
-    BrickKey other = std::next(t.bricks.begin())->second.key;
-    EXPECT_NO_THROW(store->brick(other));
-    auto start = std::chrono::steady_clock::now();
-    try {
-        store->brick(slow);
-        FAIL() << "no timeout";
-    } catch (const StoreError& e) {
-        EXPECT_NE(std::string(e.what()).find("did not finish within 200 ms"), std::string::npos)
-            << e.what();
-    }
-    auto waited = std::chrono::steady_clock::now() - start;
-    EXPECT_LT(waited, std::chrono::milliseconds(1200));
-    EXPECT_TRUE(store->failed());
-    EXPECT_EQ(store->stats().timeouts, 1u);
-    EXPECT_THROW(store->brick(other), StoreError); // failed stays failed
-    store.reset(); // must not wait for the stuck read, nor free what it uses
 }
 
 } // namespace
