@@ -11,6 +11,9 @@
 #include <random>
 #include <thread>
 
+#include <fcntl.h>
+#include <unistd.h>
+
 #include "bench_stats.h"
 #include "core/tool_main.h"
 #include "builder/octree_builder.h"
@@ -29,6 +32,18 @@ using namespace svr;
 using svr::bench::median;
 
 namespace {
+
+// Drops the OS page cache of a dataset's files, so the next open reads from the disk.
+void dropPageCache(const std::string& dir) {
+    for (const auto& entry : std::filesystem::directory_iterator(dir)) {
+        if (!entry.is_regular_file()) continue;
+        int fd = ::open(entry.path().c_str(), O_RDONLY);
+        if (fd < 0) continue;
+        ::fdatasync(fd);
+        ::posix_fadvise(fd, 0, 0, POSIX_FADV_DONTNEED);
+        ::close(fd);
+    }
+}
 
 std::vector<View> randomViews(const VolumeInfo& volume, int count, int width, int height) {
     std::mt19937 rng(2026);
@@ -124,17 +139,30 @@ int run(int argc, char** argv) {
         }
     }
 
-    // Cold start: an empty pool to the final frame, waiting, and interactively.
-    std::printf("\ncold start (empty pool), view 0, split:\n%-28s %10s %10s %12s\n", "", "tau", "ms", "MB uploaded");
+    // Cold start: an empty pool to the final frame, waiting, and interactively (the host's
+    // brick cache and the OS page cache warm); then truly cold: a store opened anew after the
+    // OS page cache of its files was dropped, and an empty pool.
+    std::printf("\ncold start, view 0, split:\n%-40s %10s %10s %12s\n", "", "tau", "ms", "MB uploaded");
     for (float tau : {1.f, 8.f}) {
         View v = views[0];
         v.tolerance = tau;
+        {
+            dropPageCache(dir);
+            auto t0 = std::chrono::steady_clock::now();
+            auto coldStore = BrickStore::open(dir);
+            auto fresh = cuda::makeCudaRenderer(options);
+            RenderResult r = fresh->render(*coldStore, v);
+            double ms = std::chrono::duration<double, std::milli>(std::chrono::steady_clock::now() - t0).count();
+            std::printf("%-40s %10.0f %10.1f %12.1f\n", "truly cold: open + waiting render -> final", tau, ms,
+                        double(r.stats.bytesUploaded) / 1e6);
+            fresh->forget(*coldStore);
+        }
         {
             auto fresh = cuda::makeCudaRenderer(options);
             auto t0 = std::chrono::steady_clock::now();
             RenderResult r = fresh->render(*store, v);
             double ms = std::chrono::duration<double, std::milli>(std::chrono::steady_clock::now() - t0).count();
-            std::printf("%-28s %10.0f %10.1f %12.1f\n", "waiting render -> final", tau, ms, double(r.stats.bytesUploaded) / 1e6);
+            std::printf("%-40s %10.0f %10.1f %12.1f\n", "empty pool: waiting render -> final", tau, ms, double(r.stats.bytesUploaded) / 1e6);
         }
         {
             auto fresh = cuda::makeCudaRenderer(options);
@@ -151,18 +179,32 @@ int run(int argc, char** argv) {
             } while (!r.stats.final && frames < 100000);
             double ms = std::chrono::duration<double, std::milli>(std::chrono::steady_clock::now() - t0).count();
             char label[64];
-            std::snprintf(label, sizeof label, "interactive, %d frames", frames);
-            std::printf("%-28s %10.0f %10.1f %12.1f\n", label, tau, ms, double(uploaded) / 1e6);
+            std::snprintf(label, sizeof label, "empty pool: interactive, %d frames", frames);
+            std::printf("%-40s %10.0f %10.1f %12.1f\n", label, tau, ms, double(uploaded) / 1e6);
         }
     }
 
     // A pool far smaller than the dataset: each tau over the orbit, waiting for bricks.
     cuda::CudaRendererOptions small = options;
     small.poolBytes = std::uint64_t(args.integer("small-pool-mb", 128)) << 20;
-    std::uint64_t datasetBytes = 0;
-    for (const auto& l : store->metadata().levels) datasetBytes += l.bricks * 32ull * 32 * 32 * 8;
-    std::printf("\npool %llu MB per kind, dataset split bricks %.0f MB decoded:\n%5s %12s %12s %14s\n",
-                (unsigned long long)(small.poolBytes >> 20), double(datasetBytes) / 1e6, "tau", "final views",
+    // Measured: every split brick of the dataset decoded, as the pool would hold it (a uniform
+    // brick fills its slot too).
+    std::uint64_t datasetBytes = 0, splitBricks = 0;
+    const LevelGeometry& g = store->geometry();
+    for (int level = 0; level < g.levelCount; ++level)
+        for (std::int64_t z = 0; z < g.bricks[level][2]; ++z)
+            for (std::int64_t y = 0; y < g.bricks[level][1]; ++y)
+                for (std::int64_t x = 0; x < g.bricks[level][0]; ++x) {
+                    BrickKey key{Method::Split, std::uint8_t(level), std::uint32_t(x), std::uint32_t(y), std::uint32_t(z)};
+                    if (!store->node(key).exists()) continue;
+                    BrickPtr b = store->brick(key);
+                    datasetBytes += b->uniform ? b->voxelCount() * sizeof(SplitVoxel) : b->payloadBytes();
+                    ++splitBricks;
+                }
+    std::printf("\nbrick budget %llu MB (split share 60 %%), dataset: %llu split bricks, %.0f MB decoded (measured):\n"
+                "%5s %12s %12s %14s\n",
+                (unsigned long long)(small.poolBytes >> 20), (unsigned long long)splitBricks,
+                double(datasetBytes) / 1e6, "tau", "final views",
                 "median ms", "MB up / view");
     for (float tau : {1.f, 4.f, 8.f}) {
         auto renderer = cuda::makeCudaRenderer(small);

@@ -1,11 +1,8 @@
-// Caller-owned output: RGBA into the caller's buffer, YCbCr 4:2:0 planes that equal the
-// conversion of the RGBA frame, and JPEG from those planes that decodes to the picture.
-#include <turbojpeg.h>
-
+// Caller-owned output: RGBA into the caller's buffer, and YCbCr 4:2:0 planes that equal the
+// conversion of the RGBA frame (JPEG from planes: tests/unit/image).
 #include <cmath>
 
 #include "engine_test_util.h"
-#include "image/image.h"
 #include "render/yuv.h"
 
 namespace svr::test {
@@ -80,28 +77,6 @@ TEST(Output, PlanesEqualTheConversionOfTheRgbaFrame) {
         EXPECT_TRUE(std::equal(want.cb.begin(), want.cb.end(), out.planes[1])) << w << "x" << h;
         EXPECT_TRUE(std::equal(want.cr.begin(), want.cr.end(), out.planes[2])) << w << "x" << h;
     }
-}
-
-TEST(Output, JpegFromPlanesDecodesToThePicture) {
-    auto renderer = makeEngineRenderer();
-    BrickStore& store = dataset().store();
-    const int w = 96, h = 72;
-    const View view = engineView(store.volume(), 1, w, h);
-    const RenderResult rgba = renderer->render(store, view);
-    Planes planes = convert(rgba.image.rgba, w, h);
-    const std::uint8_t* p[3] = {planes.y.data(), planes.cb.data(), planes.cr.data()};
-    std::vector<std::uint8_t> jpeg = encodeJpegFromYuv420(p, w, h, 95);
-    tjhandle d = tjInitDecompress();
-    std::vector<std::uint8_t> rgb(std::size_t(w) * h * 3);
-    ASSERT_EQ(tjDecompress2(d, jpeg.data(), jpeg.size(), rgb.data(), w, 0, h, TJPF_RGB, 0), 0);
-    tjDestroy(d);
-    double err = 0;
-    for (std::size_t i = 0; i < std::size_t(w) * h; ++i)
-        for (int c = 0; c < 3; ++c) err += std::fabs(double(rgb[i * 3 + c]) - rgba.image.rgba[i * 4 + c]);
-    EXPECT_LT(err / (double(w) * h * 3), 4.0); // mean absolute error at q95, 4:2:0
-    // The same picture as libjpeg-turbo's own conversion from RGBA, within JPEG noise.
-    std::vector<std::uint8_t> direct = encodeJpeg(rgba.image.rgba.data(), w, h, 95);
-    EXPECT_NEAR(double(jpeg.size()), double(direct.size()), 0.1 * double(direct.size()));
 }
 
 TEST(Output, AnOutputWithoutItsBuffersIsAnError) {

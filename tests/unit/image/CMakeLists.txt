@@ -1,3 +1,3 @@
 svr_test(image_test
     SOURCES image_test.cpp
-    LIBS svr::image svr::dep_turbojpeg)
+    LIBS svr::image svr::render svr::dep_turbojpeg)

@@ -8,6 +8,7 @@
 
 #include "core/error.h"
 #include "image/image.h"
+#include "render/yuv.h"
 
 namespace svr {
 namespace {
@@ -68,6 +69,35 @@ TEST(Jpeg, EncodesTheSamePicture) {
         for (int c = 0; c < 3; ++c) err += std::abs(int(rgb[std::size_t(3 * i + c)]) - int(pixels[std::size_t(4 * i + c)]));
     EXPECT_LT(err / (w * h * 3), 4.0);
     EXPECT_THROW(encodeJpeg(pixels.data(), w, h, 0), Error);
+}
+
+// A frame already in YCbCr 4:2:0 planes (render/yuv.h) encodes to the same picture, with odd
+// sizes too.
+TEST(Jpeg, EncodesFromYcbcrPlanes) {
+    for (auto [w, h] : {std::pair{64, 48}, std::pair{37, 21}}) {
+        auto pixels = gradient(w, h);
+        std::vector<std::uint8_t> y(std::size_t(w) * h), cb(std::size_t((w + 1) / 2) * ((h + 1) / 2)), cr(cb.size());
+        YuvPlanes planes{y.data(), cb.data(), cr.data(), w, h};
+        for (int by = 0; by < (h + 1) / 2; ++by)
+            for (int bx = 0; bx < (w + 1) / 2; ++bx) rgbaBlockToYuv420(pixels.data(), planes, bx, by);
+        const std::uint8_t* p[3] = {y.data(), cb.data(), cr.data()};
+        auto jpeg = encodeJpegFromYuv420(p, w, h, 90);
+        tjhandle d = tjInitDecompress();
+        int jw = 0, jh = 0, sub = 0, cs = 0;
+        ASSERT_EQ(tjDecompressHeader3(d, jpeg.data(), jpeg.size(), &jw, &jh, &sub, &cs), 0);
+        EXPECT_EQ(jw, w);
+        EXPECT_EQ(jh, h);
+        EXPECT_EQ(sub, TJSAMP_420);
+        std::vector<std::uint8_t> rgb(std::size_t(w) * h * 3);
+        ASSERT_EQ(tjDecompress2(d, jpeg.data(), jpeg.size(), rgb.data(), w, 0, h, TJPF_RGB, 0), 0);
+        tjDestroy(d);
+        double err = 0;
+        for (int i = 0; i < w * h; ++i)
+            for (int c = 0; c < 3; ++c) err += std::abs(int(rgb[std::size_t(3 * i + c)]) - int(pixels[std::size_t(4 * i + c)]));
+        EXPECT_LT(err / (w * h * 3), 4.0) << w << "x" << h;
+    }
+    const std::uint8_t* none[3] = {nullptr, nullptr, nullptr};
+    EXPECT_THROW(encodeJpegFromYuv420(none, 8, 8, 90), Error);
 }
 
 } // namespace
