@@ -21,7 +21,6 @@ namespace {
 
 // Cache keys: a counter, not the store's address, so that a store opened where a closed one
 // lived never meets the closed one's bricks in a shared cache.
-std::atomic<std::uint64_t> sNextDatasetId{1};
 
 // A read that waited too long for a reader thread: load, not damage, so the brick is not
 // remembered as broken and the next request reads it again.
@@ -39,7 +38,7 @@ struct BrickStore::Impl {
     DatasetMetadata metadata;
     std::vector<NodeInfo> nodes[kMethodCount][kMaxLevels];
     std::unique_ptr<DbReader> reader;
-    const std::uint64_t datasetId = sNextDatasetId.fetch_add(1);
+    std::uint64_t datasetId = 0; // BrickProvider::datasetId(), this store's key in its cache
     std::shared_ptr<BrickCache> cache; // the shared one, or this store's own
 
     mutable std::mutex mutex; // in-flight loads, broken bricks, stats; taken before the cache's
@@ -225,6 +224,7 @@ BrickStore::~BrickStore() {
 std::shared_ptr<BrickStore> BrickStore::open(const std::string& dir, StoreOptions options) {
     std::shared_ptr<BrickStore> store(new BrickStore());
     Impl& s = *store->mImpl;
+    s.datasetId = store->datasetId();
     s.dir = dir;
     s.options = std::move(options);
     s.path = datasetPath(dir);
@@ -264,7 +264,6 @@ NodeInfo BrickStore::node(const BrickKey& key) const { return mImpl->node(key); 
 BrickPtr BrickStore::brick(const BrickKey& key) { return mImpl->brick(key); }
 const std::string& BrickStore::dir() const { return mImpl->dir; }
 bool BrickStore::failed() const { return mImpl->reader->failed(); }
-std::uint64_t BrickStore::datasetId() const { return mImpl->datasetId; }
 
 StoreStats BrickStore::stats() const {
     std::lock_guard<std::mutex> lock(mImpl->mutex);

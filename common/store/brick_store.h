@@ -114,8 +114,6 @@ public:
     BrickPtr brick(const BrickKey& key) override;
     StoreStats stats() const;
     const std::string& dir() const;
-    // This store's key in its BrickCache: unique in the process, never reused.
-    std::uint64_t datasetId() const;
     // True once 2 × readerThreads reads timed out: every later brick() throws StoreError (a
     // single timeout fails only that brick; docs/FORMAT.md, "Watchdog").
     bool failed() const;

@@ -192,4 +192,12 @@ void DatasetRegistry::onRelease(Dataset::Hook hook) {
     mHooks->hooks.push_back(std::move(hook));
 }
 
+std::vector<std::shared_ptr<BrickStore>> DatasetRegistry::openStores() const {
+    std::vector<std::shared_ptr<BrickStore>> stores;
+    std::lock_guard<std::mutex> lock(mMutex);
+    for (const auto& [name, entry] : mEntries)
+        if (std::shared_ptr<Dataset> d = entry->alive.lock()) stores.push_back(d->store);
+    return stores;
+}
+
 } // namespace svr

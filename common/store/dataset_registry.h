@@ -71,6 +71,9 @@ public:
     // are swallowed.
     void onRelease(Dataset::Hook hook);
 
+    // The stores of the datasets alive now (open, or still held after close), for statistics.
+    std::vector<std::shared_ptr<BrickStore>> openStores() const;
+
     const std::string& rootDir() const { return mRootDir; }
     const std::shared_ptr<BrickCache>& cache() const { return mCache; }
 
@@ -83,7 +86,7 @@ private:
     RegistryOptions mOptions;
     std::shared_ptr<BrickCache> mCache;
     std::shared_ptr<Dataset::Hooks> mHooks;
-    std::mutex mMutex;
+    mutable std::mutex mMutex;
     std::map<std::string, std::unique_ptr<Entry>> mEntries;
 };
 

@@ -1,0 +1,56 @@
+// What every connection of one svr-server shares: its options, the datasets, the render
+// service, the metrics, and the count of stream sessions. Made once in main and outlives every
+// session (sessions hold it by reference).
+#pragma once
+
+#include <atomic>
+#include <chrono>
+#include <cstdint>
+#include <memory>
+#include <string>
+#include <vector>
+
+#include "net/metrics.h"
+#include "net/render_service.h"
+#include "store/dataset_registry.h"
+
+namespace svr::net {
+
+struct ServerOptions {
+    std::string dataDir;                      // --data: every dataset folder under it
+    std::string listenAddress = "127.0.0.1";  // --listen ADDR:PORT
+    unsigned short port = 8080;               // 0: any free port (printed at start)
+    std::string backend = "auto";             // --backend auto|cpu|cuda
+    std::string token;                        // --token or SVR_TOKEN; empty: none required
+    std::vector<std::string> allowedOrigins;  // --allow-origin ...; empty: same host only
+    int maxSessions = 64;                     // --max-sessions: stream sessions at once
+    std::string webDir;                       // --web: static files served at /
+    unsigned ioThreads = 2;                   // --io-threads
+    unsigned renderWorkers = 0;               // --render-workers (0: backend's default)
+    std::uint64_t hostCacheBytes = 2ull << 30; // --host-cache MB
+    std::uint64_t gpuMemoryBytes = 4ull << 30; // --gpu-memory MB (the CUDA brick budget)
+    // Limits (SPEC §11); each answered with its status or close code.
+    std::size_t maxHttpBody = 1 << 20;        // 413
+    std::size_t maxWsMessage = 1 << 20;       // close 1009
+    int maxImageSide = 4096;                  // 400
+    std::chrono::milliseconds writeTimeout{10000}; // a client that stops reading is dropped
+    std::chrono::seconds pingInterval{20};    // under a proxy's 60 s read timeout
+};
+
+struct ServerContext {
+    ServerContext(ServerOptions o, std::unique_ptr<Renderer> renderer)
+        : options(std::move(o)),
+          render(std::move(renderer), options.renderWorkers, std::size_t(4 * std::max(8, options.maxSessions))),
+          registry(options.dataDir, RegistryOptions{options.hostCacheBytes, {}}) {
+        Renderer& r = render.renderer();
+        registry.onRelease([&r](const BrickProvider& p) { r.forget(p); });
+    }
+
+    const ServerOptions options;
+    RenderService render;     // before the registry: released datasets are forgotten by its renderer
+    DatasetRegistry registry;
+    Metrics metrics;
+    std::atomic<int> streamSessions{0};
+};
+
+} // namespace svr::net
