@@ -76,6 +76,11 @@ void Metrics::error(const std::string& kind) {
     ++mErrors[kind];
 }
 
+void Metrics::httpRequest(int status) {
+    std::lock_guard<std::mutex> lock(mErrorMutex);
+    ++mHttpRequests[status];
+}
+
 std::string Metrics::prometheusText(const ServerContext& context) const {
     std::string out;
     line(out, "# HELP svr_frames_total Frames rendered and encoded, by kind.");
@@ -130,6 +135,9 @@ std::string Metrics::prometheusText(const ServerContext& context) const {
     line(out, "# TYPE svr_errors_total counter");
     std::lock_guard<std::mutex> lock(mErrorMutex);
     for (const auto& [kind, n] : mErrors) line(out, "svr_errors_total{kind=\"%s\"} %llu", kind.c_str(), (unsigned long long)n);
+    line(out, "# HELP svr_http_requests_total HTTP requests answered, by status code.");
+    line(out, "# TYPE svr_http_requests_total counter");
+    for (const auto& [code, n] : mHttpRequests) line(out, "svr_http_requests_total{code=\"%d\"} %llu", code, (unsigned long long)n);
     return out;
 }
 

@@ -29,6 +29,7 @@ public:
     void dropped();                    // an interactive frame replaced before it was sent
     void cancelled();                  // a stale frame cancelled (latest input wins)
     void error(const std::string& kind); // e.g. "bad_message", "render", "auth", "origin"
+    void httpRequest(int status);        // one HTTP answer written (or failed to be), by status
 
     // The whole exposition; `context` gives the gauges read at scrape time.
     std::string prometheusText(const ServerContext& context) const;
@@ -49,6 +50,7 @@ private:
     Histogram mRender, mEncode, mQueue, mSend;
     mutable std::mutex mErrorMutex;
     std::map<std::string, std::uint64_t> mErrors;
+    std::map<int, std::uint64_t> mHttpRequests; // under mErrorMutex
 };
 
 } // namespace svr::net
