@@ -5,7 +5,10 @@
 // since the entropy coder's time depends on the content. Median of --reps encodes each.
 //
 //   jpeg_bench [--dataset DIR | --phantom phantom:ct:256x256x128] [--work DIR] [--reps 31]
-//              [--tau 1] [--threads 0]
+//              [--tau 1] [--threads 0] [--distance 1]
+//
+// --distance scales the camera's distance (1: the default view, the whole volume in frame; 0.4:
+// the volume fills the frame, the dearer case for the entropy coder).
 #include <chrono>
 #include <cstdio>
 #include <filesystem>
@@ -31,8 +34,10 @@ struct Frame {
 };
 
 // The same view rendered twice, into RGBA and into planes, as the render service would.
-Frame renderFrame(Renderer& renderer, BrickStore& store, int width, int height, float tau) {
-    View view = defaultView(store.volume());
+Frame renderFrame(Renderer& renderer, BrickStore& store, int width, int height, float tau,
+                  float distance) {
+    // defaultView's angles; distance < 1 brings the camera closer, so the volume fills more.
+    View view = orbitView(store.volume(), 24.23f, 17.7f, distance);
     view.width = width;
     view.height = height;
     view.tolerance = tau;
@@ -66,7 +71,7 @@ template <class Encode> double medianMs(int reps, std::size_t& bytes, Encode enc
 
 int run(int argc, char** argv) {
     Args args(argc, argv);
-    args.allowOnly({"dataset", "phantom", "work", "reps", "tau", "threads"});
+    args.allowOnly({"dataset", "phantom", "work", "reps", "tau", "threads", "distance"});
     const int reps = int(args.integer("reps", 31));
     if (reps < 1 || reps > 100000) throw Error("--reps must be 1..100000");
     std::string dataset = args.str("dataset", "");
@@ -87,13 +92,15 @@ int run(int argc, char** argv) {
     auto store = BrickStore::open(dataset);
     auto renderer = makeRenderer("cpu", unsigned(args.integer("threads", 0)));
     const float tau = float(args.number("tau", 1.0));
+    const float distance = float(args.number("distance", 1.0));
+    if (!(distance > 0.05f && distance < 100.f)) throw Error("--distance must be in (0.05, 100)");
     std::printf(
         "median of %d encodes, one thread, libjpeg-turbo; planes/RGBA < 1: planes faster\n\n",
         reps);
     std::printf("| size | quality | bytes | from RGBA ms | from planes ms | planes/RGBA |\n");
     std::printf("| --- | ---: | ---: | ---: | ---: | ---: |\n");
     for (auto [w, h] : {std::pair<int, int>{800, 600}, {1920, 1080}}) {
-        const Frame f = renderFrame(*renderer, *store, w, h, tau);
+        const Frame f = renderFrame(*renderer, *store, w, h, tau, distance);
         std::size_t covered = 0; // pixels that are not the black background
         for (std::size_t i = 0; i < f.rgba.size(); i += 4)
             covered += (f.rgba[i] | f.rgba[i + 1] | f.rgba[i + 2]) != 0;
