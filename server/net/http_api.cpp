@@ -34,6 +34,14 @@ bool plainName(const std::string& name) {
            name.find_first_of(std::string("/\\\0", 3)) == std::string::npos;
 }
 
+// The registry's messages name the data folder; a client learns no server paths from them.
+std::string withoutPaths(std::string message, const std::string& root) {
+    if (message.rfind(root + ": ", 0) == 0) message.erase(0, root.size() + 2);
+    for (std::size_t at; !root.empty() && (at = message.find(root)) != std::string::npos;)
+        message.replace(at, root.size(), "the data folder");
+    return message;
+}
+
 Response withHeaders(Response res, const Request& request) {
     res.set(http::field::server, "svr-server");
     res.set(http::field::cache_control, "no-store");
@@ -186,9 +194,10 @@ std::shared_ptr<Dataset> HttpApi::openDataset(const std::string& name) const {
     try {
         return mContext.registry.open(name);
     } catch (const StoreError& e) {
-        if (known) throw HttpFailure{http::status::internal_server_error, e.what()};
+        const std::string message = withoutPaths(e.what(), mContext.registry.rootDir());
+        if (known) throw HttpFailure{http::status::internal_server_error, message};
         throw HttpFailure{plainName(name) ? http::status::not_found : http::status::bad_request,
-                          e.what()};
+                          message};
     }
 }
 
@@ -198,7 +207,8 @@ void HttpApi::listDatasets(const Request& request, const Reply& reply) {
         try {
             list.push_back(datasetSummary(name, *mContext.registry.open(name)->store));
         } catch (const std::exception& e) { // one damaged dataset does not hide the others
-            list.push_back({{"name", name}, {"error", e.what()}});
+            list.push_back(
+                {{"name", name}, {"error", withoutPaths(e.what(), mContext.registry.rootDir())}});
         }
     }
     reply(jsonResponse(request, http::status::ok, {{"datasets", list}}));

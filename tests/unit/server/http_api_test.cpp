@@ -86,8 +86,31 @@ TEST(HttpApi, UnknownAndEscapingDatasetNames) {
         HttpResponse r = httpGet(port, c.target);
         EXPECT_EQ(r.result_int(), c.status) << c.target << ": " << r.body();
         EXPECT_TRUE(jsonBody(r).contains("error")) << c.target;
+        EXPECT_EQ(r.body().find(testDataDir()), std::string::npos) << "a server path: " << r.body();
         EXPECT_EQ(httpGet(port, "/api/v1/datasets/ct").result_int(), 200u) << "after " << c.target;
     }
+}
+
+TEST(HttpApi, ADamagedDatasetIs500AndHidesNoOther) {
+    TempDir data("server-damaged");
+    std::filesystem::create_directories(data.file("broken"));
+    writeText(data.file("broken/bricks.db"), std::string(8192, 'x'));
+    std::filesystem::copy(testDataDir() + "/labels", data.file("labels"),
+                          std::filesystem::copy_options::recursive);
+    ServerProcess server({"--data", data.path()});
+    json list = jsonBody(httpGet(server.port(), "/api/v1/datasets"))["datasets"];
+    ASSERT_EQ(list.size(), 2u);
+    EXPECT_EQ(list[0]["name"], "broken");
+    EXPECT_TRUE(list[0].contains("error"));
+    EXPECT_EQ(list[1]["kind"], "label");
+    HttpResponse r = httpGet(server.port(), "/api/v1/datasets/broken");
+    EXPECT_EQ(r.result_int(), 500u) << r.body();
+    EXPECT_EQ(r.body().find(data.path()), std::string::npos) << "a server path: " << r.body();
+    EXPECT_EQ(httpPost(server.port(), "/api/v1/render", R"({"dataset": "broken"})").result_int(),
+              500u);
+    EXPECT_EQ(httpPost(server.port(), "/api/v1/render", R"({"dataset": "labels", "size": [8, 8]})")
+                  .result_int(),
+              200u);
 }
 
 TEST(HttpApi, WrongMethodIs405) {
