@@ -1,0 +1,115 @@
+// Test fixture: a WebSocket client of the stream (Beast), every read and write bounded in time
+// (async operations run for at most the given time), with the frame format of
+// docs/PROTOCOL.md decoded: a 4-byte big-endian header length, the JSON header, the image.
+#pragma once
+
+#include <chrono>
+#include <optional>
+#include <stdexcept>
+#include <string>
+
+#include <boost/asio/connect.hpp>
+#include <boost/asio/ip/tcp.hpp>
+#include <boost/beast/core.hpp>
+#include <boost/beast/websocket.hpp>
+#include <nlohmann/json.hpp>
+
+namespace svr::test {
+
+// No message came in the time given (the connection is still there).
+struct StreamTimeout : std::runtime_error {
+    using std::runtime_error::runtime_error;
+};
+
+struct StreamMessage {
+    bool binary = false;
+    nlohmann::json json;         // a text message, or a frame's header
+    std::string image;           // a frame's JPEG or PNG bytes
+    bool closed = false;         // the server closed: closeCode says how
+    int closeCode = 0;
+};
+
+class StreamClient {
+public:
+    // receiveBuffer > 0: the socket's receive buffer, set before connecting (a slow reader).
+    explicit StreamClient(int port, int receiveBuffer = 0) : mWs(mIo) {
+        namespace beast = boost::beast;
+        const boost::asio::ip::tcp::endpoint server(boost::asio::ip::make_address("127.0.0.1"), (unsigned short)port);
+        auto& socket = beast::get_lowest_layer(mWs).socket();
+        socket.open(boost::asio::ip::tcp::v4());
+        if (receiveBuffer > 0) socket.set_option(boost::asio::socket_base::receive_buffer_size(receiveBuffer));
+        socket.connect(server);
+        mWs.read_message_max(64 << 20);
+        mWs.handshake("127.0.0.1:" + std::to_string(port), "/api/v1/stream");
+    }
+
+    void send(const nlohmann::json& j) { sendText(j.dump()); }
+    void sendText(const std::string& text) {
+        mWs.text(true);
+        mWs.write(boost::asio::buffer(text));
+    }
+
+    // The next message within `timeout`; throws when none comes.
+    StreamMessage read(std::chrono::milliseconds timeout = std::chrono::seconds(20)) {
+        namespace beast = boost::beast;
+        beast::flat_buffer buffer;
+        beast::error_code result = boost::asio::error::would_block;
+        bool done = false;
+        mWs.async_read(buffer, [&](beast::error_code ec, std::size_t) {
+            result = ec;
+            done = true;
+        });
+        mIo.restart();
+        mIo.run_for(timeout);
+        if (!done) {
+            beast::get_lowest_layer(mWs).cancel();
+            mIo.restart();
+            mIo.run_for(std::chrono::seconds(1));
+            throw StreamTimeout("no message from the server in time");
+        }
+        StreamMessage m;
+        // A close frame was received even when answering it failed (the server may have cut the
+        // connection after sending it).
+        if (result == beast::websocket::error::closed || (result && mWs.reason().code != beast::websocket::close_code::none)) {
+            m.closed = true;
+            m.closeCode = int(mWs.reason().code);
+            return m;
+        }
+        if (result) throw std::runtime_error("stream read failed: " + result.message());
+        std::string data = beast::buffers_to_string(buffer.data());
+        m.binary = mWs.got_binary();
+        if (!m.binary) {
+            m.json = nlohmann::json::parse(data);
+            return m;
+        }
+        if (data.size() < 4) throw std::runtime_error("a binary frame shorter than its length prefix");
+        const std::size_t n = (std::size_t(std::uint8_t(data[0])) << 24) | (std::size_t(std::uint8_t(data[1])) << 16) |
+                              (std::size_t(std::uint8_t(data[2])) << 8) | std::size_t(std::uint8_t(data[3]));
+        if (4 + n > data.size()) throw std::runtime_error("a frame header longer than the frame");
+        m.json = nlohmann::json::parse(data.substr(4, n));
+        m.image = data.substr(4 + n);
+        return m;
+    }
+
+    // Reads until a frame marked final (returned); text messages and other frames go to `seen`.
+    StreamMessage readUntilFinal(std::vector<StreamMessage>* seen = nullptr,
+                                 std::chrono::milliseconds timeout = std::chrono::seconds(30)) {
+        const auto deadline = std::chrono::steady_clock::now() + timeout;
+        for (;;) {
+            auto left = std::chrono::duration_cast<std::chrono::milliseconds>(deadline - std::chrono::steady_clock::now());
+            if (left.count() <= 0) throw std::runtime_error("no final frame in time");
+            StreamMessage m = read(left);
+            if (m.closed) throw std::runtime_error("the server closed the stream (" + std::to_string(m.closeCode) + ")");
+            if (m.binary && m.json.value("final", false)) return m;
+            if (seen) seen->push_back(std::move(m));
+        }
+    }
+
+    boost::asio::ip::tcp::socket& socket() { return boost::beast::get_lowest_layer(mWs).socket(); }
+
+private:
+    boost::asio::io_context mIo;
+    boost::beast::websocket::stream<boost::beast::tcp_stream> mWs;
+};
+
+} // namespace svr::test

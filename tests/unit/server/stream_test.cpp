@@ -1,0 +1,278 @@
+// The WebSocket stream against the real svr-server binary on a loopback port (CPU backend):
+// interactive frames answer the latest input and a final frame follows; a transfer-function
+// change reads no brick the cut holds; method and dataset switch mid-session; bad messages get
+// an error and the session goes on; clients that stop reading or reset are dropped while the
+// others are served; SIGTERM closes every session with going_away and exits 0.
+#include <gtest/gtest.h>
+
+#include <turbojpeg.h>
+
+#include <sys/socket.h>
+
+#include "server_fixture.h"
+#include "stream_client.h"
+
+namespace svr::test {
+namespace {
+
+using nlohmann::json;
+
+json hello(const std::string& dataset, int w = 160, int h = 120, json settings = json::object()) {
+    if (!settings.contains("stillDelayMs")) settings["stillDelayMs"] = 50;
+    return json{{"type", "hello"}, {"dataset", dataset}, {"view", {{"size", {w, h}}}}, {"settings", settings}};
+}
+
+json camera(std::uint64_t seq, double azimuthStep) {
+    const double a = 0.3 * azimuthStep;
+    return json{{"type", "camera"}, {"seq", seq}, {"time", 1000.0 + double(seq)},
+                {"camera", {{"position", {24 + 100 * std::cos(a), 20 + 100 * std::sin(a), 40}},
+                            {"focalPoint", {24, 20, 16}}, {"viewUp", {0, 0, 1}}}}};
+}
+
+// Width and height of a JPEG.
+std::pair<int, int> jpegSize(const std::string& bytes) {
+    tjhandle d = tjInitDecompress();
+    int w = 0, h = 0, sub = 0, cs = 0;
+    int rc = tjDecompressHeader3(d, reinterpret_cast<const unsigned char*>(bytes.data()), bytes.size(), &w, &h, &sub, &cs);
+    tjDestroy(d);
+    return rc == 0 ? std::pair{w, h} : std::pair{-1, -1};
+}
+
+StreamMessage expectReady(StreamClient& c, const std::string& dataset) {
+    StreamMessage m = c.read();
+    EXPECT_FALSE(m.binary);
+    EXPECT_EQ(m.json.value("type", ""), "ready") << m.json.dump();
+    EXPECT_EQ(m.json.value("dataset", ""), dataset);
+    return m;
+}
+
+TEST(Stream, HelloGivesReadyThenAFinalFrameOfTheViewportSize) {
+    ServerProcess server;
+    StreamClient c(server.port());
+    c.send(hello("ct", 160, 120));
+    expectReady(c, "ct");
+    std::vector<StreamMessage> before;
+    StreamMessage final = c.readUntilFinal(&before);
+    EXPECT_EQ(final.json["format"], "jpeg");
+    EXPECT_EQ(jpegSize(final.image), (std::pair{160, 120}));
+    EXPECT_EQ(final.json["width"], 160);
+    EXPECT_EQ(final.json["tau"], 1.0);
+    EXPECT_TRUE(final.json["complete"].get<bool>());
+    ASSERT_FALSE(before.empty()); // an interactive frame came first
+    EXPECT_EQ(before.front().json["kind"], "interactive");
+}
+
+TEST(Stream, ABurstOfCameraUpdatesEndsWithAFinalFrameAnsweringTheLast) {
+    ServerProcess server;
+    StreamClient c(server.port());
+    c.send(hello("ct"));
+    expectReady(c, "ct");
+    c.readUntilFinal();
+    for (std::uint64_t seq = 1; seq <= 12; ++seq) c.send(camera(seq, double(seq)));
+    std::vector<StreamMessage> frames;
+    const auto start = std::chrono::steady_clock::now();
+    StreamMessage final = c.readUntilFinal(&frames);
+    const double ms = std::chrono::duration<double, std::milli>(std::chrono::steady_clock::now() - start).count();
+    EXPECT_EQ(final.json["input"], 12);
+    EXPECT_EQ(final.json["clientTime"], 1012.0);
+    std::uint64_t last = 0, seqBefore = 0;
+    for (const StreamMessage& f : frames) {
+        if (!f.binary) continue;
+        EXPECT_GE(f.json["input"].get<std::uint64_t>(), last) << "frames answer inputs in order";
+        last = f.json["input"].get<std::uint64_t>();
+        EXPECT_GT(f.json["seq"].get<std::uint64_t>(), seqBefore);
+        seqBefore = f.json["seq"].get<std::uint64_t>();
+        EXPECT_FALSE(f.json["final"].get<bool>());
+    }
+    EXPECT_LT(frames.size(), 40u) << "stale frames were queued instead of dropped";
+    // Nothing follows the final frame while the view stays still.
+    EXPECT_THROW(c.read(400ms), StreamTimeout);
+    std::printf("burst of 12 camera updates: %zu frames then the final one after %.0f ms\n", frames.size(), ms);
+}
+
+TEST(Stream, ATransferFunctionChangeReadsNoBrickTheCutHolds) {
+    ServerProcess server;
+    StreamClient c(server.port());
+    // Interactive and final frames at one tau, so the session's last cut is the next one's.
+    c.send(hello("ct", 160, 120, {{"tauInteractive", 2}, {"tauStill", 2}, {"adaptive", false}}));
+    expectReady(c, "ct");
+    c.readUntilFinal();
+    // Colours change, opacities do not: the same bricks are visible.
+    c.send({{"type", "transferFunction"}, {"seq", 1},
+            {"transferFunction", {{"colors", {{-1000, 0.2, 0.2, 1.0}, {3000, 1.0, 0.3, 0.1}}},
+                                  {"opacities", {{-1000, 0.0}, {200, 0.0}, {1200, 0.8}, {3000, 0.9}}}}}});
+    std::vector<StreamMessage> frames;
+    StreamMessage final = c.readUntilFinal(&frames);
+    frames.push_back(final);
+    // The first transfer function must have the same opacities for the claim to hold: compare
+    // with the preset by rendering it back.
+    c.send({{"type", "transferFunction"}, {"seq", 2},
+            {"transferFunction", {{"colors", {{-1000, 1.0, 1.0, 1.0}, {3000, 0.0, 1.0, 0.0}}},
+                                  {"opacities", {{-1000, 0.0}, {200, 0.0}, {1200, 0.8}, {3000, 0.9}}}}}});
+    frames.clear();
+    final = c.readUntilFinal(&frames);
+    frames.push_back(final);
+    for (const StreamMessage& f : frames)
+        if (f.binary) EXPECT_EQ(f.json["bricksLoaded"], 0) << f.json.dump();
+    EXPECT_EQ(final.json["input"], 2);
+}
+
+TEST(Stream, MethodAndDatasetSwitchMidSession) {
+    ServerProcess server;
+    StreamClient c(server.port());
+    c.send(hello("ct", 96, 64));
+    expectReady(c, "ct");
+    c.readUntilFinal();
+    c.send({{"type", "method"}, {"seq", 1}, {"method", "linear"}});
+    EXPECT_EQ(c.readUntilFinal().json["input"], 1);
+    c.send({{"type", "dataset"}, {"seq", 2}, {"dataset", "labels"}});
+    StreamMessage ready = expectReady(c, "labels");
+    EXPECT_EQ(ready.json["volume"]["kind"], "label");
+    StreamMessage final = c.readUntilFinal();
+    EXPECT_EQ(final.json["input"], 2);
+    EXPECT_EQ(jpegSize(final.image), (std::pair{96, 64}));
+    // A dataset that does not exist: an error, and the session stays on labels.
+    c.send({{"type", "dataset"}, {"seq", 3}, {"dataset", "../ct"}});
+    StreamMessage error = c.read();
+    EXPECT_EQ(error.json.value("type", ""), "error");
+    c.send(camera(4, 1.0));
+    EXPECT_EQ(c.readUntilFinal().json["input"], 4);
+}
+
+TEST(Stream, BadMessagesGetAnErrorAndTheSessionGoesOn) {
+    ServerProcess server;
+    StreamClient c(server.port());
+    c.send(hello("ct", 64, 48));
+    expectReady(c, "ct");
+    c.readUntilFinal();
+    const std::vector<std::string> bad = {
+        "{not json",
+        "[1, 2]",
+        R"({"type": "warp"})",
+        R"({"type": "camera", "seq": 5, "camera": {"position": [0, 0, 1e999]}})",
+        R"({"type": "camera", "seq": 18446744073709551616, "camera": {}})",
+        R"({"type": "camera", "camera": {"viewUp": [0, 0, 0]}})",
+        R"({"type": "camera", "camera": {"position": [0, 0, 10], "focalPoint": [0, 0, 0], "viewUp": [0, 0, 1]}})",
+        R"({"type": "camera", "camera": {"viewAngle": 180}})",
+        R"({"type": "viewport", "width": 100000, "height": 100})",
+        R"({"type": "viewport", "width": -5, "height": 100})",
+        R"({"type": "settings", "settings": {"qualityStill": 101}})",
+        R"({"type": "view", "view": {"tolerance": "fine"}})",
+        R"({"type": "hello", "dataset": "ct"})",
+    };
+    for (const std::string& text : bad) {
+        c.sendText(text);
+        StreamMessage m = c.read();
+        ASSERT_FALSE(m.closed) << text;
+        EXPECT_FALSE(m.binary) << text;
+        EXPECT_EQ(m.json.value("type", ""), "error") << text;
+        EXPECT_FALSE(m.json.value("message", "").empty()) << text;
+    }
+    c.send(camera(30, 2.0));
+    EXPECT_EQ(c.readUntilFinal().json["input"], 30);
+}
+
+TEST(Stream, TheHelloIsCheckedBeforeAnythingElse) {
+    ServerProcess server({"--token", "s3cret"});
+    {
+        StreamClient c(server.port());
+        c.send(camera(1, 1.0)); // not a hello
+        StreamMessage m = c.read();
+        ASSERT_TRUE(m.closed);
+        EXPECT_EQ(m.closeCode, 1008);
+    }
+    {
+        StreamClient c(server.port());
+        c.send({{"type", "hello"}, {"dataset", "ct"}, {"token", "guess"}});
+        StreamMessage m = c.read();
+        ASSERT_TRUE(m.closed);
+        EXPECT_EQ(m.closeCode, 1008);
+    }
+    {
+        StreamClient c(server.port());
+        c.send({{"type", "hello"}, {"dataset", "nothing-here"}, {"token", "s3cret"}});
+        StreamMessage m = c.read();
+        EXPECT_EQ(m.json.value("type", ""), "error");
+        EXPECT_TRUE(c.read().closed);
+    }
+    {
+        StreamClient c(server.port());
+        c.sendText(std::string(2 << 20, ' ')); // over the 1 MiB message limit
+        StreamMessage m = c.read();
+        ASSERT_TRUE(m.closed);
+        EXPECT_EQ(m.closeCode, 1009);
+    }
+    StreamClient good(server.port());
+    json h = hello("ct", 64, 48);
+    h["token"] = "s3cret";
+    good.send(h);
+    expectReady(good, "ct");
+    EXPECT_TRUE(good.readUntilFinal().json["final"].get<bool>());
+}
+
+TEST(Stream, ClientsThatStopReadingOrResetAreDroppedAndOthersServed) {
+    ServerProcess server({"--write-timeout", "500"});
+    // Stops reading: large frames fill the socket buffers, the write deadline drops it.
+    StreamClient stalled(server.port(), 4096);
+    stalled.send(hello("ct", 1024, 1024, {{"qualityInteractive", 100}, {"qualityStill", 100}, {"stillFormat", "png"}}));
+    // Input keeps coming for 4 s, so frames keep coming too, and none is read.
+    const auto sendUntil = std::chrono::steady_clock::now() + 4s;
+    for (std::uint64_t seq = 1; std::chrono::steady_clock::now() < sendUntil; ++seq) {
+        stalled.send(camera(seq, double(seq)));
+        std::this_thread::sleep_for(10ms);
+    }
+    // Resets mid-frame: RST right after asking for a frame.
+    {
+        StreamClient reset(server.port());
+        reset.send(hello("ct", 320, 240));
+        linger hard{1, 0};
+        ::setsockopt(reset.socket().native_handle(), SOL_SOCKET, SO_LINGER, &hard, sizeof hard);
+        reset.socket().close();
+    }
+    // Meanwhile another session is served as usual.
+    StreamClient good(server.port());
+    good.send(hello("ct", 96, 64));
+    expectReady(good, "ct");
+    EXPECT_EQ(good.readUntilFinal().json["input"], 0);
+    // The stalled client was dropped: reading what the buffers still hold ends in a closed
+    // stream or a reset, within bounded time.
+    bool dropped = false;
+    const auto deadline = std::chrono::steady_clock::now() + 20s;
+    while (!dropped && std::chrono::steady_clock::now() < deadline) {
+        try {
+            StreamMessage m = stalled.read(5s);
+            dropped = m.closed;
+        } catch (const StreamTimeout&) {
+            // still connected, nothing to read: not dropped (yet)
+        } catch (const std::exception&) {
+            dropped = true; // reset by the server
+        }
+    }
+    EXPECT_TRUE(dropped);
+    good.send(camera(1, 3.0));
+    EXPECT_EQ(good.readUntilFinal().json["input"], 1);
+}
+
+TEST(Stream, SigtermClosesEverySessionWithGoingAwayAndExitsZero) {
+    ServerProcess server;
+    std::vector<std::unique_ptr<StreamClient>> clients;
+    for (int i = 0; i < 4; ++i) {
+        clients.push_back(std::make_unique<StreamClient>(server.port()));
+        clients.back()->send(hello(i % 2 ? "labels" : "ct", 96, 64));
+        expectReady(*clients.back(), i % 2 ? "labels" : "ct");
+    }
+    const auto start = std::chrono::steady_clock::now();
+    EXPECT_EQ(server.stop(SIGTERM, 2000ms), 0);
+    EXPECT_LT(std::chrono::steady_clock::now() - start, 2s);
+    for (auto& c : clients) {
+        int code = -1;
+        for (int n = 0; n < 50 && code < 0; ++n) {
+            StreamMessage m = c->read(2s);
+            if (m.closed) code = m.closeCode;
+        }
+        EXPECT_EQ(code, 1001);
+    }
+}
+
+} // namespace
+} // namespace svr::test
