@@ -5,6 +5,8 @@
 #include <boost/asio/dispatch.hpp>
 #include <boost/asio/post.hpp>
 #include <boost/beast/core/bind_handler.hpp>
+#include <boost/beast/core/string.hpp>
+#include <boost/beast/http/empty_body.hpp>
 #include <boost/beast/http/read.hpp>
 #include <boost/beast/http/write.hpp>
 #include <boost/beast/websocket/rfc6455.hpp>
@@ -63,6 +65,28 @@ void HttpSession::doRead() {
     mParser->body_limit(mContext.options.maxHttpBody);
     mParser->header_limit(std::uint32_t(kMaxHeaderBytes));
     mStream.expires_after(kReadTimeout);
+    http::async_read_header(mStream, mBuffer, *mParser,
+                            beast::bind_front_handler(&HttpSession::onHeader, shared_from_this()));
+}
+
+void HttpSession::onHeader(beast::error_code ec, std::size_t bytes) {
+    if (ec || mParser->is_done()) return onRead(ec, bytes);
+    // A client that asks first (curl does for bodies over 1 KiB) waits for this before it
+    // sends the body; the limits were checked on the header already.
+    if (beast::iequals(mParser->get()[http::field::expect], "100-continue")) {
+        mContinue = std::make_shared<http::response<http::empty_body>>(http::status::continue_,
+                                                                       mParser->get().version());
+        return http::async_write(mStream, *mContinue,
+                                 [self = shared_from_this()](beast::error_code e, std::size_t) {
+                                     self->mContinue.reset();
+                                     if (e) return self->onRead(e, 0);
+                                     self->readBody();
+                                 });
+    }
+    readBody();
+}
+
+void HttpSession::readBody() {
     http::async_read(mStream, mBuffer, *mParser,
                      beast::bind_front_handler(&HttpSession::onRead, shared_from_this()));
 }
@@ -89,7 +113,7 @@ void HttpSession::onRead(beast::error_code ec, std::size_t) {
         // The parser takes the request line first: without a target, the URL was too long.
         if (mParser->get().target().empty())
             return refuse(http::status::uri_too_long,
-                          "URL over " + std::to_string(kMaxHeaderBytes) + " bytes");
+                          "URL over " + std::to_string(kMaxTargetBytes) + " bytes");
         return refuse(http::status::request_header_fields_too_large,
                       "request header over " + std::to_string(kMaxHeaderBytes) + " bytes");
     }

@@ -13,6 +13,7 @@
 #include <boost/asio/ip/tcp.hpp>
 #include <boost/beast/core/flat_buffer.hpp>
 #include <boost/beast/core/tcp_stream.hpp>
+#include <boost/beast/http/empty_body.hpp>
 #include <boost/beast/http/parser.hpp>
 
 #include "net/http_api.h"
@@ -33,6 +34,8 @@ public:
 
 private:
     void doRead();
+    void onHeader(boost::beast::error_code ec, std::size_t bytes);
+    void readBody();
     void onRead(boost::beast::error_code ec, std::size_t bytes);
     void upgrade();
     void answer(Response response); // on the strand
@@ -50,7 +53,8 @@ private:
     ServerContext& mContext;
     HttpApi& mApi;
     std::shared_ptr<Response> mResponse; // the one being written
-    bool mAnswering = false;             // counted in mApi.answering
+    std::shared_ptr<boost::beast::http::response<boost::beast::http::empty_body>> mContinue;
+    bool mAnswering = false; // counted in mApi.answering
     bool mDrainAfterWrite = false;
     std::size_t mDrained = 0;
     std::array<char, 16 * 1024> mDrainBuffer{};

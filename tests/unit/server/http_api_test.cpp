@@ -268,6 +268,26 @@ TEST(HttpLimits, BodyOverTheLimitIs413) {
     EXPECT_EQ(httpGet(port, "/healthz").result_int(), 200u);
 }
 
+// curl sends "Expect: 100-continue" for bodies over 1 KiB and waits for the 100 first.
+TEST(HttpLimits, ExpectContinueGetsA100BeforeTheBody) {
+    ServerProcess server({"--max-body", "65536"});
+    const unsigned short port = server.port();
+    const std::string body = R"({"dataset": "ct", "size": [8, 8]})";
+    HttpConnection c(port);
+    HttpResponse interim =
+        c.raw("POST /api/v1/render HTTP/1.1\r\nHost: x\r\nExpect: 100-continue\r\n"
+              "Content-Length: " +
+              std::to_string(body.size()) + "\r\n\r\n");
+    EXPECT_EQ(interim.result_int(), 100u);
+    HttpResponse r = c.raw(body);
+    EXPECT_EQ(r.result_int(), 200u) << r.body();
+    // Over the limit: refused at once, no 100, no body read.
+    HttpResponse refused = HttpConnection(port).raw(
+        "POST /api/v1/render HTTP/1.1\r\nHost: x\r\nExpect: 100-continue\r\n"
+        "Content-Length: 65537\r\n\r\n");
+    EXPECT_EQ(refused.result_int(), 413u);
+}
+
 TEST(HttpLimits, IdleConnectionsDoNotStopOthers) {
     ServerProcess server;
     std::vector<std::unique_ptr<HttpConnection>> idle;
