@@ -5,4 +5,6 @@ cd "$(dirname "$0")/.."
 scripts/install-deps.sh test
 scripts/build.sh
 scripts/fetch-samples.sh data/samples   # the atlas and CT tests use the real samples
+scripts/tsan.sh                         # the concurrent tests under ThreadSanitizer first,
+                                        # so ctest's summary closes the run
 ctest --test-dir build --output-on-failure -j"$(nproc)" --timeout 600

@@ -3,6 +3,7 @@
 #include <algorithm>
 
 #include "builder/downsample.h"
+#include "core/target_clones.h"
 
 namespace svr {
 
@@ -22,7 +23,7 @@ std::int64_t innerParents(const ChildRows& in) { return in.width / 2; }
 
 // One loop over the inner parents without branches, so the compiler vectorises it (the
 // sorting network is medianOf8's).
-__attribute__((target_clones("avx2", "default")))
+SVR_AVX2_CLONES
 void medianInner(const std::uint16_t* __restrict r0, const std::uint16_t* __restrict r1,
                  const std::uint16_t* __restrict r2, const std::uint16_t* __restrict r3,
                  std::int64_t n, std::uint16_t* __restrict out) {
@@ -34,7 +35,7 @@ void medianInner(const std::uint16_t* __restrict r0, const std::uint16_t* __rest
     }
 }
 
-__attribute__((target_clones("avx2", "default")))
+SVR_AVX2_CLONES
 void averageInner(const std::uint16_t* __restrict r0, const std::uint16_t* __restrict r1,
                   const std::uint16_t* __restrict r2, const std::uint16_t* __restrict r3,
                   std::int64_t n, std::uint16_t* __restrict out) {

@@ -10,6 +10,7 @@
 #include <algorithm>
 #include <cmath>
 
+#include "core/target_clones.h"
 #include "phantoms/noise.h"
 #include "phantoms/scene_phantom.h"
 
@@ -22,7 +23,7 @@ constexpr float kNoise = 3.0f;
 // dst[x] = clamp(rint(row[x] + noise(x)), 0, 255): lrintf's round-half-even done with the
 // 1.5 * 2^23 trick (exact for |v| < 2^22; v stays within -3 .. 258), so that the loop, the
 // phantom's hottest, vectorises instead of calling libm per voxel. Same values, bit for bit.
-__attribute__((target_clones("avx2", "default")))
+SVR_AVX2_CLONES
 void addNoiseAndRound(const float* __restrict row, std::int64_t w, std::uint32_t key,
                       std::uint16_t* __restrict dst) {
     const float magic = 12582912.f;
