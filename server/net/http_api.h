@@ -52,6 +52,8 @@ public:
     // Requests read and not yet answered on the wire (kept by the HTTP sessions), so that
     // shutdown can let them finish.
     std::atomic<int> answering{0};
+    // HTTP connections open now (kept by the HTTP sessions), against --max-connections.
+    std::atomic<int> connections{0};
 
 private:
     void listDatasets(const Request& request, const Reply& reply);

@@ -48,10 +48,35 @@ std::string logPath(std::string_view target) {
 } // namespace
 
 HttpSession::HttpSession(net::ip::tcp::socket&& socket, ServerContext& context, HttpApi& api)
-    : mStream(std::move(socket)), mContext(context), mApi(api) {}
+    : mStream(std::move(socket)), mContext(context), mApi(api) {
+    ++mApi.connections;
+}
 
 HttpSession::~HttpSession() {
     if (mAnswering) --mApi.answering; // dropped mid-answer (the client went away)
+    --mApi.connections;
+}
+
+void HttpSession::runBusy() {
+    net::dispatch(mStream.get_executor(), [self = shared_from_this()] {
+        self->mContext.metrics.error("connection_cap");
+        self->mStart = std::chrono::steady_clock::now();
+        self->refuse(http::status::service_unavailable,
+                     "too many connections (" +
+                         std::to_string(self->mContext.options.maxConnections) + "); retry later");
+    });
+}
+
+void HttpSession::refuse(http::status status, const std::string& message) {
+    Request blank;
+    blank.version(11);
+    blank.keep_alive(false);
+    mMethod = "-";
+    mPath = "-";
+    mAnswering = true;
+    ++mApi.answering;
+    mDrainAfterWrite = true;
+    answer(jsonError(blank, status, message));
 }
 
 void HttpSession::run() {
@@ -94,17 +119,6 @@ void HttpSession::readBody() {
 void HttpSession::onRead(beast::error_code ec, std::size_t) {
     if (ec == http::error::end_of_stream || ec == beast::error::timeout) return doClose();
     mStart = std::chrono::steady_clock::now();
-    Request blank;
-    blank.version(11);
-    blank.keep_alive(false);
-    auto refuse = [&](http::status status, const std::string& message) {
-        mMethod = "-";
-        mPath = "-";
-        mAnswering = true;
-        ++mApi.answering;
-        mDrainAfterWrite = true;
-        answer(jsonError(blank, status, message));
-    };
     if (ec == http::error::body_limit)
         return refuse(http::status::payload_too_large,
                       "request body over " + std::to_string(mContext.options.maxHttpBody) +

@@ -31,6 +31,8 @@ public:
     ~HttpSession();
 
     void run(); // starts reading on the session's strand
+    // Over --max-connections: answers 503 without reading a request, then closes.
+    void runBusy();
 
 private:
     void doRead();
@@ -38,6 +40,8 @@ private:
     void readBody();
     void onRead(boost::beast::error_code ec, std::size_t bytes);
     void upgrade();
+    // An answer without a request to go with it (a limit, a malformed request): then close.
+    void refuse(boost::beast::http::status status, const std::string& message);
     void answer(Response response); // on the strand
     void onWrite(bool close, boost::beast::error_code ec, std::size_t bytes);
     // After an error answer with the request unread: stop sending, read and drop what the

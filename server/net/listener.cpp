@@ -65,7 +65,12 @@ void Listener::onAccept(beast::error_code ec, tcp::socket socket) {
         mRetry.async_wait([self = shared_from_this()](beast::error_code) { self->doAccept(); });
         return;
     }
-    std::make_shared<HttpSession>(std::move(socket), mContext, mApi)->run();
+    auto session = std::make_shared<HttpSession>(std::move(socket), mContext, mApi);
+    // Each connection costs a socket and buffers: past the cap, a 503 instead of a session.
+    if (mApi.connections.load() > mContext.options.maxConnections)
+        session->runBusy();
+    else
+        session->run();
     doAccept();
 }
 

@@ -24,6 +24,7 @@ struct ServerOptions {
     std::string token;                        // --token or SVR_TOKEN; empty: none required
     std::vector<std::string> allowedOrigins;  // --allow-origin ...; empty: same host only
     int maxSessions = 64;                     // --max-sessions: stream sessions at once
+    int maxConnections = 1024;                // --max-connections: HTTP connections (503 beyond)
     std::string webDir;                       // --web: static files served at /
     unsigned ioThreads = 2;                   // --io-threads
     unsigned renderWorkers = 0;               // --render-workers (0: backend's default)

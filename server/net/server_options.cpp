@@ -95,8 +95,8 @@ ServerOptions parseServerOptions(int argc, const char* const* argv, const char* 
     ServerOptions o;
     o.allowedOrigins = takeOrigins(argc, argv, rest);
     Args args(int(rest.size()), rest.data(), {"help"});
-    args.allowOnly({"help", "data", "listen", "backend", "token", "max-sessions", "web",
-                    "io-threads", "render-workers", "host-cache", "gpu-memory", "max-body",
+    args.allowOnly({"help", "data", "listen", "backend", "token", "max-sessions", "max-connections",
+                    "web", "io-threads", "render-workers", "host-cache", "gpu-memory", "max-body",
                     "max-image-side", "write-timeout", "max-message"});
     if (!args.positionals().empty())
         throw Error("unexpected argument '" + args.positionals()[0] + "'\n" + kServerUsage);
@@ -114,6 +114,7 @@ ServerOptions parseServerOptions(int argc, const char* const* argv, const char* 
         o.token = environmentToken;
     }
     o.maxSessions = int(boundedInteger(args, "max-sessions", o.maxSessions, 1, 100000));
+    o.maxConnections = int(boundedInteger(args, "max-connections", o.maxConnections, 1, 1000000));
     o.webDir = args.str("web", "");
     o.ioThreads = unsigned(boundedInteger(args, "io-threads", o.ioThreads, 1, 256));
     o.renderWorkers = unsigned(boundedInteger(args, "render-workers", o.renderWorkers, 0, 256));

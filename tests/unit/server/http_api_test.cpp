@@ -185,6 +185,17 @@ TEST(HttpApi, OriginAllowlist) {
               403u);
 }
 
+TEST(HttpApi, SessionCapIs503BeforeTheUpgrade) {
+    ServerProcess server({"--max-sessions", "1"});
+    const unsigned short port = server.port();
+    HttpConnection first(port); // stays open: the one session allowed
+    ASSERT_EQ(first.raw(upgradeRequest(port, "")).result_int(), 101u);
+    HttpResponse second = HttpConnection(port).raw(upgradeRequest(port, ""));
+    EXPECT_EQ(second.result_int(), 503u);
+    EXPECT_NE(second.body().find("too many stream sessions"), std::string::npos) << second.body();
+    EXPECT_EQ(httpGet(port, "/healthz").result_int(), 200u);
+}
+
 TEST(HttpApi, UpgradeElsewhereIsNotFound) {
     ServerProcess server;
     std::string r = upgradeRequest(server.port(), "");
@@ -286,6 +297,26 @@ TEST(HttpLimits, ExpectContinueGetsA100BeforeTheBody) {
         "POST /api/v1/render HTTP/1.1\r\nHost: x\r\nExpect: 100-continue\r\n"
         "Content-Length: 65537\r\n\r\n");
     EXPECT_EQ(refused.result_int(), 413u);
+}
+
+TEST(HttpLimits, ConnectionsOverTheCapGet503) {
+    ServerProcess server({"--max-connections", "2"});
+    const unsigned short port = server.port();
+    auto a = std::make_unique<HttpConnection>(port);
+    HttpConnection b(port);
+    // Answered, so accepted and counted; both stay open (keep-alive).
+    ASSERT_EQ(a->exchange(makeRequest(http::verb::get, "/healthz")).result_int(), 200u);
+    ASSERT_EQ(b.exchange(makeRequest(http::verb::get, "/healthz")).result_int(), 200u);
+    HttpResponse third = HttpConnection(port).raw("GET /healthz HTTP/1.1\r\nHost: x\r\n\r\n");
+    EXPECT_EQ(third.result_int(), 503u);
+    EXPECT_NE(third.body().find("too many connections"), std::string::npos) << third.body();
+    a.reset(); // its slot comes back once the server sees it closed
+    unsigned status = 0;
+    for (int tries = 0; tries < 200 && status != 200u; ++tries) {
+        status = httpGet(port, "/healthz").result_int();
+        if (status != 200u) std::this_thread::sleep_for(10ms);
+    }
+    EXPECT_EQ(status, 200u);
 }
 
 TEST(HttpLimits, IdleConnectionsDoNotStopOthers) {
