@@ -4,6 +4,7 @@
 #pragma once
 
 #include <chrono>
+#include <deque>
 #include <optional>
 #include <stdexcept>
 #include <string>
@@ -22,6 +23,7 @@ struct StreamTimeout : std::runtime_error {
 };
 
 struct StreamMessage {
+    std::string error;           // the read failed (read() throws it)
     bool binary = false;
     nlohmann::json json;         // a text message, or a frame's header
     std::string image;           // a frame's JPEG or PNG bytes
@@ -45,49 +47,38 @@ public:
 
     void send(const nlohmann::json& j) { sendText(j.dump()); }
     void sendText(const std::string& text) {
-        mWs.text(true);
-        mWs.write(boost::asio::buffer(text));
-    }
-
-    // The next message within `timeout`; throws when none comes.
-    StreamMessage read(std::chrono::milliseconds timeout = std::chrono::seconds(20)) {
         namespace beast = boost::beast;
-        beast::flat_buffer buffer;
-        beast::error_code result = boost::asio::error::would_block;
+        mWs.text(true);
         bool done = false;
-        mWs.async_read(buffer, [&](beast::error_code ec, std::size_t) {
+        beast::error_code result;
+        mWs.async_write(boost::asio::buffer(text), [&](beast::error_code ec, std::size_t) {
             result = ec;
             done = true;
         });
-        mIo.restart();
-        mIo.run_for(timeout);
-        if (!done) {
-            beast::get_lowest_layer(mWs).cancel();
-            mIo.restart();
-            mIo.run_for(std::chrono::seconds(1));
-            throw StreamTimeout("no message from the server in time");
+        const auto deadline = std::chrono::steady_clock::now() + std::chrono::seconds(20);
+        while (!done && std::chrono::steady_clock::now() < deadline) {
+            if (mIo.stopped()) mIo.restart();
+            mIo.run_one_for(std::chrono::milliseconds(100));
         }
-        StreamMessage m;
-        // A close frame was received even when answering it failed (the server may have cut the
-        // connection after sending it).
-        if (result == beast::websocket::error::closed || (result && mWs.reason().code != beast::websocket::close_code::none)) {
-            m.closed = true;
-            m.closeCode = int(mWs.reason().code);
-            return m;
+        if (!done) throw std::runtime_error("the server took no message for 20 s");
+        if (result) throw std::runtime_error("stream write failed: " + result.message());
+    }
+
+    // The next message within `timeout`; StreamTimeout when none comes (the read stays
+    // outstanding, so a later call picks the message up: a cancelled Beast read would leave the
+    // stream failed).
+    StreamMessage read(std::chrono::milliseconds timeout = std::chrono::seconds(20)) {
+        if (!mReading && mInbox.empty()) startRead();
+        const auto deadline = std::chrono::steady_clock::now() + timeout;
+        while (mInbox.empty()) {
+            auto left = std::chrono::duration_cast<std::chrono::milliseconds>(deadline - std::chrono::steady_clock::now());
+            if (left.count() <= 0) throw StreamTimeout("no message from the server in time");
+            if (mIo.stopped()) mIo.restart();
+            mIo.run_one_for(left);
         }
-        if (result) throw std::runtime_error("stream read failed: " + result.message());
-        std::string data = beast::buffers_to_string(buffer.data());
-        m.binary = mWs.got_binary();
-        if (!m.binary) {
-            m.json = nlohmann::json::parse(data);
-            return m;
-        }
-        if (data.size() < 4) throw std::runtime_error("a binary frame shorter than its length prefix");
-        const std::size_t n = (std::size_t(std::uint8_t(data[0])) << 24) | (std::size_t(std::uint8_t(data[1])) << 16) |
-                              (std::size_t(std::uint8_t(data[2])) << 8) | std::size_t(std::uint8_t(data[3]));
-        if (4 + n > data.size()) throw std::runtime_error("a frame header longer than the frame");
-        m.json = nlohmann::json::parse(data.substr(4, n));
-        m.image = data.substr(4 + n);
+        StreamMessage m = std::move(mInbox.front());
+        mInbox.pop_front();
+        if (!m.error.empty()) throw std::runtime_error(m.error);
         return m;
     }
 
@@ -108,6 +99,53 @@ public:
     boost::asio::ip::tcp::socket& socket() { return boost::beast::get_lowest_layer(mWs).socket(); }
 
 private:
+    void startRead() {
+        namespace beast = boost::beast;
+        mReading = true;
+        mWs.async_read(mBuffer, [this](beast::error_code ec, std::size_t) {
+            mReading = false;
+            mInbox.push_back(decode(ec));
+            mBuffer.consume(mBuffer.size());
+            if (!ec) startRead();
+        });
+    }
+
+    StreamMessage decode(boost::beast::error_code result) {
+        namespace beast = boost::beast;
+        StreamMessage m;
+        // A close frame was received even when answering it failed (the server may have cut the
+        // connection after sending it).
+        if (result == beast::websocket::error::closed || (result && mWs.reason().code != beast::websocket::close_code::none)) {
+            m.closed = true;
+            m.closeCode = int(mWs.reason().code);
+            return m;
+        }
+        if (result) {
+            m.error = "stream read failed: " + result.message();
+            return m;
+        }
+        std::string data = beast::buffers_to_string(mBuffer.data());
+        m.binary = mWs.got_binary();
+        try {
+            if (!m.binary) {
+                m.json = nlohmann::json::parse(data);
+                return m;
+            }
+            if (data.size() < 4) throw std::runtime_error("a binary frame shorter than its length prefix");
+            const std::size_t n = (std::size_t(std::uint8_t(data[0])) << 24) | (std::size_t(std::uint8_t(data[1])) << 16) |
+                                  (std::size_t(std::uint8_t(data[2])) << 8) | std::size_t(std::uint8_t(data[3]));
+            if (4 + n > data.size()) throw std::runtime_error("a frame header longer than the frame");
+            m.json = nlohmann::json::parse(data.substr(4, n));
+            m.image = data.substr(4 + n);
+        } catch (const std::exception& e) {
+            m.error = e.what();
+        }
+        return m;
+    }
+
+    boost::beast::flat_buffer mBuffer;
+    std::deque<StreamMessage> mInbox;
+    bool mReading = false;
     boost::asio::io_context mIo;
     boost::beast::websocket::stream<boost::beast::tcp_stream> mWs;
 };

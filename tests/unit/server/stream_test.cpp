@@ -210,17 +210,21 @@ TEST(Stream, TheHelloIsCheckedBeforeAnythingElse) {
     EXPECT_TRUE(good.readUntilFinal().json["final"].get<bool>());
 }
 
+// The count of one labelled series in the server's /metrics, or 0.
+double metric(int port, const std::string& series) {
+    HttpResponse m = httpGet((unsigned short)port, "/metrics");
+    const std::string& body = m.body();
+    auto at = body.find("\n" + series + " ");
+    return at == std::string::npos ? 0.0 : std::stod(body.substr(at + series.size() + 2));
+}
+
 TEST(Stream, ClientsThatStopReadingOrResetAreDroppedAndOthersServed) {
     ServerProcess server({"--write-timeout", "500"});
-    // Stops reading: large frames fill the socket buffers, the write deadline drops it.
+    // Stops reading: its frames (the final one a 2048^2 PNG) fill the socket buffers, and the
+    // write deadline drops it.
     StreamClient stalled(server.port(), 4096);
-    stalled.send(hello("ct", 1024, 1024, {{"qualityInteractive", 100}, {"qualityStill", 100}, {"stillFormat", "png"}}));
-    // Input keeps coming for 4 s, so frames keep coming too, and none is read.
-    const auto sendUntil = std::chrono::steady_clock::now() + 4s;
-    for (std::uint64_t seq = 1; std::chrono::steady_clock::now() < sendUntil; ++seq) {
-        stalled.send(camera(seq, double(seq)));
-        std::this_thread::sleep_for(10ms);
-    }
+    stalled.send(hello("ct", 2048, 2048, {{"qualityInteractive", 100}, {"qualityStill", 100}, {"stillFormat", "png"}}));
+    for (std::uint64_t seq = 1; seq <= 5; ++seq) stalled.send(camera(seq, double(seq)));
     // Resets mid-frame: RST right after asking for a frame.
     {
         StreamClient reset(server.port());
@@ -234,16 +238,20 @@ TEST(Stream, ClientsThatStopReadingOrResetAreDroppedAndOthersServed) {
     good.send(hello("ct", 96, 64));
     expectReady(good, "ct");
     EXPECT_EQ(good.readUntilFinal().json["input"], 0);
-    // The stalled client was dropped: reading what the buffers still hold ends in a closed
-    // stream or a reset, within bounded time.
+    // The server gives up on the stalled client's write.
+    const auto deadline = std::chrono::steady_clock::now() + 40s;
+    while (metric(server.port(), "svr_errors_total{kind=\"write_timeout\"}") < 1 &&
+           std::chrono::steady_clock::now() < deadline)
+        std::this_thread::sleep_for(100ms);
+    EXPECT_GE(metric(server.port(), "svr_errors_total{kind=\"write_timeout\"}"), 1);
+    // What the buffers still hold, then a closed stream or a reset.
     bool dropped = false;
-    const auto deadline = std::chrono::steady_clock::now() + 20s;
-    while (!dropped && std::chrono::steady_clock::now() < deadline) {
+    const auto drainUntil = std::chrono::steady_clock::now() + 20s;
+    while (!dropped && std::chrono::steady_clock::now() < drainUntil) {
         try {
-            StreamMessage m = stalled.read(5s);
-            dropped = m.closed;
+            dropped = stalled.read(5s).closed;
         } catch (const StreamTimeout&) {
-            // still connected, nothing to read: not dropped (yet)
+            break; // connected and silent: not dropped
         } catch (const std::exception&) {
             dropped = true; // reset by the server
         }
@@ -251,6 +259,8 @@ TEST(Stream, ClientsThatStopReadingOrResetAreDroppedAndOthersServed) {
     EXPECT_TRUE(dropped);
     good.send(camera(1, 3.0));
     EXPECT_EQ(good.readUntilFinal().json["input"], 1);
+    // Both are gone from the server: only the good session is left.
+    EXPECT_EQ(metric(server.port(), "svr_stream_sessions"), 1);
 }
 
 TEST(Stream, SigtermClosesEverySessionWithGoingAwayAndExitsZero) {
