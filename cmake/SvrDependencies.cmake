@@ -26,6 +26,11 @@ svr_find_dep(turbojpeg turbojpeg.h NAMES turbojpeg STATIC_NAMES libturbojpeg.a)
 svr_find_dep(zlib zlib.h NAMES z STATIC_NAMES libz.a)
 svr_find_dep(png png.h NAMES png16 png STATIC_NAMES libpng16.a libpng.a)
 target_link_libraries(svr_dep_png INTERFACE svr_dep_zlib)
+if(SVR_STATIC_DEPS)
+    # Static archives resolve left to right and CMake lists libz.a once, where the store (which
+    # also uses it) puts it: before libpng. libpng's inflate calls need it after libpng too.
+    target_link_libraries(svr_dep_png INTERFACE -Wl,--push-state,-Bstatic,-lz,--pop-state)
+endif()
 target_link_libraries(svr_dep_bdb INTERFACE Threads::Threads)
 
 add_library(svr_dep_boost INTERFACE)

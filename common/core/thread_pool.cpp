@@ -6,7 +6,8 @@ namespace svr {
 
 ThreadPool::ThreadPool(unsigned threads) {
     if (threads == 0) threads = std::max(1u, std::thread::hardware_concurrency());
-    for (unsigned i = 1; i < threads; ++i) mWorkers.emplace_back([this] { workerLoop(); });
+    for (unsigned i = 1; i < threads; ++i)
+        mWorkers.emplace_back([this] { workerLoop(); });
 }
 
 ThreadPool::~ThreadPool() {
@@ -15,7 +16,8 @@ ThreadPool::~ThreadPool() {
         mStop = true;
     }
     mWake.notify_all();
-    for (auto& worker : mWorkers) worker.join();
+    for (auto& worker : mWorkers)
+        worker.join();
 }
 
 void ThreadPool::unlist(Job& job) {
@@ -37,7 +39,8 @@ void ThreadPool::runChunk(Job& job, std::unique_lock<std::mutex>& lock) {
         lock.unlock();
         std::exception_ptr error;
         try {
-            for (std::int64_t i = begin; i < end; ++i) item(i);
+            for (std::int64_t i = begin; i < end; ++i)
+                item(i);
         } catch (...) {
             error = std::current_exception();
         }
@@ -62,7 +65,8 @@ void ThreadPool::parallelFor(std::int64_t count, const std::function<void(std::i
     mOpen.push_back(&job);
     if (!mWorkers.empty()) mWake.notify_all();
     // The caller works on its own items only, so a call never waits for another's.
-    while (job.next < job.count) runChunk(job, lock);
+    while (job.next < job.count)
+        runChunk(job, lock);
     // Wait for the items, not for the workers: a worker that wakes after the caller took every
     // chunk has nothing to do, and waiting for it to be scheduled (behind the builder's reader
     // and row writer on two cores) was most of the callers' waiting.

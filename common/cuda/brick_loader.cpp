@@ -11,9 +11,11 @@ namespace svr::cuda {
 
 BrickLoader::BrickLoader(DeviceBrickPool* const pools[kMethodCount], unsigned threads, int device)
     : mDevice(device) {
-    for (int m = 0; m < kMethodCount; ++m) mPools[m] = pools[m];
+    for (int m = 0; m < kMethodCount; ++m)
+        mPools[m] = pools[m];
     std::size_t stagingBytes = 0;
-    for (int m = 0; m < kMethodCount; ++m) stagingBytes = std::max(stagingBytes, mPools[m]->slotBytes());
+    for (int m = 0; m < kMethodCount; ++m)
+        stagingBytes = std::max(stagingBytes, mPools[m]->slotBytes());
     mWorkers.resize(std::max(1u, threads));
     try {
         for (Worker& w : mWorkers) {
@@ -25,7 +27,8 @@ BrickLoader::BrickLoader(DeviceBrickPool* const pools[kMethodCount], unsigned th
             if (w.stream) cudaStreamDestroy(w.stream);
         throw;
     }
-    for (Worker& w : mWorkers) mThreads.emplace_back([this, &w] { work(w); });
+    for (Worker& w : mWorkers)
+        mThreads.emplace_back([this, &w] { work(w); });
 }
 
 BrickLoader::~BrickLoader() {
@@ -36,7 +39,8 @@ BrickLoader::~BrickLoader() {
         mQueued.clear();
     }
     mWake.notify_all();
-    for (auto& t : mThreads) t.join();
+    for (auto& t : mThreads)
+        t.join();
     for (Worker& w : mWorkers)
         if (w.stream) cudaStreamDestroy(w.stream);
 }
@@ -83,7 +87,8 @@ bool BrickLoader::waitFor(const BrickProvider& provider, const std::vector<Brick
     // Keys finish roughly in order, so the scan resumes where it stopped.
     std::size_t i = 0;
     for (;;) {
-        while (i < keys.size() && !pending(PoolKey{dataset, keys[i].pack()})) ++i;
+        while (i < keys.size() && !pending(PoolKey{dataset, keys[i].pack()}))
+            ++i;
         if (i == keys.size()) return true;
         if (cancel && cancel->cancelled()) return false;
         if (mError) return true; // the renderer rethrows it
@@ -176,26 +181,34 @@ void BrickLoader::load(const Job& job, Worker& worker) {
         if (!brick) throw Error("the provider returned no brick");
         const int edge = job.provider->geometry().brickEdge;
         if (brick->edge != edge)
-            throw Error("brick edge " + std::to_string(brick->edge) + " differs from the dataset's " +
-                        std::to_string(edge));
+            throw Error("brick edge " + std::to_string(brick->edge) +
+                        " differs from the dataset's " + std::to_string(edge));
         const std::size_t voxels = brick->voxelCount();
         const bool split = job.key.method == Method::Split;
         const std::size_t bytes = voxels * (split ? sizeof(SplitVoxel) : sizeof(std::uint16_t));
         if (bytes > pool.slotBytes())
-            throw Error("brick of " + std::to_string(bytes) + " bytes does not fit a pool slot of " +
-                        std::to_string(pool.slotBytes()) + " (a renderer made for smaller bricks)");
+            throw Error("brick of " + std::to_string(bytes) +
+                        " bytes does not fit a pool slot of " + std::to_string(pool.slotBytes()) +
+                        " (a renderer made for smaller bricks)");
         if (split) {
             auto* out = static_cast<SplitVoxel*>(staging);
-            if (brick->uniform) std::fill(out, out + voxels, makeUniformVoxel(brick->uniformValue));
-            else if (brick->split.size() != voxels) throw Error("split brick payload has the wrong size");
-            else std::memcpy(out, brick->split.data(), bytes);
+            if (brick->uniform)
+                std::fill(out, out + voxels, makeUniformVoxel(brick->uniformValue));
+            else if (brick->split.size() != voxels)
+                throw Error("split brick payload has the wrong size");
+            else
+                std::memcpy(out, brick->split.data(), bytes);
         } else {
             auto* out = static_cast<std::uint16_t*>(staging);
-            if (brick->uniform) std::fill(out, out + voxels, brick->uniformValue);
-            else if (brick->values.size() != voxels) throw Error("value brick payload has the wrong size");
-            else std::memcpy(out, brick->values.data(), bytes);
+            if (brick->uniform)
+                std::fill(out, out + voxels, brick->uniformValue);
+            else if (brick->values.size() != voxels)
+                throw Error("value brick payload has the wrong size");
+            else
+                std::memcpy(out, brick->values.data(), bytes);
         }
-        SVR_CUDA_CHECK(cudaMemcpyAsync(pool.slotPointer(slot), staging, bytes, cudaMemcpyHostToDevice, stream));
+        SVR_CUDA_CHECK(cudaMemcpyAsync(pool.slotPointer(slot), staging, bytes,
+                                       cudaMemcpyHostToDevice, stream));
         SVR_CUDA_CHECK(cudaStreamSynchronize(stream));
         pool.finishLoad(slot, SlotInfo{brick->edge, brick->apron});
         mBytesUploaded += bytes;

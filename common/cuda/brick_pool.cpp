@@ -22,7 +22,8 @@ int DeviceBrickPool::acquire(const PoolKey& key, std::uint64_t frame, bool pin) 
 
 void DeviceBrickPool::unpin(const std::vector<int>& slots) {
     std::lock_guard<std::mutex> lock(mMutex);
-    for (int s : slots) mTable.unpin(s);
+    for (int s : slots)
+        mTable.unpin(s);
 }
 
 bool DeviceBrickPool::known(const PoolKey& key) const {

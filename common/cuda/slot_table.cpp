@@ -5,7 +5,8 @@
 namespace svr::cuda {
 
 SlotTable::SlotTable(int slots) : mSlots(std::size_t(std::max(1, slots))) {
-    for (int i = count(); i-- > 0;) mFree.push_back(i);
+    for (int i = count(); i-- > 0;)
+        mFree.push_back(i);
 }
 
 void SlotTable::link(int i) {
@@ -19,10 +20,14 @@ void SlotTable::link(int i) {
 
 void SlotTable::unlink(int i) {
     Slot& s = mSlots[std::size_t(i)];
-    if (s.prev >= 0) mSlots[std::size_t(s.prev)].next = s.next;
-    else mHead = s.next;
-    if (s.next >= 0) mSlots[std::size_t(s.next)].prev = s.prev;
-    else mTail = s.prev;
+    if (s.prev >= 0)
+        mSlots[std::size_t(s.prev)].next = s.next;
+    else
+        mHead = s.next;
+    if (s.next >= 0)
+        mSlots[std::size_t(s.next)].prev = s.prev;
+    else
+        mTail = s.prev;
     s.prev = s.next = -1;
 }
 
@@ -53,11 +58,15 @@ void SlotTable::unpin(int i) {
     Slot& s = mSlots[std::size_t(i)];
     if (s.pins <= 0) return;
     if (--s.pins > 0) return;
-    if (s.forgotten) release(i);
-    else link(i);
+    if (s.forgotten)
+        release(i);
+    else
+        link(i);
 }
 
-bool SlotTable::known(const PoolKey& key) const { return mByKey.count(key) != 0; }
+bool SlotTable::known(const PoolKey& key) const {
+    return mByKey.count(key) != 0;
+}
 
 int SlotTable::reserve(const PoolKey& key, std::uint64_t protectFrom) {
     if (mByKey.count(key)) return -1;

@@ -72,24 +72,28 @@ CpuRenderer::Fetched CpuRenderer::fetch(BrickProvider& provider, const Cut& cut,
     f.bricks.resize(cut.slots.size());
     f.errors.resize(cut.slots.size());
     std::atomic<std::int64_t> loaded{0};
-    mPool.parallelFor(std::int64_t(cut.slots.size()), [&](std::int64_t i) {
-        const BrickKey& key = cut.slots[std::size_t(i)];
-        for (const BrickMap* map : {&previous, &fetchedBefore}) {
-            auto found = map->find(key.pack());
-            if (found != map->end()) {
-                f.bricks[std::size_t(i)] = found->second;
-                return;
+    mPool.parallelFor(
+        std::int64_t(cut.slots.size()),
+        [&](std::int64_t i) {
+            const BrickKey& key = cut.slots[std::size_t(i)];
+            for (const BrickMap* map : {&previous, &fetchedBefore}) {
+                auto found = map->find(key.pack());
+                if (found != map->end()) {
+                    f.bricks[std::size_t(i)] = found->second;
+                    return;
+                }
             }
-        }
-        try {
-            BrickPtr b = provider.brick(key);
-            if (!b) throw Error("the provider returned no brick for a brick its node index lists");
-            f.bricks[std::size_t(i)] = std::move(b);
-            ++loaded;
-        } catch (const std::exception& e) {
-            f.errors[std::size_t(i)] = e.what();
-        }
-    }, 1);
+            try {
+                BrickPtr b = provider.brick(key);
+                if (!b)
+                    throw Error("the provider returned no brick for a brick its node index lists");
+                f.bricks[std::size_t(i)] = std::move(b);
+                ++loaded;
+            } catch (const std::exception& e) {
+                f.errors[std::size_t(i)] = e.what();
+            }
+        },
+        1);
     f.loaded = loaded;
     const std::uint64_t id = provider.datasetId();
     for (std::size_t i = 0; i < cut.slots.size(); ++i) {
@@ -101,8 +105,9 @@ CpuRenderer::Fetched CpuRenderer::fetch(BrickProvider& provider, const Cut& cut,
     return f;
 }
 
-RenderStats CpuRenderer::render(FrameContext& frameContext, BrickProvider& provider, const View& view,
-                                const RenderOptions& options, const FrameOutput& output) {
+RenderStats CpuRenderer::render(FrameContext& frameContext, BrickProvider& provider,
+                                const View& view, const RenderOptions& options,
+                                const FrameOutput& output) {
     auto start = std::chrono::steady_clock::now();
     validate(output, false);
     auto& context = dynamic_cast<CpuFrameContext&>(frameContext);
@@ -206,31 +211,38 @@ RenderStats CpuRenderer::render(FrameContext& frameContext, BrickProvider& provi
     frame.valueBricks = valueTable.data();
     frame.rgba8 = yuv ? context.scratch.data() : output.rgba;
     frame.rgbaF = output.rgbaF;
-    const YuvPlanes planes{output.planes[0], output.planes[1], output.planes[2], view.width, view.height};
+    const YuvPlanes planes{output.planes[0], output.planes[1], output.planes[2], view.width,
+                           view.height};
     RayCaster caster{frame};
     const int tilesX = (view.width + kTile - 1) / kTile, tilesY = (view.height + kTile - 1) / kTile;
     std::atomic<bool> stopped{false};
-    mPool.parallelFor(std::int64_t(tilesX) * tilesY, [&](std::int64_t tile) {
-        if (stopped.load(std::memory_order_relaxed)) return;
-        if (isCancelled(options)) {
-            stopped = true;
-            return;
-        }
-        const int tx = int(tile % tilesX) * kTile, ty = int(tile / tilesX) * kTile;
-        const int xEnd = std::min(tx + kTile, view.width), yEnd = std::min(ty + kTile, view.height);
-        for (int y = ty; y < yEnd; ++y)
-            for (int x = tx; x < xEnd; ++x) caster(y * view.width + x);
-        if (yuv)
-            for (int by = ty / 2; by < (yEnd + 1) / 2; ++by)
-                for (int bx = tx / 2; bx < (xEnd + 1) / 2; ++bx)
-                    rgbaBlockToYuv420(frame.rgba8, planes, bx, by);
-    }, 4);
+    mPool.parallelFor(
+        std::int64_t(tilesX) * tilesY,
+        [&](std::int64_t tile) {
+            if (stopped.load(std::memory_order_relaxed)) return;
+            if (isCancelled(options)) {
+                stopped = true;
+                return;
+            }
+            const int tx = int(tile % tilesX) * kTile, ty = int(tile / tilesX) * kTile;
+            const int xEnd = std::min(tx + kTile, view.width),
+                      yEnd = std::min(ty + kTile, view.height);
+            for (int y = ty; y < yEnd; ++y)
+                for (int x = tx; x < xEnd; ++x)
+                    caster(y * view.width + x);
+            if (yuv)
+                for (int by = ty / 2; by < (yEnd + 1) / 2; ++by)
+                    for (int bx = tx / 2; bx < (xEnd + 1) / 2; ++bx)
+                        rgbaBlockToYuv420(frame.rgba8, planes, bx, by);
+        },
+        4);
     if (stopped) return cancelled();
     stats.traceMs = msSince(traceStart);
 
     addCutStats(cut, stats);
     if (stats.bricksBroken) stats.final = false;
-    for (const auto& kv : context.bricks) stats.bytesResident += kv.second->payloadBytes();
+    for (const auto& kv : context.bricks)
+        stats.bytesResident += kv.second->payloadBytes();
     stats.timeMs = msSince(start);
     return stats;
 }

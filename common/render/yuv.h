@@ -20,14 +20,16 @@ struct YuvPlanes {
 };
 
 // The 2x2 block whose top-left pixel is (2*bx, 2*by).
-SVR_HOSTDEV inline void rgbaBlockToYuv420(const std::uint8_t* rgba, const YuvPlanes& out, int bx, int by) {
+SVR_HOSTDEV inline void rgbaBlockToYuv420(const std::uint8_t* rgba, const YuvPlanes& out, int bx,
+                                          int by) {
     const int x0 = 2 * bx, y0 = 2 * by;
     int rs = 0, gs = 0, bs = 0;
     for (int dy = 0; dy < 2; ++dy)
         for (int dx = 0; dx < 2; ++dx) {
             const int x = x0 + dx < out.width ? x0 + dx : out.width - 1;
             const int y = y0 + dy < out.height ? y0 + dy : out.height - 1;
-            const std::uint8_t* p = rgba + (std::size_t(y) * std::size_t(out.width) + std::size_t(x)) * 4;
+            const std::uint8_t* p =
+                rgba + (std::size_t(y) * std::size_t(out.width) + std::size_t(x)) * 4;
             const int r = p[0], g = p[1], b = p[2];
             rs += r;
             gs += g;
@@ -38,7 +40,8 @@ SVR_HOSTDEV inline void rgbaBlockToYuv420(const std::uint8_t* rgba, const YuvPla
         }
     const std::size_t c = std::size_t(by) * std::size_t((out.width + 1) / 2) + std::size_t(bx);
     // Sums of four pixels: the 16-bit shift grows by 2, and so do the offset and the rounding.
-    out.cb[c] = std::uint8_t((-11059 * rs - 21709 * gs + 32768 * bs + (512 << 16) + (1 << 17)) >> 18);
+    out.cb[c] =
+        std::uint8_t((-11059 * rs - 21709 * gs + 32768 * bs + (512 << 16) + (1 << 17)) >> 18);
     out.cr[c] = std::uint8_t((32768 * rs - 27439 * gs - 5329 * bs + (512 << 16) + (1 << 17)) >> 18);
 }
 

@@ -10,10 +10,14 @@ namespace svr::net {
 
 const char* toString(FrameKind kind) {
     switch (kind) {
-    case FrameKind::Interactive: return "interactive";
-    case FrameKind::Refine: return "refine";
-    case FrameKind::Final: return "final";
-    case FrameKind::Http: return "http";
+    case FrameKind::Interactive:
+        return "interactive";
+    case FrameKind::Refine:
+        return "refine";
+    case FrameKind::Final:
+        return "final";
+    case FrameKind::Http:
+        return "http";
     }
     return "unknown";
 }
@@ -40,6 +44,13 @@ void line(std::string& out, const char* fmt, ...) {
     out += buffer;
     out += '\n';
 }
+// One scalar series with its HELP and TYPE lines.
+void scalar(std::string& out, const char* name, const char* type, const char* help, double value) {
+    line(out, "# HELP %s %s", name, help);
+    line(out, "# TYPE %s %s", name, type);
+    line(out, "%s %.17g", name, value);
+}
+
 } // namespace
 
 void Metrics::Histogram::write(std::string& out, const char* name, const char* help) const {
@@ -48,7 +59,8 @@ void Metrics::Histogram::write(std::string& out, const char* name, const char* h
     std::uint64_t cumulative = 0;
     for (std::size_t i = 0; i < kBucketsMs.size(); ++i) {
         cumulative += buckets[i];
-        line(out, "%s_bucket{le=\"%g\"} %llu", name, kBucketsMs[i] / 1000.0, (unsigned long long)cumulative);
+        line(out, "%s_bucket{le=\"%g\"} %llu", name, kBucketsMs[i] / 1000.0,
+             (unsigned long long)cumulative);
     }
     cumulative += buckets.back();
     line(out, "%s_bucket{le=\"+Inf\"} %llu", name, (unsigned long long)cumulative);
@@ -56,8 +68,8 @@ void Metrics::Histogram::write(std::string& out, const char* name, const char* h
     line(out, "%s_count %llu", name, (unsigned long long)count.load());
 }
 
-void Metrics::frame(FrameKind kind, double renderMs, double encodeMs, double queueMs, std::size_t bytes,
-                    std::int64_t bricksLoaded, std::uint64_t bytesResident) {
+void Metrics::frame(FrameKind kind, double renderMs, double encodeMs, double queueMs,
+                    std::size_t bytes, std::int64_t bricksLoaded, std::uint64_t bytesResident) {
     ++mFrames[std::size_t(kind)];
     mRender.observe(renderMs);
     mEncode.observe(encodeMs);
@@ -67,9 +79,15 @@ void Metrics::frame(FrameKind kind, double renderMs, double encodeMs, double que
     mBytesResident = bytesResident;
 }
 
-void Metrics::sent(double sendMs) { mSend.observe(sendMs); }
-void Metrics::dropped() { ++mDropped; }
-void Metrics::cancelled() { ++mCancelled; }
+void Metrics::sent(double sendMs) {
+    mSend.observe(sendMs);
+}
+void Metrics::dropped() {
+    ++mDropped;
+}
+void Metrics::cancelled() {
+    ++mCancelled;
+}
 
 void Metrics::error(const std::string& kind) {
     std::lock_guard<std::mutex> lock(mErrorMutex);
@@ -86,58 +104,52 @@ std::string Metrics::prometheusText(const ServerContext& context) const {
     line(out, "# HELP svr_frames_total Frames rendered and encoded, by kind.");
     line(out, "# TYPE svr_frames_total counter");
     for (int k = 0; k < kFrameKinds; ++k)
-        line(out, "svr_frames_total{kind=\"%s\"} %llu", toString(FrameKind(k)), (unsigned long long)mFrames[std::size_t(k)].load());
-    line(out, "# HELP svr_frames_dropped_total Interactive frames replaced by a newer one before they were sent.");
-    line(out, "# TYPE svr_frames_dropped_total counter");
-    line(out, "svr_frames_dropped_total %llu", (unsigned long long)mDropped.load());
-    line(out, "# HELP svr_frames_cancelled_total Stale frames cancelled because newer input arrived.");
-    line(out, "# TYPE svr_frames_cancelled_total counter");
-    line(out, "svr_frames_cancelled_total %llu", (unsigned long long)mCancelled.load());
-    line(out, "# HELP svr_image_bytes_total Bytes of encoded images produced.");
-    line(out, "# TYPE svr_image_bytes_total counter");
-    line(out, "svr_image_bytes_total %llu", (unsigned long long)mBytesOut.load());
+        line(out, "svr_frames_total{kind=\"%s\"} %llu", toString(FrameKind(k)),
+             (unsigned long long)mFrames[std::size_t(k)].load());
+    scalar(out, "svr_frames_dropped_total", "counter",
+           "Interactive frames replaced by a newer one before they were sent.",
+           double(mDropped.load()));
+    scalar(out, "svr_frames_cancelled_total", "counter",
+           "Stale frames cancelled because newer input arrived.", double(mCancelled.load()));
+    scalar(out, "svr_image_bytes_total", "counter", "Bytes of encoded images produced.",
+           double(mBytesOut.load()));
     mRender.write(out, "svr_render_seconds", "Time to render a frame.");
     mEncode.write(out, "svr_encode_seconds", "Time to encode a frame (JPEG or PNG).");
     mQueue.write(out, "svr_queue_seconds", "Time a frame job waited for a render worker.");
     mSend.write(out, "svr_send_seconds", "Time to write a frame to its client.");
-    line(out, "# HELP svr_bricks_loaded_total Bricks loaded by frames (store reads or GPU uploads).");
-    line(out, "# TYPE svr_bricks_loaded_total counter");
-    line(out, "svr_bricks_loaded_total %llu", (unsigned long long)mBricksLoaded.load());
-    line(out, "# HELP svr_bricks_resident_bytes Brick bytes the renderer held after the last frame.");
-    line(out, "# TYPE svr_bricks_resident_bytes gauge");
-    line(out, "svr_bricks_resident_bytes %llu", (unsigned long long)mBytesResident.load());
+    scalar(out, "svr_bricks_loaded_total", "counter",
+           "Bricks loaded by frames (store reads or GPU uploads).", double(mBricksLoaded.load()));
+    scalar(out, "svr_bricks_resident_bytes", "gauge",
+           "Brick bytes the renderer held after the last frame.", double(mBytesResident.load()));
     const auto& cache = context.registry.cache();
-    line(out, "# HELP svr_host_cache_bytes Decoded bricks in the host cache shared by all datasets.");
-    line(out, "# TYPE svr_host_cache_bytes gauge");
-    line(out, "svr_host_cache_bytes %llu", (unsigned long long)(cache ? cache->bytes() : 0));
+    scalar(out, "svr_host_cache_bytes", "gauge",
+           "Decoded bricks in the host cache shared by all datasets.",
+           double((cache ? cache->bytes() : 0)));
     std::uint64_t hits = 0, misses = 0;
     for (const auto& store : context.registry.openStores()) {
         StoreStats s = store->stats();
         hits += s.cacheHits;
         misses += s.cacheMisses;
     }
-    line(out, "# HELP svr_host_cache_hits_total Brick requests the host cache answered (open datasets).");
-    line(out, "# TYPE svr_host_cache_hits_total counter");
-    line(out, "svr_host_cache_hits_total %llu", (unsigned long long)hits);
-    line(out, "# HELP svr_host_cache_misses_total Brick requests that read the database (open datasets).");
-    line(out, "# TYPE svr_host_cache_misses_total counter");
-    line(out, "svr_host_cache_misses_total %llu", (unsigned long long)misses);
-    line(out, "# HELP svr_host_cache_hit_ratio Hits over requests of the open datasets.");
-    line(out, "# TYPE svr_host_cache_hit_ratio gauge");
-    line(out, "svr_host_cache_hit_ratio %.6f", hits + misses ? double(hits) / double(hits + misses) : 0.0);
-    line(out, "# HELP svr_stream_sessions Stream (WebSocket) sessions open now.");
-    line(out, "# TYPE svr_stream_sessions gauge");
-    line(out, "svr_stream_sessions %d", context.streamSessions.load());
-    line(out, "# HELP svr_render_queue Frame jobs waiting for a render worker.");
-    line(out, "# TYPE svr_render_queue gauge");
-    line(out, "svr_render_queue %zu", context.render.queued());
+    scalar(out, "svr_host_cache_hits_total", "counter",
+           "Brick requests the host cache answered (open datasets).", double(hits));
+    scalar(out, "svr_host_cache_misses_total", "counter",
+           "Brick requests that read the database (open datasets).", double(misses));
+    scalar(out, "svr_host_cache_hit_ratio", "gauge", "Hits over requests of the open datasets.",
+           double(hits + misses ? double(hits) / double(hits + misses) : 0.0));
+    scalar(out, "svr_stream_sessions", "gauge", "Stream (WebSocket) sessions open now.",
+           double(context.streamSessions.load()));
+    scalar(out, "svr_render_queue", "gauge", "Frame jobs waiting for a render worker.",
+           double(context.render.queued()));
     line(out, "# HELP svr_errors_total Errors answered, by kind.");
     line(out, "# TYPE svr_errors_total counter");
     std::lock_guard<std::mutex> lock(mErrorMutex);
-    for (const auto& [kind, n] : mErrors) line(out, "svr_errors_total{kind=\"%s\"} %llu", kind.c_str(), (unsigned long long)n);
+    for (const auto& [kind, n] : mErrors)
+        line(out, "svr_errors_total{kind=\"%s\"} %llu", kind.c_str(), (unsigned long long)n);
     line(out, "# HELP svr_http_requests_total HTTP requests answered, by status code.");
     line(out, "# TYPE svr_http_requests_total counter");
-    for (const auto& [code, n] : mHttpRequests) line(out, "svr_http_requests_total{code=\"%d\"} %llu", code, (unsigned long long)n);
+    for (const auto& [code, n] : mHttpRequests)
+        line(out, "svr_http_requests_total{code=\"%d\"} %llu", code, (unsigned long long)n);
     return out;
 }
 

@@ -14,7 +14,9 @@ double msSince(Clock::time_point t) {
 }
 } // namespace
 
-const char* mimeType(ImageFormat format) { return format == ImageFormat::Png ? "image/png" : "image/jpeg"; }
+const char* mimeType(ImageFormat format) {
+    return format == ImageFormat::Png ? "image/png" : "image/jpeg";
+}
 
 // A worker's own context (for jobs without one) and its output memory, grown on demand.
 struct RenderService::WorkerState {
@@ -22,16 +24,23 @@ struct RenderService::WorkerState {
     HostBuffer output;
 };
 
-RenderService::RenderService(std::unique_ptr<Renderer> renderer, unsigned workers, std::size_t maxQueued)
+RenderService::RenderService(std::unique_ptr<Renderer> renderer, unsigned workers,
+                             std::size_t maxQueued)
     : mRenderer(std::move(renderer)), mMaxQueued(std::max<std::size_t>(1, maxQueued)) {
     if (workers == 0) workers = std::string(mRenderer->name()) == "cuda" ? 8 : 2;
-    for (unsigned i = 0; i < workers; ++i) mStates.push_back(std::make_unique<WorkerState>());
-    for (unsigned i = 0; i < workers; ++i) mThreads.emplace_back([this, i] { work(*mStates[i]); });
+    for (unsigned i = 0; i < workers; ++i)
+        mStates.push_back(std::make_unique<WorkerState>());
+    for (unsigned i = 0; i < workers; ++i)
+        mThreads.emplace_back([this, i] { work(*mStates[i]); });
 }
 
-RenderService::~RenderService() { shutdown(); }
+RenderService::~RenderService() {
+    shutdown();
+}
 
-std::shared_ptr<FrameContext> RenderService::makeContext() { return mRenderer->makeContext(); }
+std::shared_ptr<FrameContext> RenderService::makeContext() {
+    return mRenderer->makeContext();
+}
 
 bool RenderService::submit(FrameJob job, Done done) {
     {
@@ -63,7 +72,8 @@ void RenderService::shutdown() {
         f.stats.final = false;
         p.done(nullptr, std::move(f));
     }
-    for (auto& t : mThreads) t.join();
+    for (auto& t : mThreads)
+        t.join();
     mThreads.clear();
 }
 
@@ -81,7 +91,8 @@ EncodedFrame RenderService::run(Pending& p, WorkerState& state) {
     validate(job.view, "view");
     const int w = job.view.width, h = job.view.height;
     const bool png = job.format == ImageFormat::Png;
-    const std::size_t bytes = png ? std::size_t(w) * std::size_t(h) * 4 : lumaBytes(w, h) + 2 * chromaBytes(w, h);
+    const std::size_t bytes =
+        png ? std::size_t(w) * std::size_t(h) * 4 : lumaBytes(w, h) + 2 * chromaBytes(w, h);
     if (state.output.size() < bytes) state.output = mRenderer->allocateHost(bytes);
     FrameOutput out;
     if (png) {

@@ -10,12 +10,15 @@ using nlohmann::json;
 
 namespace {
 
-[[noreturn]] void fail(const std::string& m) { throw Error("message: " + m); }
+[[noreturn]] void fail(const std::string& m) {
+    throw Error("message: " + m);
+}
 
 void onlyKeys(const json& j, std::initializer_list<const char*> keys) {
     for (auto it = j.begin(); it != j.end(); ++it) {
         bool known = false;
-        for (const char* k : keys) known = known || it.key() == k;
+        for (const char* k : keys)
+            known = known || it.key() == k;
         if (!known) fail("unknown key '" + it.key() + "'");
     }
 }
@@ -24,7 +27,8 @@ double number(const json& j, const char* name, double lo, double hi) {
     if (!j.is_number()) fail(std::string(name) + " must be a number");
     const double v = j.get<double>();
     if (!std::isfinite(v) || v < lo || v > hi)
-        fail(std::string(name) + " must be a finite number in [" + std::to_string(lo) + ", " + std::to_string(hi) + "]");
+        fail(std::string(name) + " must be a finite number in [" + std::to_string(lo) + ", " +
+             std::to_string(hi) + "]");
     return v;
 }
 
@@ -34,7 +38,9 @@ std::int64_t integer(const json& j, const char* name, std::int64_t lo, std::int6
         fail(std::string(name) + " is out of range");
     if (!j.is_number_integer()) fail(std::string(name) + " must be an integer");
     const std::int64_t v = j.get<std::int64_t>();
-    if (v < lo || v > hi) fail(std::string(name) + " must be in [" + std::to_string(lo) + ", " + std::to_string(hi) + "]");
+    if (v < lo || v > hi)
+        fail(std::string(name) + " must be in [" + std::to_string(lo) + ", " + std::to_string(hi) +
+             "]");
     return v;
 }
 
@@ -84,9 +90,11 @@ ClientMessage parseClientMessage(const std::string& text) {
             m.view = json{{type, j[type]}};
         } else if (type == "viewport") {
             onlyKeys(j, {"type", "seq", "time", "width", "height"});
-            if (!j.contains("width") || !j.contains("height")) fail("viewport needs width and height");
-            m.view = json{{"size", json::array({integer(j["width"], "width", 1, kMaxImageSide),
-                                                integer(j["height"], "height", 1, kMaxImageSide)})}};
+            if (!j.contains("width") || !j.contains("height"))
+                fail("viewport needs width and height");
+            m.view =
+                json{{"size", json::array({integer(j["width"], "width", 1, kMaxImageSide),
+                                           integer(j["height"], "height", 1, kMaxImageSide)})}};
         } else if (type == "settings") {
             onlyKeys(j, {"type", "seq", "time", "settings"});
             m.type = MessageType::Settings;
@@ -119,24 +127,30 @@ StreamSettings applySettings(const json& j, const StreamSettings& base) {
     StreamSettings s = base;
     try {
         onlyKeys(j, {"tauInteractive", "tauStill", "tauMin", "tauMax", "adaptive", "frameBudgetMs",
-                     "qualityInteractive", "qualityStill", "stillFormat", "stillDelayMs", "resolutionScale"});
+                     "qualityInteractive", "qualityStill", "stillFormat", "stillDelayMs",
+                     "resolutionScale"});
         if (j.contains("tauMin")) s.tauMin = float(number(j["tauMin"], "tauMin", 0, 1e4));
         if (j.contains("tauMax")) s.tauMax = float(number(j["tauMax"], "tauMax", 0, 1e4));
         if (s.tauMin > s.tauMax) fail("tauMin must not exceed tauMax");
-        if (j.contains("tauInteractive")) s.tauInteractive = float(number(j["tauInteractive"], "tauInteractive", 0, 1e4));
+        if (j.contains("tauInteractive"))
+            s.tauInteractive = float(number(j["tauInteractive"], "tauInteractive", 0, 1e4));
         s.tauInteractive = std::min(std::max(s.tauInteractive, s.tauMin), s.tauMax);
         if (j.contains("tauStill")) s.tauStill = float(number(j["tauStill"], "tauStill", 0, 1e4));
         if (j.contains("adaptive")) s.adaptive = boolean(j["adaptive"], "adaptive");
-        if (j.contains("frameBudgetMs")) s.frameBudgetMs = number(j["frameBudgetMs"], "frameBudgetMs", 1, 10000);
+        if (j.contains("frameBudgetMs"))
+            s.frameBudgetMs = number(j["frameBudgetMs"], "frameBudgetMs", 1, 10000);
         if (j.contains("qualityInteractive"))
-            s.qualityInteractive = int(integer(j["qualityInteractive"], "qualityInteractive", 1, 100));
-        if (j.contains("qualityStill")) s.qualityStill = int(integer(j["qualityStill"], "qualityStill", 1, 100));
+            s.qualityInteractive =
+                int(integer(j["qualityInteractive"], "qualityInteractive", 1, 100));
+        if (j.contains("qualityStill"))
+            s.qualityStill = int(integer(j["qualityStill"], "qualityStill", 1, 100));
         if (j.contains("stillFormat")) {
             const std::string f = string(j["stillFormat"], "stillFormat", 8);
             if (f != "jpeg" && f != "png") fail("stillFormat must be jpeg or png");
             s.stillPng = f == "png";
         }
-        if (j.contains("stillDelayMs")) s.stillDelayMs = int(integer(j["stillDelayMs"], "stillDelayMs", 0, 60000));
+        if (j.contains("stillDelayMs"))
+            s.stillDelayMs = int(integer(j["stillDelayMs"], "stillDelayMs", 0, 60000));
         if (j.contains("resolutionScale"))
             s.resolutionScale = float(number(j["resolutionScale"], "resolutionScale", 0.1, 1));
         return s;
@@ -146,29 +160,50 @@ StreamSettings applySettings(const json& j, const StreamSettings& base) {
 }
 
 json settingsToJson(const StreamSettings& s) {
-    return json{{"tauInteractive", s.tauInteractive}, {"tauStill", s.tauStill}, {"tauMin", s.tauMin},
-                {"tauMax", s.tauMax}, {"adaptive", s.adaptive}, {"frameBudgetMs", s.frameBudgetMs},
-                {"qualityInteractive", s.qualityInteractive}, {"qualityStill", s.qualityStill},
-                {"stillFormat", s.stillPng ? "png" : "jpeg"}, {"stillDelayMs", s.stillDelayMs},
+    return json{{"tauInteractive", s.tauInteractive},
+                {"tauStill", s.tauStill},
+                {"tauMin", s.tauMin},
+                {"tauMax", s.tauMax},
+                {"adaptive", s.adaptive},
+                {"frameBudgetMs", s.frameBudgetMs},
+                {"qualityInteractive", s.qualityInteractive},
+                {"qualityStill", s.qualityStill},
+                {"stillFormat", s.stillPng ? "png" : "jpeg"},
+                {"stillDelayMs", s.stillDelayMs},
                 {"resolutionScale", s.resolutionScale}};
 }
 
 const char* toString(StreamFrameKind kind) {
     switch (kind) {
-    case StreamFrameKind::Interactive: return "interactive";
-    case StreamFrameKind::Refine: return "refine";
-    case StreamFrameKind::Final: return "final";
+    case StreamFrameKind::Interactive:
+        return "interactive";
+    case StreamFrameKind::Refine:
+        return "refine";
+    case StreamFrameKind::Final:
+        return "final";
     }
     return "?";
 }
 
 json headerToJson(const FrameHeader& h) {
-    json j{{"type", "frame"}, {"seq", h.seq}, {"input", h.input}, {"kind", toString(h.kind)},
-           {"final", h.final}, {"complete", h.complete}, {"tau", h.tau},
-           {"levels", json::array({h.levelMin, h.levelMax})}, {"width", h.width}, {"height", h.height},
-           {"viewport", json::array({h.viewportWidth, h.viewportHeight})}, {"format", h.format},
-           {"quality", h.quality}, {"renderMs", h.renderMs}, {"encodeMs", h.encodeMs},
-           {"queueMs", h.queueMs}, {"bricksMissing", h.bricksMissing}, {"bricksBroken", h.bricksBroken},
+    json j{{"type", "frame"},
+           {"seq", h.seq},
+           {"input", h.input},
+           {"kind", toString(h.kind)},
+           {"final", h.final},
+           {"complete", h.complete},
+           {"tau", h.tau},
+           {"levels", json::array({h.levelMin, h.levelMax})},
+           {"width", h.width},
+           {"height", h.height},
+           {"viewport", json::array({h.viewportWidth, h.viewportHeight})},
+           {"format", h.format},
+           {"quality", h.quality},
+           {"renderMs", h.renderMs},
+           {"encodeMs", h.encodeMs},
+           {"queueMs", h.queueMs},
+           {"bricksMissing", h.bricksMissing},
+           {"bricksBroken", h.bricksBroken},
            {"bricksLoaded", h.bricksLoaded}};
     if (h.clientTime) j["clientTime"] = *h.clientTime;
     if (!h.problem.empty()) j["problem"] = h.problem;

@@ -42,7 +42,8 @@ class WebsocketSession;
 // The live sessions of each server, for closeAllStreams.
 struct SessionList {
     std::mutex mutex;
-    std::map<const ServerContext*, std::map<std::uint64_t, std::weak_ptr<WebsocketSession>>> sessions;
+    std::map<const ServerContext*, std::map<std::uint64_t, std::weak_ptr<WebsocketSession>>>
+        sessions;
     std::atomic<std::uint64_t> nextId{1};
 };
 SessionList& sessionList() {
@@ -76,19 +77,20 @@ public:
         // newer frame replaces them, not in the kernel where they go stale; and a client that
         // stops reading blocks a write soon, so the write deadline finds it.
         beast::error_code ignored;
-        beast::get_lowest_layer(mWs).socket().set_option(asio::socket_base::send_buffer_size(kSendBuffer), ignored);
+        beast::get_lowest_layer(mWs).socket().set_option(
+            asio::socket_base::send_buffer_size(kSendBuffer), ignored);
         websocket::stream_base::timeout timeouts{};
         timeouts.handshake_timeout = std::chrono::seconds(30);
         // Beast pings at half the idle time; a client that answers nothing is dropped.
         timeouts.idle_timeout = mContext.options.pingInterval * 2;
         timeouts.keep_alive_pings = true;
         mWs.set_option(timeouts);
-        mWs.set_option(websocket::stream_base::decorator([](websocket::response_type& res) {
-            res.set(http::field::server, "svr-server");
-        }));
+        mWs.set_option(websocket::stream_base::decorator(
+            [](websocket::response_type& res) { res.set(http::field::server, "svr-server"); }));
         mWs.auto_fragment(false);
         mWs.read_message_max(mContext.options.maxWsMessage);
-        mWs.async_accept(request, beast::bind_front_handler(&WebsocketSession::onAccept, shared_from_this()));
+        mWs.async_accept(
+            request, beast::bind_front_handler(&WebsocketSession::onAccept, shared_from_this()));
     }
 
     // From any thread: close with going_away (shutdown).
@@ -119,13 +121,15 @@ private:
         if (ec) return fail(ec, "accept");
         mHelloTimer.expires_after(kHelloTimeout);
         mHelloTimer.async_wait([self = shared_from_this()](beast::error_code e) {
-            if (!e && !self->mHello) self->close(websocket::close_code::policy_error, "no hello within 10 s");
+            if (!e && !self->mHello)
+                self->close(websocket::close_code::policy_error, "no hello within 10 s");
         });
         doRead();
     }
 
     void doRead() {
-        mWs.async_read(mBuffer, beast::bind_front_handler(&WebsocketSession::onRead, shared_from_this()));
+        mWs.async_read(mBuffer,
+                       beast::bind_front_handler(&WebsocketSession::onRead, shared_from_this()));
     }
 
     void onRead(beast::error_code ec, std::size_t) {
@@ -143,7 +147,9 @@ private:
         if (!mClosing) doRead();
     }
 
-    void sendText(std::string text) { queue(Outgoing{std::make_shared<std::string>(std::move(text)), false}, false); }
+    void sendText(std::string text) {
+        queue(Outgoing{std::make_shared<std::string>(std::move(text)), false}, false);
+    }
 
     // Replaceable outputs (interactive and refinement frames) take the one "latest" slot; text
     // messages and final frames queue and are never dropped.
@@ -215,14 +221,17 @@ private:
         });
         mMust.clear();
         mLatest.reset();
-        if (mWriting) mCloseAfterWrites = true; // after the write in flight
-        else startClose();
+        if (mWriting)
+            mCloseAfterWrites = true; // after the write in flight
+        else
+            startClose();
     }
 
     void startClose() {
         mCloseAfterWrites = false;
-        mWs.async_close(websocket::close_reason(mCloseCode, mCloseReason),
-                        [self = shared_from_this()](beast::error_code) { self->mCloseTimer.cancel(); });
+        mWs.async_close(
+            websocket::close_reason(mCloseCode, mCloseReason),
+            [self = shared_from_this()](beast::error_code) { self->mCloseTimer.cancel(); });
     }
 
     void fail(beast::error_code ec, const char* what) {
@@ -245,19 +254,24 @@ private:
             m = parseClientMessage(text);
         } catch (const Error& e) {
             mContext.metrics.error("bad_message");
-            if (!mHello) return close(websocket::close_code::policy_error, "the first message must be a hello");
+            if (!mHello)
+                return close(websocket::close_code::policy_error,
+                             "the first message must be a hello");
             return sendText(errorMessage(e.what()));
         }
         if (!mHello && m.type != MessageType::Hello)
             return close(websocket::close_code::policy_error, "the first message must be a hello");
         try {
             switch (m.type) {
-            case MessageType::Hello: return onHello(m);
-            case MessageType::View: return onView(m);
+            case MessageType::Hello:
+                return onHello(m);
+            case MessageType::View:
+                return onView(m);
             case MessageType::Settings:
                 mSettings = applySettings(*m.settings, mSettings);
                 return onInput(m);
-            case MessageType::Dataset: return onDataset(m);
+            case MessageType::Dataset:
+                return onDataset(m);
             case MessageType::Interaction:
                 if (m.interactionEnd && mPhase == Phase::Moving) {
                     mStillTimer.cancel();
@@ -306,7 +320,8 @@ private:
     }
 
     void onDataset(const ClientMessage& m) {
-        std::shared_ptr<Dataset> dataset = mContext.registry.open(m.dataset); // throws: session goes on
+        std::shared_ptr<Dataset> dataset =
+            mContext.registry.open(m.dataset); // throws: session goes on
         View view = defaultView(dataset->store->volume());
         view.width = mView.width;
         view.height = mView.height;
@@ -322,12 +337,15 @@ private:
         nlohmann::json j{{"type", "ready"},
                          {"session", mId},
                          {"dataset", mDataset->name},
-                         {"volume", {{"dims", v.dims}, {"spacing", v.spacing},
-                                     {"kind", v.kind == VolumeKind::Label ? "label" : "scalar"}}},
+                         {"volume",
+                          {{"dims", v.dims},
+                           {"spacing", v.spacing},
+                           {"kind", v.kind == VolumeKind::Label ? "label" : "scalar"}}},
                          {"view", viewToJson(mView)},
                          {"settings", settingsToJson(mSettings)},
-                         {"limits", {{"maxImageSide", mContext.options.maxImageSide},
-                                     {"maxMessageBytes", mContext.options.maxWsMessage}}}};
+                         {"limits",
+                          {{"maxImageSide", mContext.options.maxImageSide},
+                           {"maxMessageBytes", mContext.options.maxWsMessage}}}};
         return j.dump(-1, ' ', false, nlohmann::json::error_handler_t::replace);
     }
 
@@ -365,7 +383,8 @@ private:
     void nextRefinement() {
         const float next = std::max(mSettings.tauStill, mRefineTau * 0.5f);
         mRefineTau = next;
-        startFrame(next <= mSettings.tauStill ? StreamFrameKind::Final : StreamFrameKind::Refine, next);
+        startFrame(next <= mSettings.tauStill ? StreamFrameKind::Final : StreamFrameKind::Refine,
+                   next);
     }
 
     void startFrame(StreamFrameKind kind, float tau) {
@@ -375,27 +394,33 @@ private:
         job.view = mView;
         job.view.tolerance = tau;
         if (kind == StreamFrameKind::Interactive && mSettings.resolutionScale < 1.f) {
-            job.view.width = std::max(1, int(std::lround(float(mView.width) * mSettings.resolutionScale)));
-            job.view.height = std::max(1, int(std::lround(float(mView.height) * mSettings.resolutionScale)));
+            job.view.width =
+                std::max(1, int(std::lround(float(mView.width) * mSettings.resolutionScale)));
+            job.view.height =
+                std::max(1, int(std::lround(float(mView.height) * mSettings.resolutionScale)));
         }
         // Interactive frames draw what is resident (ancestors for the rest); the others wait.
         job.options.waitForBricks = kind != StreamFrameKind::Interactive;
         const bool png = kind == StreamFrameKind::Final && mSettings.stillPng;
         job.format = png ? ImageFormat::Png : ImageFormat::Jpeg;
-        job.quality = kind == StreamFrameKind::Interactive ? mSettings.qualityInteractive : mSettings.qualityStill;
+        job.quality = kind == StreamFrameKind::Interactive ? mSettings.qualityInteractive
+                                                           : mSettings.qualityStill;
         job.cancel = std::make_shared<CancelToken>();
         job.context = mFrameContext;
         mToken = job.cancel;
-        const JobInfo info{kind, tau, mInput, mClientTime, job.quality, png, mView.width, mView.height};
+        const JobInfo info{kind,        tau, mInput,      mClientTime,
+                           job.quality, png, mView.width, mView.height};
         mInFlight = true;
         mInFlightKind = kind;
         mDirty = false;
         auto self = shared_from_this();
-        const bool queued = mContext.render.submit(std::move(job), [self, info](std::exception_ptr error, EncodedFrame frame) {
-            asio::post(self->mWs.get_executor(), [self, info, error, frame = std::move(frame)]() mutable {
-                self->onFrame(error, std::move(frame), info);
+        const bool queued = mContext.render.submit(
+            std::move(job), [self, info](std::exception_ptr error, EncodedFrame frame) {
+                asio::post(self->mWs.get_executor(),
+                           [self, info, error, frame = std::move(frame)]() mutable {
+                               self->onFrame(error, std::move(frame), info);
+                           });
             });
-        });
         if (!queued) { // the render queue is full: try again shortly
             mInFlight = false;
             mContext.metrics.error("busy");
@@ -419,23 +444,29 @@ private:
             }
             mContext.metrics.error("render");
             sendText(errorMessage(message, info.input));
-            if (mDirty) startFrame(StreamFrameKind::Interactive, mSettings.tauInteractive);
-            else mPhase = Phase::Done; // the same view would fail again
+            if (mDirty)
+                startFrame(StreamFrameKind::Interactive, mSettings.tauInteractive);
+            else
+                mPhase = Phase::Done; // the same view would fail again
             return;
         }
         if (frame.stats.cancelled) {
             mContext.metrics.cancelled();
         } else {
-            const bool incompleteFinal = info.kind == StreamFrameKind::Final && !frame.stats.final &&
-                                         mFinalRetries < kFinalRetries && !mDirty;
+            const bool incompleteFinal = info.kind == StreamFrameKind::Final &&
+                                         !frame.stats.final && mFinalRetries < kFinalRetries &&
+                                         !mDirty;
             sendFrame(frame, info, incompleteFinal ? StreamFrameKind::Refine : info.kind);
             if (info.kind == StreamFrameKind::Interactive) adaptTau(frame);
             if (info.kind == StreamFrameKind::Final) {
                 if (!incompleteFinal) {
                     if (!frame.stats.final)
-                        sendText(nlohmann::json{{"type", "notice"},
-                                                {"message", "the final frame misses " + std::to_string(frame.stats.bricksMissing) +
-                                                                " bricks: the view needs a coarser tolerance or a larger GPU pool"}}
+                        sendText(nlohmann::json{
+                            {"type", "notice"},
+                            {"message", "the final frame misses " +
+                                            std::to_string(frame.stats.bricksMissing) +
+                                            " bricks: the view needs a coarser tolerance or a "
+                                            "larger GPU pool"}}
                                      .dump());
                     if (!mDirty) mPhase = Phase::Done;
                 } else if (!mDirty) {
@@ -451,7 +482,8 @@ private:
         }
         if (mDirty) return startFrame(StreamFrameKind::Interactive, mSettings.tauInteractive);
         if (mPhase == Phase::Refining) {
-            if (frame.stats.cancelled && info.kind != StreamFrameKind::Interactive) mRefineTau = info.tau * 2.f;
+            if (frame.stats.cancelled && info.kind != StreamFrameKind::Interactive)
+                mRefineTau = info.tau * 2.f;
             nextRefinement();
         }
     }
@@ -476,9 +508,14 @@ private:
         h.levelMax = std::max(hi, 0);
         h.viewportWidth = info.viewportWidth;
         h.viewportHeight = info.viewportHeight;
-        const bool scaled = info.kind == StreamFrameKind::Interactive && mSettings.resolutionScale < 1.f;
-        h.width = scaled ? std::max(1, int(std::lround(float(info.viewportWidth) * mSettings.resolutionScale))) : info.viewportWidth;
-        h.height = scaled ? std::max(1, int(std::lround(float(info.viewportHeight) * mSettings.resolutionScale))) : info.viewportHeight;
+        const bool scaled =
+            info.kind == StreamFrameKind::Interactive && mSettings.resolutionScale < 1.f;
+        h.width = scaled ? std::max(1, int(std::lround(float(info.viewportWidth) *
+                                                       mSettings.resolutionScale)))
+                         : info.viewportWidth;
+        h.height = scaled ? std::max(1, int(std::lround(float(info.viewportHeight) *
+                                                        mSettings.resolutionScale)))
+                          : info.viewportHeight;
         h.format = info.png ? "png" : "jpeg";
         h.quality = info.png ? 100 : info.quality;
         h.renderMs = frame.renderMs;
@@ -488,11 +525,12 @@ private:
         h.bricksBroken = frame.stats.bricksBroken;
         h.bricksLoaded = frame.stats.bricksLoaded;
         h.problem = frame.stats.problem;
-        const FrameKind metricKind = kind == StreamFrameKind::Final      ? FrameKind::Final
+        const FrameKind metricKind = kind == StreamFrameKind::Final    ? FrameKind::Final
                                      : kind == StreamFrameKind::Refine ? FrameKind::Refine
                                                                        : FrameKind::Interactive;
-        mContext.metrics.frame(metricKind, frame.renderMs, frame.encodeMs, frame.queueMs, frame.bytes.size(),
-                               frame.stats.bricksLoaded, frame.stats.bytesResident);
+        mContext.metrics.frame(metricKind, frame.renderMs, frame.encodeMs, frame.queueMs,
+                               frame.bytes.size(), frame.stats.bricksLoaded,
+                               frame.stats.bytesResident);
         queue(Outgoing{std::make_shared<std::string>(encodeFrame(h, frame.bytes)), true}, !h.final);
     }
 
@@ -501,8 +539,10 @@ private:
         if (!mSettings.adaptive) return;
         const double cost = frame.renderMs + frame.encodeMs;
         float& tau = mSettings.tauInteractive;
-        if (cost > mSettings.frameBudgetMs) tau = std::min(mSettings.tauMax, std::max(tau, 0.5f) * 1.5f);
-        else if (cost < 0.5 * mSettings.frameBudgetMs) tau = std::max(mSettings.tauMin, tau / 1.25f);
+        if (cost > mSettings.frameBudgetMs)
+            tau = std::min(mSettings.tauMax, std::max(tau, 0.5f) * 1.5f);
+        else if (cost < 0.5 * mSettings.frameBudgetMs)
+            tau = std::max(mSettings.tauMin, tau / 1.25f);
     }
 
     websocket::stream<beast::tcp_stream> mWs;
@@ -553,7 +593,8 @@ void closeAllStreams(ServerContext& context) {
         for (auto& [id, weak] : found->second)
             if (auto s = weak.lock()) live.push_back(std::move(s));
     }
-    for (auto& s : live) s->closeFromServer();
+    for (auto& s : live)
+        s->closeFromServer();
 }
 
 } // namespace svr::net

@@ -45,18 +45,6 @@ void dropPageCache(const std::string& dir) {
     }
 }
 
-std::vector<View> randomViews(const VolumeInfo& volume, int count, int width, int height) {
-    std::mt19937 rng(2026);
-    std::uniform_real_distribution<float> azimuth(0.f, 360.f), elevation(-60.f, 60.f), distance(0.8f, 1.3f);
-    std::vector<View> views;
-    for (int i = 0; i < count; ++i) {
-        View v = orbitView(volume, azimuth(rng), elevation(rng), distance(rng));
-        v.width = width;
-        v.height = height;
-        views.push_back(v);
-    }
-    return views;
-}
 
 int run(int argc, char** argv) {
     Args args(argc, argv);
@@ -91,7 +79,7 @@ int run(int argc, char** argv) {
     cuda::CudaRendererOptions options;
     options.poolBytes = std::uint64_t(args.integer("pool-mb", 4096)) << 20;
     auto gpu = cuda::makeCudaRenderer(options);
-    std::vector<View> views = randomViews(volume, viewCount, int(size[0]), int(size[1]));
+    std::vector<View> views = bench::randomOrbitViews(volume, viewCount, int(size[0]), int(size[1]));
 
     // Dense baseline.
     ValueRange range = storedValueRange(*store, Method::Linear);

@@ -40,23 +40,11 @@ double msSince(Clock::time_point t) {
     return std::chrono::duration<double, std::milli>(Clock::now() - t).count();
 }
 
-double percentile(std::vector<double> v, double p) {
-    if (v.empty()) return 0;
-    std::sort(v.begin(), v.end());
-    return v[std::min(v.size() - 1, std::size_t(p * double(v.size() - 1) + 0.5))];
-}
-
-std::vector<View> randomViews(const VolumeInfo& volume, int count, int width, int height, float tau) {
-    std::mt19937 rng(2026);
-    std::uniform_real_distribution<float> azimuth(0.f, 360.f), elevation(-60.f, 60.f), distance(0.8f, 1.3f);
-    std::vector<View> views;
-    for (int i = 0; i < count; ++i) {
-        View v = orbitView(volume, azimuth(rng), elevation(rng), distance(rng));
-        v.width = width;
-        v.height = height;
+std::vector<View> splitViews(const VolumeInfo& volume, int count, int width, int height, float tau) {
+    std::vector<View> views = bench::randomOrbitViews(volume, count, width, height);
+    for (View& v : views) {
         v.tolerance = tau;
         v.method = Method::Split;
-        views.push_back(v);
     }
     return views;
 }
@@ -186,7 +174,7 @@ int run(int argc, char** argv) {
 #endif
     if (!renderer) renderer = makeRenderer(backend, threads);
     const int w = int(size[0]), h = int(size[1]);
-    std::vector<View> views = randomViews(store->volume(), viewCount, w, h, tau);
+    std::vector<View> views = splitViews(store->volume(), viewCount, w, h, tau);
     std::printf("backend %s, %s, %dx%d, split tau %.0f, %d random orbit views, %u hardware threads\n",
                 renderer->name(), dir.c_str(), w, h, tau, viewCount, std::thread::hardware_concurrency());
 
@@ -227,7 +215,7 @@ int run(int argc, char** argv) {
         const double fps = double(r.frames) / r.seconds;
         if (alone == 0) alone = fps; // the first row is the baseline
         std::printf("%8lld %10.3f %12.1f %10.2f %10.3f %10.3f %10.3f %9d\n", (long long)s, r.seconds, fps,
-                    fps / alone, median(r.frameMs), percentile(r.frameMs, 0.99), median(r.traceMs), r.notFinal);
+                    fps / alone, median(r.frameMs), bench::percentile(r.frameMs, 0.99), median(r.traceMs), r.notFinal);
     }
     if (backend == "cuda")
         std::printf("\ndevice memory used by the renderer and its sessions: %.0f MB (brick budget %.0f MB)\n",

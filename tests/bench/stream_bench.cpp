@@ -26,12 +26,6 @@ using Clock = std::chrono::steady_clock;
 
 namespace {
 
-double percentile(std::vector<double> v, double p) {
-    if (v.empty()) return 0;
-    std::sort(v.begin(), v.end());
-    return v[std::min(v.size() - 1, std::size_t(p * double(v.size() - 1) + 0.5))];
-}
-
 double nowMs(Clock::time_point t0) { return std::chrono::duration<double, std::milli>(Clock::now() - t0).count(); }
 
 // A camera on an orbit round the focal point of the ready message's view.
@@ -47,8 +41,8 @@ json cameraAt(const json& view, std::uint64_t seq, double t, double angle) {
 
 void printRow(const char* mode, const std::vector<double>& latency, double fps, std::size_t frames,
               const std::vector<double>& render, const std::vector<double>& encode) {
-    std::printf("%-9s %8zu %10.1f %9.2f %9.2f %9.2f %10.2f %10.2f\n", mode, frames, fps, percentile(latency, 0.5),
-                percentile(latency, 0.95), percentile(latency, 0.99), bench::median(render), bench::median(encode));
+    std::printf("%-9s %8zu %10.1f %9.2f %9.2f %9.2f %10.2f %10.2f\n", mode, frames, fps, bench::percentile(latency, 0.5),
+                bench::percentile(latency, 0.95), bench::percentile(latency, 0.99), bench::median(render), bench::median(encode));
 }
 
 int run(int argc, char** argv) {

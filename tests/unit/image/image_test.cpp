@@ -49,6 +49,28 @@ TEST(Png, BadFilesAreErrors) {
     std::remove(path.c_str());
 }
 
+// Decodes `jpeg`, checks its size (and subsampling when given), and returns the mean absolute
+// difference from the RGB of `rgba` per channel.
+double jpegError(const std::vector<std::uint8_t>& jpeg, const std::vector<std::uint8_t>& rgba, int w, int h,
+                 int subsampling = -1) {
+    tjhandle d = tjInitDecompress();
+    int jw = 0, jh = 0, sub = 0, cs = 0;
+    EXPECT_EQ(tjDecompressHeader3(d, jpeg.data(), jpeg.size(), &jw, &jh, &sub, &cs), 0);
+    EXPECT_EQ(jw, w);
+    EXPECT_EQ(jh, h);
+    if (subsampling >= 0) {
+        EXPECT_EQ(sub, subsampling);
+    }
+    std::vector<std::uint8_t> rgb(std::size_t(w) * h * 3);
+    const bool decoded = tjDecompress2(d, jpeg.data(), jpeg.size(), rgb.data(), w, 0, h, TJPF_RGB, 0) == 0;
+    tjDestroy(d);
+    if (!decoded || jw != w || jh != h) return 1e9;
+    double err = 0;
+    for (int i = 0; i < w * h; ++i)
+        for (int c = 0; c < 3; ++c) err += std::abs(int(rgb[std::size_t(3 * i + c)]) - int(rgba[std::size_t(4 * i + c)]));
+    return err / (w * h * 3);
+}
+
 TEST(Jpeg, EncodesTheSamePicture) {
     int w = 64, h = 48;
     auto pixels = gradient(w, h);
@@ -56,18 +78,7 @@ TEST(Jpeg, EncodesTheSamePicture) {
     ASSERT_GT(jpeg.size(), 100u);
     EXPECT_EQ(jpeg[0], 0xFF);
     EXPECT_EQ(jpeg[1], 0xD8);
-    tjhandle d = tjInitDecompress();
-    int jw = 0, jh = 0, sub = 0, cs = 0;
-    ASSERT_EQ(tjDecompressHeader3(d, jpeg.data(), jpeg.size(), &jw, &jh, &sub, &cs), 0);
-    EXPECT_EQ(jw, w);
-    EXPECT_EQ(jh, h);
-    std::vector<std::uint8_t> rgb(std::size_t(w) * h * 3);
-    ASSERT_EQ(tjDecompress2(d, jpeg.data(), jpeg.size(), rgb.data(), w, 0, h, TJPF_RGB, 0), 0);
-    tjDestroy(d);
-    double err = 0;
-    for (int i = 0; i < w * h; ++i)
-        for (int c = 0; c < 3; ++c) err += std::abs(int(rgb[std::size_t(3 * i + c)]) - int(pixels[std::size_t(4 * i + c)]));
-    EXPECT_LT(err / (w * h * 3), 4.0);
+    EXPECT_LT(jpegError(jpeg, pixels, w, h), 4.0);
     EXPECT_THROW(encodeJpeg(pixels.data(), w, h, 0), Error);
 }
 
@@ -82,19 +93,7 @@ TEST(Jpeg, EncodesFromYcbcrPlanes) {
             for (int bx = 0; bx < (w + 1) / 2; ++bx) rgbaBlockToYuv420(pixels.data(), planes, bx, by);
         const std::uint8_t* p[3] = {y.data(), cb.data(), cr.data()};
         auto jpeg = encodeJpegFromYuv420(p, w, h, 90);
-        tjhandle d = tjInitDecompress();
-        int jw = 0, jh = 0, sub = 0, cs = 0;
-        ASSERT_EQ(tjDecompressHeader3(d, jpeg.data(), jpeg.size(), &jw, &jh, &sub, &cs), 0);
-        EXPECT_EQ(jw, w);
-        EXPECT_EQ(jh, h);
-        EXPECT_EQ(sub, TJSAMP_420);
-        std::vector<std::uint8_t> rgb(std::size_t(w) * h * 3);
-        ASSERT_EQ(tjDecompress2(d, jpeg.data(), jpeg.size(), rgb.data(), w, 0, h, TJPF_RGB, 0), 0);
-        tjDestroy(d);
-        double err = 0;
-        for (int i = 0; i < w * h; ++i)
-            for (int c = 0; c < 3; ++c) err += std::abs(int(rgb[std::size_t(3 * i + c)]) - int(pixels[std::size_t(4 * i + c)]));
-        EXPECT_LT(err / (w * h * 3), 4.0) << w << "x" << h;
+        EXPECT_LT(jpegError(jpeg, pixels, w, h, TJSAMP_420), 4.0) << w << "x" << h;
     }
     const std::uint8_t* none[3] = {nullptr, nullptr, nullptr};
     EXPECT_THROW(encodeJpegFromYuv420(none, 8, 8, 90), Error);
