@@ -42,6 +42,24 @@ std::string withoutPaths(std::string message, const std::string& root) {
     return message;
 }
 
+// The kind under which /metrics counts an error answer (svr_errors_total{kind=...}).
+const char* errorKind(http::status status) {
+    switch (status) {
+    case http::status::bad_request:
+        return "bad_request";
+    case http::status::not_found:
+        return "not_found";
+    case http::status::method_not_allowed:
+        return "method";
+    case http::status::upgrade_required:
+        return "not_upgraded";
+    case http::status::service_unavailable:
+        return "busy";
+    default:
+        return "internal";
+    }
+}
+
 Response withHeaders(Response res, const Request& request) {
     res.set(http::field::server, "svr-server");
     res.set(http::field::cache_control, "no-store");
@@ -180,6 +198,7 @@ void HttpApi::handle(Request&& request, Reply reply) {
             return reply(methodNotAllowed(request, "GET, HEAD"));
         return reply(mStatic.serve(request, path));
     } catch (const HttpFailure& f) {
+        mContext.metrics.error(errorKind(f.status));
         reply(jsonError(request, f.status, f.message));
     } catch (const std::exception& e) {
         // Nothing a client sends may take the server down: anything unforeseen is a 500.
@@ -224,7 +243,6 @@ void HttpApi::render(const Request& request, const Reply& reply) {
     try {
         body = json::parse(request.body());
     } catch (const json::exception& e) {
-        mContext.metrics.error("bad_request");
         throw HttpFailure{http::status::bad_request,
                           std::string("request: malformed JSON: ") + e.what()};
     }
@@ -235,7 +253,6 @@ void HttpApi::render(const Request& request, const Reply& reply) {
         job.view = parseView(body, defaultView(job.dataset->store->volume()), "request",
                              {"dataset", "format", "quality"});
     } catch (const std::exception& e) { // svr::Error, and any json::exception it let through
-        mContext.metrics.error("bad_request");
         throw HttpFailure{http::status::bad_request, e.what()};
     }
     const int maxSide = mContext.options.maxImageSide;
@@ -290,7 +307,6 @@ void HttpApi::render(const Request& request, const Reply& reply) {
     };
     if (!mContext.render.submit(std::move(job), std::move(done))) {
         forget();
-        mContext.metrics.error("busy");
         throw HttpFailure{http::status::service_unavailable,
                           "the render queue is full; retry later"};
     }

@@ -204,10 +204,16 @@ TEST(HttpRender, RendersCountInTheMetrics) {
     ServerProcess server;
     ASSERT_EQ(httpPost(server.port(), "/api/v1/render", kGood).result_int(), 200u);
     ASSERT_EQ(httpPost(server.port(), "/api/v1/render", R"({"dataset": 1})").result_int(), 400u);
+    ASSERT_EQ(httpPost(server.port(), "/api/v1/render", R"({"dataset": "../x"})").result_int(),
+              400u);
+    ASSERT_EQ(httpPost(server.port(), "/api/v1/render", R"({"dataset": "no"})").result_int(), 404u);
     const std::string metrics = httpGet(server.port(), "/metrics").body();
     EXPECT_NE(metrics.find("svr_frames_total{kind=\"http\"} 1"), std::string::npos) << metrics;
-    EXPECT_NE(metrics.find("svr_http_requests_total{code=\"400\"} 1"), std::string::npos)
+    EXPECT_NE(metrics.find("svr_http_requests_total{code=\"400\"} 2"), std::string::npos)
         << metrics;
+    EXPECT_NE(metrics.find("svr_errors_total{kind=\"bad_request\"} 2"), std::string::npos)
+        << metrics;
+    EXPECT_NE(metrics.find("svr_errors_total{kind=\"not_found\"} 1"), std::string::npos) << metrics;
 }
 
 } // namespace
