@@ -6,6 +6,7 @@
 #include <cstring>
 #include <mutex>
 #include <unordered_map>
+#include <unordered_set>
 
 #include "core/error.h"
 #include "cuda/brick_loader.h"
@@ -301,11 +302,11 @@ private:
                                                RenderStats& stats) {
         const std::uint64_t dataset = provider.datasetId();
         std::vector<BrickKey> wanted;
-        std::unordered_map<std::uint64_t, bool> seen;
+        std::unordered_set<std::uint64_t> seen;
         for (BrickKey key : cut.slots) {
             for (bool first = true;; first = false) {
                 const std::uint64_t packed = key.pack();
-                if (!seen.emplace(packed, true).second) break;
+                if (!seen.insert(packed).second) break;
                 // A uniform ancestor stands in with its value alone (cut.cpp makeLeaf): no
                 // payload, and nothing above it is needed for this brick.
                 if (!first && provider.node(key).uniform()) break;

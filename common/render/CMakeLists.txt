@@ -21,7 +21,8 @@ add_library(svr_render STATIC
     presets.cpp
     renderer.cpp
     transfer_function.cpp
-    view_json.cpp)
+    view_json.cpp
+    json_checks.cpp)
 add_library(svr::render ALIAS svr_render)
 target_include_directories(svr_render PRIVATE ${CMAKE_CURRENT_BINARY_DIR}/generated)
 target_link_libraries(svr_render

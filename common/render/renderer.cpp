@@ -44,10 +44,9 @@ HostBuffer Renderer::allocateHost(std::size_t bytes) {
                       [](std::uint8_t* p) { delete[] p; });
 }
 
-RenderResult Renderer::render(BrickProvider& provider, const View& view, const RenderOptions& options) {
+RenderResult Renderer::renderImage(FrameContext& context, BrickProvider& provider, const View& view,
+                                   const RenderOptions& options) {
     validate(view, "view");
-    std::lock_guard<std::mutex> lock(mOwnMutex);
-    if (!mOwnContext) mOwnContext = makeContext();
     RenderResult result;
     const std::size_t pixels = std::size_t(view.width) * std::size_t(view.height);
     result.image.width = view.width;
@@ -57,8 +56,14 @@ RenderResult Renderer::render(BrickProvider& provider, const View& view, const R
     FrameOutput output;
     output.rgba = result.image.rgba.data();
     output.rgbaF = options.floatImage ? result.image.rgbaF.data() : nullptr;
-    result.stats = render(*mOwnContext, provider, view, options, output);
+    result.stats = render(context, provider, view, options, output);
     return result;
+}
+
+RenderResult Renderer::render(BrickProvider& provider, const View& view, const RenderOptions& options) {
+    std::lock_guard<std::mutex> lock(mOwnMutex);
+    if (!mOwnContext) mOwnContext = makeContext();
+    return renderImage(*mOwnContext, provider, view, options);
 }
 
 ValueRange cachedStoredRange(const BrickProvider& provider, Method method) {

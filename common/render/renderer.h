@@ -171,8 +171,10 @@ public:
     // Memory for host outputs (pinned where the backend benefits).
     virtual HostBuffer allocateHost(std::size_t bytes);
 
-    // The RGBA image in vectors, on the renderer's own context (these calls serialise): for
-    // tools and tests.
+    // The RGBA image (and the float image with options.floatImage) in vectors, on `context`;
+    // without one, on the renderer's own context (those calls serialise): for tools and tests.
+    RenderResult renderImage(FrameContext& context, BrickProvider& provider, const View& view,
+                             const RenderOptions& options = {});
     RenderResult render(BrickProvider& provider, const View& view, const RenderOptions& options = {});
 
     // Call before destroying (or reopening) a provider this renderer has drawn: it drops what

@@ -5,6 +5,7 @@
 #include "core/error.h"
 #include "net/dataset_json.h"
 #include "net/security.h"
+#include "render/json_checks.h"
 #include "render/view_json.h"
 #include "store/brick_store.h"
 
@@ -102,15 +103,11 @@ RenderRequest renderRequest(const json& j) {
                               "request: \"format\" must be \"png\" or \"jpeg\""};
     }
     if (auto q = j.find("quality"); q != j.end()) {
-        // Unsigned first: 2^64 is neither read as a negative nor wrapped.
-        const bool ok = (q->is_number_unsigned() && q->get<std::uint64_t>() >= 1 &&
-                         q->get<std::uint64_t>() <= 100) ||
-                        (q->is_number_integer() && !q->is_number_unsigned() &&
-                         q->get<std::int64_t>() >= 1 && q->get<std::int64_t>() <= 100);
-        if (!ok)
-            throw HttpFailure{http::status::bad_request,
-                              "request: \"quality\" must be an integer 1..100"};
-        r.quality = q->get<int>();
+        try {
+            r.quality = int(json_checks::integer(*q, "request", "\"quality\"", 1, 100));
+        } catch (const Error& e) {
+            throw HttpFailure{http::status::bad_request, e.what()};
+        }
     }
     return r;
 }

@@ -3,6 +3,7 @@
 #include <cmath>
 
 #include "core/error.h"
+#include "render/json_checks.h"
 
 namespace svr::net {
 
@@ -10,51 +11,9 @@ using nlohmann::json;
 
 namespace {
 
-[[noreturn]] void fail(const std::string& m) {
-    throw Error("message: " + m);
-}
+using namespace json_checks;
 
-void onlyKeys(const json& j, std::initializer_list<const char*> keys) {
-    for (auto it = j.begin(); it != j.end(); ++it) {
-        bool known = false;
-        for (const char* k : keys)
-            known = known || it.key() == k;
-        if (!known) fail("unknown key '" + it.key() + "'");
-    }
-}
-
-double number(const json& j, const char* name, double lo, double hi) {
-    if (!j.is_number()) fail(std::string(name) + " must be a number");
-    const double v = j.get<double>();
-    if (!std::isfinite(v) || v < lo || v > hi)
-        fail(std::string(name) + " must be a finite number in [" + std::to_string(lo) + ", " +
-             std::to_string(hi) + "]");
-    return v;
-}
-
-std::int64_t integer(const json& j, const char* name, std::int64_t lo, std::int64_t hi) {
-    // Unsigned values above INT64_MAX and floats are refused, not wrapped or truncated.
-    if (j.is_number_unsigned() && j.get<std::uint64_t>() > std::uint64_t(INT64_MAX))
-        fail(std::string(name) + " is out of range");
-    if (!j.is_number_integer()) fail(std::string(name) + " must be an integer");
-    const std::int64_t v = j.get<std::int64_t>();
-    if (v < lo || v > hi)
-        fail(std::string(name) + " must be in [" + std::to_string(lo) + ", " + std::to_string(hi) +
-             "]");
-    return v;
-}
-
-bool boolean(const json& j, const char* name) {
-    if (!j.is_boolean()) fail(std::string(name) + " must be true or false");
-    return j.get<bool>();
-}
-
-std::string string(const json& j, const char* name, std::size_t maxLength) {
-    if (!j.is_string()) fail(std::string(name) + " must be a string");
-    std::string s = j.get<std::string>();
-    if (s.size() > maxLength) fail(std::string(name) + " is too long");
-    return s;
-}
+const std::string kWhat = "message"; // every error reads "message: ..."
 
 } // namespace
 
@@ -63,99 +22,105 @@ ClientMessage parseClientMessage(const std::string& text) {
     try {
         j = json::parse(text);
     } catch (const json::exception& e) {
-        fail(std::string("not valid JSON: ") + e.what());
+        fail(kWhat, std::string("not valid JSON: ") + e.what());
     }
     try {
-        if (!j.is_object()) fail("a message must be a JSON object");
-        if (!j.contains("type")) fail("a message needs a type");
-        const std::string type = string(j["type"], "type", 32);
+        if (!j.is_object()) fail(kWhat, "a message must be a JSON object");
+        if (!j.contains("type")) fail(kWhat, "a message needs a type");
+        const std::string type = string(j["type"], kWhat, "type", 32);
         ClientMessage m;
-        if (j.contains("seq")) m.seq = std::uint64_t(integer(j["seq"], "seq", 0, INT64_MAX));
-        if (j.contains("time")) m.clientTime = number(j["time"], "time", -1e300, 1e300);
+        if (j.contains("seq")) m.seq = std::uint64_t(integer(j["seq"], kWhat, "seq", 0, INT64_MAX));
+        if (j.contains("time")) m.clientTime = number(j["time"], kWhat, "time");
         if (type == "hello") {
-            onlyKeys(j, {"type", "seq", "time", "token", "dataset", "view", "settings", "client"});
+            onlyKeys(j, kWhat, "the message",
+                     {"type", "seq", "time", "token", "dataset", "view", "settings", "client"});
             m.type = MessageType::Hello;
-            if (j.contains("token")) m.token = string(j["token"], "token", 4096);
-            if (!j.contains("dataset")) fail("hello needs a dataset");
-            m.dataset = string(j["dataset"], "dataset", 255);
+            if (j.contains("token")) m.token = string(j["token"], kWhat, "token", 4096);
+            if (!j.contains("dataset")) fail(kWhat, "hello needs a dataset");
+            m.dataset = string(j["dataset"], kWhat, "dataset", 255);
             if (j.contains("view")) m.view = j["view"];
             if (j.contains("settings")) m.settings = j["settings"];
         } else if (type == "view") {
-            onlyKeys(j, {"type", "seq", "time", "view"});
-            if (!j.contains("view")) fail("a view message needs a view");
+            onlyKeys(j, kWhat, "the message", {"type", "seq", "time", "view"});
+            if (!j.contains("view")) fail(kWhat, "a view message needs a view");
             m.view = j["view"];
         } else if (type == "camera" || type == "transferFunction" || type == "method") {
-            onlyKeys(j, {"type", "seq", "time", type.c_str()});
-            if (!j.contains(type)) fail("a " + type + " message needs " + type);
+            onlyKeys(j, kWhat, "the message", {"type", "seq", "time", type.c_str()});
+            if (!j.contains(type)) fail(kWhat, "a " + type + " message needs " + type);
             m.view = json{{type, j[type]}};
         } else if (type == "viewport") {
-            onlyKeys(j, {"type", "seq", "time", "width", "height"});
+            onlyKeys(j, kWhat, "the message", {"type", "seq", "time", "width", "height"});
             if (!j.contains("width") || !j.contains("height"))
-                fail("viewport needs width and height");
-            m.view =
-                json{{"size", json::array({integer(j["width"], "width", 1, kMaxImageSide),
-                                           integer(j["height"], "height", 1, kMaxImageSide)})}};
+                fail(kWhat, "viewport needs width and height");
+            m.view = json{
+                {"size", json::array({integer(j["width"], kWhat, "width", 1, kMaxImageSide),
+                                      integer(j["height"], kWhat, "height", 1, kMaxImageSide)})}};
         } else if (type == "settings") {
-            onlyKeys(j, {"type", "seq", "time", "settings"});
+            onlyKeys(j, kWhat, "the message", {"type", "seq", "time", "settings"});
             m.type = MessageType::Settings;
-            if (!j.contains("settings")) fail("a settings message needs settings");
+            if (!j.contains("settings")) fail(kWhat, "a settings message needs settings");
             m.settings = j["settings"];
         } else if (type == "dataset") {
-            onlyKeys(j, {"type", "seq", "time", "dataset", "view"});
+            onlyKeys(j, kWhat, "the message", {"type", "seq", "time", "dataset", "view"});
             m.type = MessageType::Dataset;
-            if (!j.contains("dataset")) fail("a dataset message needs a dataset");
-            m.dataset = string(j["dataset"], "dataset", 255);
+            if (!j.contains("dataset")) fail(kWhat, "a dataset message needs a dataset");
+            m.dataset = string(j["dataset"], kWhat, "dataset", 255);
             if (j.contains("view")) m.view = j["view"];
         } else if (type == "interaction") {
-            onlyKeys(j, {"type", "seq", "time", "state"});
+            onlyKeys(j, kWhat, "the message", {"type", "seq", "time", "state"});
             m.type = MessageType::Interaction;
-            const std::string state = j.contains("state") ? string(j["state"], "state", 8) : "";
-            if (state != "start" && state != "end") fail("interaction state must be start or end");
+            const std::string state =
+                j.contains("state") ? string(j["state"], kWhat, "state", 8) : "";
+            if (state != "start" && state != "end")
+                fail(kWhat, "interaction state must be start or end");
             m.interactionEnd = state == "end";
         } else {
-            fail("unknown message type '" + type + "'");
+            fail(kWhat, "unknown message type '" + type + "'");
         }
-        if (m.view && !m.view->is_object()) fail("view must be an object");
-        if (m.settings && !m.settings->is_object()) fail("settings must be an object");
+        if (m.view && !m.view->is_object()) fail(kWhat, "view must be an object");
+        if (m.settings && !m.settings->is_object()) fail(kWhat, "settings must be an object");
         return m;
     } catch (const json::exception& e) {
-        fail(e.what());
+        fail(kWhat, e.what());
     }
 }
 
 StreamSettings applySettings(const json& j, const StreamSettings& base) {
     StreamSettings s = base;
     try {
-        onlyKeys(j, {"tauInteractive", "tauStill", "tauMin", "tauMax", "adaptive", "frameBudgetMs",
-                     "qualityInteractive", "qualityStill", "stillFormat", "stillDelayMs",
-                     "resolutionScale"});
-        if (j.contains("tauMin")) s.tauMin = float(number(j["tauMin"], "tauMin", 0, 1e4));
-        if (j.contains("tauMax")) s.tauMax = float(number(j["tauMax"], "tauMax", 0, 1e4));
-        if (s.tauMin > s.tauMax) fail("tauMin must not exceed tauMax");
+        onlyKeys(j, kWhat, "settings",
+                 {"tauInteractive", "tauStill", "tauMin", "tauMax", "adaptive", "frameBudgetMs",
+                  "qualityInteractive", "qualityStill", "stillFormat", "stillDelayMs",
+                  "resolutionScale"});
+        if (j.contains("tauMin")) s.tauMin = float(number(j["tauMin"], kWhat, "tauMin", 0, 1e4));
+        if (j.contains("tauMax")) s.tauMax = float(number(j["tauMax"], kWhat, "tauMax", 0, 1e4));
+        if (s.tauMin > s.tauMax) fail(kWhat, "tauMin must not exceed tauMax");
         if (j.contains("tauInteractive"))
-            s.tauInteractive = float(number(j["tauInteractive"], "tauInteractive", 0, 1e4));
+            s.tauInteractive = float(number(j["tauInteractive"], kWhat, "tauInteractive", 0, 1e4));
         s.tauInteractive = std::min(std::max(s.tauInteractive, s.tauMin), s.tauMax);
-        if (j.contains("tauStill")) s.tauStill = float(number(j["tauStill"], "tauStill", 0, 1e4));
-        if (j.contains("adaptive")) s.adaptive = boolean(j["adaptive"], "adaptive");
+        if (j.contains("tauStill"))
+            s.tauStill = float(number(j["tauStill"], kWhat, "tauStill", 0, 1e4));
+        if (j.contains("adaptive")) s.adaptive = boolean(j["adaptive"], kWhat, "adaptive");
         if (j.contains("frameBudgetMs"))
-            s.frameBudgetMs = number(j["frameBudgetMs"], "frameBudgetMs", 1, 10000);
+            s.frameBudgetMs = number(j["frameBudgetMs"], kWhat, "frameBudgetMs", 1, 10000);
         if (j.contains("qualityInteractive"))
             s.qualityInteractive =
-                int(integer(j["qualityInteractive"], "qualityInteractive", 1, 100));
+                int(integer(j["qualityInteractive"], kWhat, "qualityInteractive", 1, 100));
         if (j.contains("qualityStill"))
-            s.qualityStill = int(integer(j["qualityStill"], "qualityStill", 1, 100));
+            s.qualityStill = int(integer(j["qualityStill"], kWhat, "qualityStill", 1, 100));
         if (j.contains("stillFormat")) {
-            const std::string f = string(j["stillFormat"], "stillFormat", 8);
-            if (f != "jpeg" && f != "png") fail("stillFormat must be jpeg or png");
+            const std::string f = string(j["stillFormat"], kWhat, "stillFormat", 8);
+            if (f != "jpeg" && f != "png") fail(kWhat, "stillFormat must be jpeg or png");
             s.stillPng = f == "png";
         }
         if (j.contains("stillDelayMs"))
-            s.stillDelayMs = int(integer(j["stillDelayMs"], "stillDelayMs", 0, 60000));
+            s.stillDelayMs = int(integer(j["stillDelayMs"], kWhat, "stillDelayMs", 0, 60000));
         if (j.contains("resolutionScale"))
-            s.resolutionScale = float(number(j["resolutionScale"], "resolutionScale", 0.1, 1));
+            s.resolutionScale =
+                float(number(j["resolutionScale"], kWhat, "resolutionScale", 0.1, 1));
         return s;
     } catch (const json::exception& e) {
-        fail(e.what());
+        fail(kWhat, e.what());
     }
 }
 

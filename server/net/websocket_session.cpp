@@ -112,6 +112,7 @@ private:
         std::optional<double> clientTime;
         int quality;
         bool png;
+        int width, height; // the image's, as rendered
         int viewportWidth, viewportHeight;
     };
 
@@ -408,8 +409,9 @@ private:
         job.cancel = std::make_shared<CancelToken>();
         job.context = mFrameContext;
         mToken = job.cancel;
-        const JobInfo info{kind,        tau, mInput,      mClientTime,
-                           job.quality, png, mView.width, mView.height};
+        const JobInfo info{kind,        tau,         mInput,         mClientTime,
+                           job.quality, png,         job.view.width, job.view.height,
+                           mView.width, mView.height};
         mInFlight = true;
         mInFlightKind = kind;
         mDirty = false;
@@ -508,14 +510,8 @@ private:
         h.levelMax = std::max(hi, 0);
         h.viewportWidth = info.viewportWidth;
         h.viewportHeight = info.viewportHeight;
-        const bool scaled =
-            info.kind == StreamFrameKind::Interactive && mSettings.resolutionScale < 1.f;
-        h.width = scaled ? std::max(1, int(std::lround(float(info.viewportWidth) *
-                                                       mSettings.resolutionScale)))
-                         : info.viewportWidth;
-        h.height = scaled ? std::max(1, int(std::lround(float(info.viewportHeight) *
-                                                        mSettings.resolutionScale)))
-                          : info.viewportHeight;
+        h.width = info.width;
+        h.height = info.height;
         h.format = info.png ? "png" : "jpeg";
         h.quality = info.png ? 100 : info.quality;
         h.renderMs = frame.renderMs;

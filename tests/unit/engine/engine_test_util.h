@@ -78,14 +78,7 @@ inline ::testing::AssertionResult sameImage(const RenderImage& a, const RenderIm
 // Renders `view` on `context` into a fresh RGBA image.
 inline RenderResult renderOn(Renderer& renderer, FrameContext& context, BrickProvider& provider,
                              const View& view, const RenderOptions& options = {}) {
-    RenderResult r;
-    r.image.width = view.width;
-    r.image.height = view.height;
-    r.image.rgba.assign(std::size_t(view.width) * view.height * 4, 0);
-    FrameOutput out;
-    out.rgba = r.image.rgba.data();
-    r.stats = renderer.render(context, provider, view, options, out);
-    return r;
+    return renderer.renderImage(context, provider, view, options);
 }
 
 } // namespace svr::test

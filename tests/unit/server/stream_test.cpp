@@ -5,6 +5,8 @@
 // others are served; SIGTERM closes every session with going_away and exits 0.
 #include <gtest/gtest.h>
 
+#include <array>
+
 #include <turbojpeg.h>
 
 #include <sys/socket.h>
@@ -97,23 +99,26 @@ TEST(Stream, ATransferFunctionChangeReadsNoBrickTheCutHolds) {
     c.send(hello("ct", 160, 120, {{"tauInteractive", 2}, {"tauStill", 2}, {"adaptive", false}}));
     expectReady(c, "ct");
     c.readUntilFinal();
-    // Colours change, opacities do not: the same bricks are visible.
-    c.send({{"type", "transferFunction"}, {"seq", 1},
-            {"transferFunction", {{"colors", {{-1000, 0.2, 0.2, 1.0}, {3000, 1.0, 0.3, 0.1}}},
-                                  {"opacities", {{-1000, 0.0}, {200, 0.0}, {1200, 0.8}, {3000, 0.9}}}}}});
+    // A transfer function with these opacities and the given end colours.
+    auto colours = [](std::uint64_t seq, std::array<double, 3> low, std::array<double, 3> high) {
+        json points = {{-1000, low[0], low[1], low[2]}, {3000, high[0], high[1], high[2]}};
+        return json{{"type", "transferFunction"}, {"seq", seq},
+                    {"transferFunction", {{"colors", points},
+                                          {"opacities", {{-1000, 0.0}, {200, 0.0}, {1200, 0.8}, {3000, 0.9}}}}}};
+    };
+    // The first change moves off the preset's opacities (its cut may need other bricks); the
+    // second changes colours only, so the same bricks are visible.
+    c.send(colours(1, {0.2, 0.2, 1.0}, {1.0, 0.3, 0.1}));
+    c.readUntilFinal();
+    c.send(colours(2, {1.0, 1.0, 1.0}, {0.0, 1.0, 0.0}));
     std::vector<StreamMessage> frames;
     StreamMessage final = c.readUntilFinal(&frames);
     frames.push_back(final);
-    // The first transfer function must have the same opacities for the claim to hold: compare
-    // with the preset by rendering it back.
-    c.send({{"type", "transferFunction"}, {"seq", 2},
-            {"transferFunction", {{"colors", {{-1000, 1.0, 1.0, 1.0}, {3000, 0.0, 1.0, 0.0}}},
-                                  {"opacities", {{-1000, 0.0}, {200, 0.0}, {1200, 0.8}, {3000, 0.9}}}}}});
-    frames.clear();
-    final = c.readUntilFinal(&frames);
-    frames.push_back(final);
-    for (const StreamMessage& f : frames)
-        if (f.binary) EXPECT_EQ(f.json["bricksLoaded"], 0) << f.json.dump();
+    for (const StreamMessage& f : frames) {
+        if (f.binary) {
+            EXPECT_EQ(f.json["bricksLoaded"], 0) << f.json.dump();
+        }
+    }
     EXPECT_EQ(final.json["input"], 2);
 }
 
