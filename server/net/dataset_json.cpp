@@ -71,6 +71,14 @@ json datasetDescription(const std::string& name, const BrickStore& store) {
     j["brickEdge"] = m.geometry.brickEdge;
     j["levelInfo"] = levels;
     j["presets"] = fittingPresets(v);
+    // The presets' curves, so a viewer can draw and edit them (the names alone say nothing).
+    json curves = json::object();
+    for (const std::string& preset : fittingPresets(v)) {
+        TransferFunctionSpec spec = presetTransferFunction(preset);
+        spec.preset.clear(); // the curves themselves, not the name again
+        curves[preset] = transferFunctionToJson(spec);
+    }
+    j["transferFunctions"] = curves;
     j["defaultView"] = viewToJson(defaultView(v));
     return j;
 }

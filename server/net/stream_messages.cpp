@@ -157,6 +157,7 @@ json headerToJson(const FrameHeader& h) {
            {"kind", toString(h.kind)},
            {"final", h.final},
            {"complete", h.complete},
+           {"method", h.method},
            {"tau", h.tau},
            {"levels", json::array({h.levelMin, h.levelMax})},
            {"width", h.width},

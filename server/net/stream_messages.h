@@ -60,6 +60,7 @@ struct FrameHeader {
     StreamFrameKind kind = StreamFrameKind::Interactive;
     bool final = false;             // the last frame for that input, at full quality
     bool complete = true;           // every brick of the cut drawn (RenderStats::final)
+    std::string method;             // "split", "nearest" or "linear": the method drawn
     float tau = 0;
     int levelMin = 0, levelMax = 0; // data levels the cut drew from
     int width = 0, height = 0;      // of the image

@@ -114,6 +114,7 @@ private:
         bool png;
         int width, height; // the image's, as rendered
         int viewportWidth, viewportHeight;
+        Method method;
     };
 
     // ---- I/O ----
@@ -411,7 +412,7 @@ private:
         mToken = job.cancel;
         const JobInfo info{kind,        tau,         mInput,         mClientTime,
                            job.quality, png,         job.view.width, job.view.height,
-                           mView.width, mView.height};
+                           mView.width, mView.height,   mView.method};
         mInFlight = true;
         mInFlightKind = kind;
         mDirty = false;
@@ -498,6 +499,7 @@ private:
         h.kind = kind;
         h.final = kind == StreamFrameKind::Final;
         h.complete = frame.stats.final;
+        h.method = toString(info.method);
         h.tau = info.tau;
         const auto& levels = frame.stats.levelHistogram;
         int lo = -1, hi = -1;

@@ -62,10 +62,19 @@ TEST(HttpApi, DescribesADataset) {
     EXPECT_EQ(ct["levels"], ct["levelInfo"].size());
     EXPECT_EQ(ct["presets"][0], "ct-bone");
     EXPECT_EQ(ct["defaultView"]["transferFunction"]["preset"], "ct-bone");
+    // Each fitting preset's curves, in the units of the dataset (HU: not relative).
+    ASSERT_EQ(ct["transferFunctions"].size(), ct["presets"].size());
+    const json& bone = ct["transferFunctions"]["ct-bone"];
+    EXPECT_FALSE(bone.contains("preset"));
+    EXPECT_FALSE(bone["relative"].get<bool>());
+    ASSERT_GE(bone["colors"].size(), 2u);
+    EXPECT_EQ(bone["colors"].size(), bone["opacities"].size());
+    EXPECT_LT(bone["opacities"][0][0].get<double>(), bone["opacities"][1][0].get<double>());
 
     json labels = jsonBody(httpGet(server.port(), "/api/v1/datasets/labels"));
     EXPECT_EQ(labels["kind"], "label");
     EXPECT_EQ(labels["presets"], json({"labels"}));
+    EXPECT_GT(labels["transferFunctions"]["labels"]["labelOpacity"].get<double>(), 0.0);
     ASSERT_FALSE(labels["labels"].empty());
     EXPECT_TRUE(labels["labels"][0].contains("name"));
     EXPECT_EQ(labels["labels"][0]["rgba"].size(), 4u);

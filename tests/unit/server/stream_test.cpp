@@ -127,9 +127,11 @@ TEST(Stream, MethodAndDatasetSwitchMidSession) {
     StreamClient c(server.port());
     c.send(hello("ct", 96, 64));
     expectReady(c, "ct");
-    c.readUntilFinal();
+    EXPECT_EQ(c.readUntilFinal().json["method"], "split");
     c.send({{"type", "method"}, {"seq", 1}, {"method", "linear"}});
-    EXPECT_EQ(c.readUntilFinal().json["input"], 1);
+    StreamMessage linear = c.readUntilFinal();
+    EXPECT_EQ(linear.json["input"], 1);
+    EXPECT_EQ(linear.json["method"], "linear"); // the header says what was drawn
     c.send({{"type", "dataset"}, {"seq", 2}, {"dataset", "labels"}});
     StreamMessage ready = expectReady(c, "labels");
     EXPECT_EQ(ready.json["volume"]["kind"], "label");
