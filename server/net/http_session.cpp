@@ -173,7 +173,7 @@ void HttpSession::upgrade() {
         mContext.metrics.error("origin");
         return answer(jsonError(request, http::status::forbidden, "origin not allowed"));
     }
-    if (mContext.streamSessions.load() >= mContext.options.maxSessions) {
+    if (!mContext.reserveStreamSession()) {
         mContext.metrics.error("session_cap");
         return answer(jsonError(request, http::status::service_unavailable,
                                 "too many stream sessions (" +

@@ -51,7 +51,16 @@ struct ServerContext {
     RenderService render;     // before the registry: released datasets are forgotten by its renderer
     DatasetRegistry registry;
     Metrics metrics;
-    std::atomic<int> streamSessions{0};
+    std::atomic<int> streamSessions{0}; // open streams, places reserved before the upgrade
+
+    // Takes one of the --max-sessions places, or returns false when all are taken. A
+    // compare-and-swap, so upgrades on several I/O threads at once never exceed the cap.
+    bool reserveStreamSession() {
+        int open = streamSessions.load();
+        while (open < options.maxSessions)
+            if (streamSessions.compare_exchange_weak(open, open + 1)) return true;
+        return false;
+    }
 };
 
 } // namespace svr::net

@@ -57,11 +57,9 @@ public:
         : mWs(std::move(stream)), mContext(context), mStillTimer(mWs.get_executor()),
           mWriteTimer(mWs.get_executor()), mHelloTimer(mWs.get_executor()),
           mRetryTimer(mWs.get_executor()), mCloseTimer(mWs.get_executor()),
-          mId(sessionList().nextId++) {
-        ++mContext.streamSessions;
-    }
+          mId(sessionList().nextId++) {}
     ~WebsocketSession() {
-        --mContext.streamSessions;
+        --mContext.streamSessions; // reserved by the caller (reserveStreamSession)
         std::lock_guard<std::mutex> lock(sessionList().mutex);
         auto found = sessionList().sessions.find(&mContext);
         if (found != sessionList().sessions.end()) found->second.erase(mId);

@@ -14,8 +14,9 @@
 
 namespace svr::net {
 
-// Takes over an accepted upgrade request (the Origin and the session cap are checked by the
-// caller) and runs the session until the client or the server closes it.
+// Takes over an accepted upgrade request (the Origin is checked and a place reserved with
+// ServerContext::reserveStreamSession by the caller; the session gives it back when it ends)
+// and runs the session until the client or the server closes it.
 void runWebsocketSession(boost::beast::tcp_stream&& stream, ServerContext& context,
                          boost::beast::http::request<boost::beast::http::string_body> request);
 

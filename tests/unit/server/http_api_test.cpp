@@ -2,6 +2,11 @@
 // token, the Origin rule of the stream upgrade, the static files and the HTTP limits.
 #include "server_fixture.h"
 
+#include <algorithm>
+#include <memory>
+#include <thread>
+#include <vector>
+
 #include <nlohmann/json.hpp>
 
 namespace svr::test {
@@ -203,6 +208,22 @@ TEST(HttpApi, SessionCapIs503BeforeTheUpgrade) {
     EXPECT_EQ(second.result_int(), 503u);
     EXPECT_NE(second.body().find("too many stream sessions"), std::string::npos) << second.body();
     EXPECT_EQ(httpGet(port, "/healthz").result_int(), 200u);
+}
+
+TEST(HttpApi, SessionCapHoldsForUpgradesArrivingTogether) {
+    // Upgrades on several I/O threads at once: exactly the cap's worth are accepted.
+    ServerProcess server({"--max-sessions", "3", "--io-threads", "4"});
+    const unsigned short port = server.port();
+    constexpr int kClients = 16;
+    std::vector<std::unique_ptr<HttpConnection>> connections;
+    for (int i = 0; i < kClients; ++i) connections.push_back(std::make_unique<HttpConnection>(port));
+    std::vector<unsigned> codes(kClients, 0);
+    std::vector<std::thread> threads;
+    for (int i = 0; i < kClients; ++i)
+        threads.emplace_back([&, i] { codes[std::size_t(i)] = connections[std::size_t(i)]->raw(upgradeRequest(port, "")).result_int(); });
+    for (std::thread& t : threads) t.join();
+    EXPECT_EQ(std::count(codes.begin(), codes.end(), 101u), 3);
+    EXPECT_EQ(std::count(codes.begin(), codes.end(), 503u), kClients - 3);
 }
 
 TEST(HttpApi, UpgradeElsewhereIsNotFound) {
