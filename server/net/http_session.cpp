@@ -50,6 +50,9 @@ std::string logPath(std::string_view target) {
 HttpSession::HttpSession(net::ip::tcp::socket&& socket, ServerContext& context, HttpApi& api)
     : mStream(std::move(socket)), mContext(context), mApi(api) {
     ++mApi.connections;
+    beast::error_code ec;
+    const auto peer = mStream.socket().remote_endpoint(ec);
+    if (!ec) mClient = peer.address().to_string();
 }
 
 HttpSession::~HttpSession() {
@@ -151,6 +154,17 @@ void HttpSession::onRead(beast::error_code ec, std::size_t) {
                                  "URL over " + std::to_string(kMaxTargetBytes) + " bytes");
         res.keep_alive(false);
         return answer(std::move(res));
+    }
+    if (request.target().substr(0, 7) == "/api/v1") {
+        if (const int wait = mContext.rateLimiter.take(mClient)) {
+            mContext.metrics.error("rate_limit");
+            Response res = jsonError(request, http::status::too_many_requests,
+                                     "more than " + std::to_string(int(mContext.options.rateLimit)) +
+                                         " requests per second from " + mClient +
+                                         "; retry in " + std::to_string(wait) + " s");
+            res.set(http::field::retry_after, std::to_string(wait));
+            return answer(std::move(res));
+        }
     }
     if (websocket::is_upgrade(request)) return upgrade();
     // The answer may come from a render worker: back to this session's strand to write it.

@@ -56,6 +56,7 @@ private:
     std::optional<boost::beast::http::request_parser<boost::beast::http::string_body>> mParser;
     ServerContext& mContext;
     HttpApi& mApi;
+    std::string mClient; // the peer's address, the rate limit's key
     std::shared_ptr<Response> mResponse; // the one being written
     std::shared_ptr<boost::beast::http::response<boost::beast::http::empty_body>> mContinue;
     bool mAnswering = false; // counted in mApi.answering

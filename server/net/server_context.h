@@ -11,6 +11,7 @@
 #include <vector>
 
 #include "net/metrics.h"
+#include "net/rate_limiter.h"
 #include "net/render_service.h"
 #include "store/dataset_registry.h"
 
@@ -25,6 +26,7 @@ struct ServerOptions {
     std::vector<std::string> allowedOrigins;  // --allow-origin ...; empty: same host only
     int maxSessions = 64;                     // --max-sessions: stream sessions at once
     int maxConnections = 1024;                // --max-connections: HTTP connections (503 beyond)
+    double rateLimit = 100;                   // --rate-limit: /api/v1 requests per s per address (0: off)
     std::string webDir;                       // --web: static files served at /
     unsigned ioThreads = 2;                   // --io-threads
     unsigned renderWorkers = 0;               // --render-workers (0: backend's default)
@@ -42,7 +44,8 @@ struct ServerContext {
     ServerContext(ServerOptions o, std::unique_ptr<Renderer> renderer)
         : options(std::move(o)),
           render(std::move(renderer), options.renderWorkers, std::size_t(4 * std::max(8, options.maxSessions))),
-          registry(options.dataDir, RegistryOptions{options.hostCacheBytes, {}}) {
+          registry(options.dataDir, RegistryOptions{options.hostCacheBytes, {}}),
+          rateLimiter(options.rateLimit, 2 * options.rateLimit) {
         Renderer& r = render.renderer();
         registry.onRelease([&r](const BrickProvider& p) { r.forget(p); });
     }
@@ -51,6 +54,7 @@ struct ServerContext {
     RenderService render;     // before the registry: released datasets are forgotten by its renderer
     DatasetRegistry registry;
     Metrics metrics;
+    RateLimiter rateLimiter; // --rate-limit per client address, bursts of twice that
     std::atomic<int> streamSessions{0}; // open streams, places reserved before the upgrade
 
     // Takes one of the --max-sessions places, or returns false when all are taken. A

@@ -17,7 +17,7 @@ const char* const kServerUsage =
     "                  [--token T | env SVR_TOKEN] [--allow-origin ORIGIN ...] [--max-sessions N]\n"
     "                  [--web DIR] [--io-threads N] [--render-workers N] [--host-cache MB]\n"
     "                  [--gpu-memory MB] [--max-body BYTES] [--max-image-side N]\n"
-    "                  [--write-timeout MS] [--max-message BYTES]\n";
+    "                  [--write-timeout MS] [--max-message BYTES] [--rate-limit N]\n";
 
 namespace {
 
@@ -97,7 +97,7 @@ ServerOptions parseServerOptions(int argc, const char* const* argv, const char* 
     Args args(int(rest.size()), rest.data(), {"help"});
     args.allowOnly({"help", "data", "listen", "backend", "token", "max-sessions", "max-connections",
                     "web", "io-threads", "render-workers", "host-cache", "gpu-memory", "max-body",
-                    "max-image-side", "write-timeout", "max-message"});
+                    "max-image-side", "write-timeout", "max-message", "rate-limit"});
     if (!args.positionals().empty())
         throw Error("unexpected argument '" + args.positionals()[0] + "'\n" + kServerUsage);
     if (!args.has("data")) throw Error(std::string("--data DIR is required\n") + kServerUsage);
@@ -115,6 +115,7 @@ ServerOptions parseServerOptions(int argc, const char* const* argv, const char* 
     }
     o.maxSessions = int(boundedInteger(args, "max-sessions", o.maxSessions, 1, 100000));
     o.maxConnections = int(boundedInteger(args, "max-connections", o.maxConnections, 1, 1000000));
+    o.rateLimit = double(boundedInteger(args, "rate-limit", std::int64_t(o.rateLimit), 0, 1000000));
     o.webDir = args.str("web", "");
     o.ioThreads = unsigned(boundedInteger(args, "io-threads", o.ioThreads, 1, 256));
     o.renderWorkers = unsigned(boundedInteger(args, "render-workers", o.renderWorkers, 0, 256));

@@ -226,6 +226,34 @@ TEST(HttpApi, SessionCapHoldsForUpgradesArrivingTogether) {
     EXPECT_EQ(std::count(codes.begin(), codes.end(), 503u), kClients - 3);
 }
 
+TEST(HttpApi, RequestsOverTheRateLimitGet429WithRetryAfter) {
+    // 2 requests per second, bursts of 4: a client sending 12 at once gets 429 for the rest.
+    ServerProcess server({"--rate-limit", "2"});
+    HttpConnection c(server.port());
+    int ok = 0, limited = 0;
+    HttpResponse last;
+    for (int i = 0; i < 12; ++i) {
+        HttpResponse r = c.exchange(makeRequest(http::verb::get, "/api/v1/datasets"));
+        if (r.result_int() == 200) ++ok;
+        if (r.result_int() == 429) {
+            ++limited;
+            last = r;
+        }
+    }
+    EXPECT_GE(ok, 4);
+    EXPECT_LE(ok, 6); // the burst, and what refilled while the others were answered
+    EXPECT_EQ(ok + limited, 12);
+    ASSERT_GT(limited, 0);
+    EXPECT_EQ(last[http::field::retry_after], "1");
+    EXPECT_NE(last.body().find("requests per second"), std::string::npos) << last.body();
+    // The health check and metrics are not limited, and say what happened.
+    EXPECT_EQ(httpGet(server.port(), "/healthz").result_int(), 200u);
+    EXPECT_NE(httpGet(server.port(), "/metrics").body().find("svr_errors_total{kind=\"rate_limit\"}"),
+              std::string::npos);
+    std::this_thread::sleep_for(std::chrono::milliseconds(1100));
+    EXPECT_EQ(c.exchange(makeRequest(http::verb::get, "/api/v1/datasets")).result_int(), 200u); // refilled
+}
+
 TEST(HttpApi, UpgradeElsewhereIsNotFound) {
     ServerProcess server;
     std::string r = upgradeRequest(server.port(), "");
