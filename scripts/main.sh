@@ -1,7 +1,7 @@
 #!/usr/bin/env bash
 # The main job: install what is missing, build, fetch the sample volumes, summarise them, build
-# the sample CT's split-voxel dataset (once) and render it, then serve it with svr-server on
-# 127.0.0.1:8080 until Ctrl-C.
+# their split-voxel datasets (once) and render the CT, then serve them and the browser viewer
+# with svr-server on 127.0.0.1:8080 until Ctrl-C.
 set -euo pipefail
 cd "$(dirname "$0")/.."
 scripts/install-deps.sh build
@@ -12,18 +12,19 @@ for f in data/samples/cranium.nhdr data/samples/ch2.nii.gz data/samples/aal.nii.
     echo "== $f"
     $bin/svr-preprocess info "$f" --summary
 done
-if [ -f data/datasets/cranium/bricks.db ]; then
-    echo "== the CT dataset is built (data/datasets/cranium; delete it to rebuild)"
-else
-    echo "== building the CT dataset"
-    $bin/svr-preprocess build data/samples/cranium.nhdr -o data/datasets/cranium --overwrite
-fi
+# The three samples as split-voxel datasets (each built once; delete its folder to rebuild).
+for sample in cranium:data/samples/cranium.nhdr ch2:data/samples/ch2.nii.gz aal:data/samples/aal.nii.gz; do
+    name=${sample%%:*}
+    if [ -f "data/datasets/$name/bricks.db" ]; then
+        echo "== data/datasets/$name is built (delete it to rebuild)"
+    else
+        echo "== building data/datasets/$name"
+        $bin/svr-preprocess build "${sample#*:}" -o "data/datasets/$name" --overwrite
+    fi
+done
 $bin/svr-preprocess info data/datasets/cranium --summary
 $bin/svr-render data/datasets/cranium -o data/cranium.png --backend cpu --size 800x600 >/dev/null
 echo "rendered data/cranium.png (split voxels, default view, CPU backend)"
 
-# The viewer's files, once the web viewer exists (built into web/dist, or plain in web/).
-web=()
-if [ -f web/dist/index.html ]; then web=(--web web/dist); elif [ -f web/index.html ]; then web=(--web web); fi
-echo "== serving data/datasets: open http://127.0.0.1:8080/ (API: docs/PROTOCOL.md); Ctrl-C stops it"
-exec $bin/svr-server --data data/datasets --listen 127.0.0.1:8080 "${web[@]}"
+echo "== viewer: open http://127.0.0.1:8080/ in a browser (API: docs/PROTOCOL.md); Ctrl-C stops the server"
+exec $bin/svr-server --data data/datasets --listen 127.0.0.1:8080 --web web

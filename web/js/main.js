@@ -1,0 +1,368 @@
+// The viewer: wires the page's parts together. The client owns the view (dataset, camera,
+// transfer function, method, settings); every edit goes to the server as a stream input and into
+// the URL, and every (re)connection's hello carries the whole of it.
+
+import { Api, ApiError } from "./api.js";
+import { anatomicalView, copyCamera, length, validCamera } from "./camera.js";
+import { CameraControls } from "./camera_controls.js";
+import { FrameView } from "./frame_view.js";
+import { drawOrientationMarker } from "./orientation_marker.js";
+import { readUrlState, writeUrlState } from "./state.js";
+import { StatusLine } from "./status.js";
+import { Stream } from "./stream.js";
+import { TransferFunctionPanel } from "./tf/transfer_function_panel.js";
+
+const $ = (id) => document.getElementById(id);
+
+// The stream settings the panel edits, with their controls (docs/PROTOCOL.md, "Settings").
+const SETTINGS = {
+  tauInteractive: { id: "tau-interactive", parse: Number },
+  tauStill: { id: "tau-still", parse: Number },
+  adaptive: { id: "adaptive", checkbox: true },
+  frameBudgetMs: { id: "frame-budget", parse: (v) => Math.min(10000, Math.max(1, Math.round(Number(v)))) },
+  qualityInteractive: { id: "quality-interactive", parse: (v) => Math.round(Number(v)) },
+  qualityStill: { id: "quality-still", parse: (v) => Math.round(Number(v)) },
+};
+const METHODS = ["split", "nearest", "linear"];
+const UNLIT = { ambient: 1, diffuse: 0, specular: 0, shininess: 1 };
+
+class Viewer {
+  constructor() {
+    this.api = new Api();
+    this.status = new StatusLine($("status"));
+    this.datasets = [];
+    this.description = null;
+    this.dataset = "";
+    this.camera = null;
+    this.method = "split";
+    this.lighting = true;
+    this.settings = this.readSettingsControls();
+    this.pendingView = null; // view fields waiting for the next animation frame
+    this.frameScheduled = false;
+    this.messageTimer = 0;
+
+    this.frames = new FrameView($("view"), {
+      onDrawn: (header, latency) => this.status.frame(header, latency),
+      onResize: ([width, height]) => this.stream?.send({ type: "viewport", width, height }),
+    });
+    this.panel = new TransferFunctionPanel($("tf-root"), {
+      onChange: (fields) => this.queueView(fields),
+      onInteraction: (state) => this.stream.sendInteraction(state),
+    });
+    const wsUrl = `${location.protocol === "https:" ? "wss" : "ws"}://${location.host}/api/v1/stream`;
+    this.stream = new Stream(wsUrl, () => this.hello(), {
+      onReady: (m) => this.onReady(m),
+      onFrame: (header, blob, bytes) => {
+        this.status.bytes(bytes);
+        this.frames.push(header, blob);
+      },
+      onText: (m) => this.onText(m),
+      onState: (s) => this.onStreamState(s),
+    });
+    new CameraControls($("view"), {
+      getCamera: () => this.camera,
+      onCamera: (camera) => this.setCamera(camera),
+      onInteraction: (state) => this.stream.sendInteraction(state),
+      minDistance: () => 0.01 * length(this.description?.extent ?? [1, 1, 1]),
+    });
+    this.wireControls();
+  }
+
+  // ---- start-up ----
+
+  async start() {
+    const { state, problems } = readUrlState();
+    if (problems.length)
+      this.showMessage("warning", `The link's ${problems.join(", ")} could not be read; using defaults for it.`, 8000);
+    this.datasets = await this.loadDatasets();
+    const select = $("dataset");
+    select.replaceChildren(...this.datasets.map((d) => new Option(d.title && d.title !== d.name ? `${d.name} (${d.title})` : d.name, d.name)));
+    if (this.datasets.length === 0) {
+      this.status.setConnection("error", "no data");
+      return this.showMessage("error", "The server has no datasets. Build one with `svr-preprocess build VOLUME -o DIR/NAME` and restart svr-server --data DIR.");
+    }
+    let name = state.dataset;
+    if (name && !this.datasets.some((d) => d.name === name)) {
+      this.showMessage("warning", `The link's dataset "${name}" is not on this server; showing ${this.datasets[0].name}.`, 8000);
+      name = undefined;
+    }
+    await this.useDataset(name ?? this.datasets[0].name, name ? state : {});
+    this.stream.start();
+  }
+
+  // The dataset list, asking for a token while the server refuses and retrying while it is down.
+  async loadDatasets() {
+    for (let attempt = 0; ; ++attempt) {
+      try {
+        return await this.api.datasets();
+      } catch (e) {
+        if (!(e instanceof ApiError)) throw e;
+        if (e.status === 401) {
+          await this.askToken(this.api.token ? "The server refused that token." : "");
+          continue;
+        }
+        const delay = Math.min(10000, 500 * 2 ** attempt);
+        this.status.setConnection("disconnected");
+        this.showMessage("error", `${e.message} Retrying in ${Math.round(delay / 1000)} s.`);
+        await new Promise((resolve) => setTimeout(resolve, delay));
+      }
+    }
+  }
+
+  askToken(problem) {
+    const dialog = $("token-dialog");
+    $("token-problem").textContent = problem;
+    $("token-input").value = "";
+    return new Promise((resolve) => {
+      $("token-form").onsubmit = () => {
+        this.api.setToken($("token-input").value.trim());
+        resolve();
+      };
+      if (!dialog.open) dialog.showModal();
+    });
+  }
+
+  // Describes `name` and makes it the current dataset, taking what `state` gives (from a link)
+  // over the dataset's defaults.
+  async useDataset(name, state = {}) {
+    const description = await this.api.describe(name);
+    this.description = description;
+    this.dataset = name;
+    $("dataset").value = name;
+    this.panel.setDataset(description);
+    if (state.tf) this.panel.setState(state.tf);
+    this.camera = validCamera(state.camera) ?? copyCamera(description.defaultView.camera);
+    if (METHODS.includes(state.method)) this.method = state.method;
+    $("method").value = this.method;
+    if (state.settings && typeof state.settings === "object") this.writeSettingsControls(state.settings);
+    if (typeof state.lighting === "boolean") this.lighting = state.lighting;
+    $("lighting").checked = this.lighting;
+    this.cameraChanged();
+  }
+
+  // ---- the view ----
+
+  currentView() {
+    return {
+      camera: this.camera,
+      method: this.method,
+      lighting: this.lighting ? this.description.defaultView.lighting : UNLIT,
+      ...this.panel.viewFields(),
+    };
+  }
+
+  hello() {
+    const hello = {
+      dataset: this.dataset,
+      view: { ...this.currentView(), size: this.frames.viewport() },
+      settings: this.settings,
+    };
+    if (this.api.token) hello.token = this.api.token;
+    return hello;
+  }
+
+  urlState() {
+    return {
+      dataset: this.dataset, camera: this.camera, tf: this.panel.getState(), method: this.method,
+      settings: this.settings, lighting: this.lighting,
+    };
+  }
+
+  setCamera(camera) {
+    this.camera = camera;
+    this.cameraChanged();
+    this.queueView({ camera });
+  }
+
+  cameraChanged() {
+    drawOrientationMarker($("orientation"), this.camera, this.description?.directions);
+    writeUrlState(() => this.urlState());
+  }
+
+  // Edits are merged and sent once per animation frame: one input per frame the screen can show.
+  queueView(fields) {
+    this.pendingView = { ...this.pendingView, ...fields };
+    writeUrlState(() => this.urlState());
+    if (this.frameScheduled) return;
+    this.frameScheduled = true;
+    requestAnimationFrame(() => {
+      this.frameScheduled = false;
+      const view = this.pendingView;
+      this.pendingView = null;
+      if (view) this.stream.send({ type: "view", view });
+    });
+  }
+
+  // A one-off change (a button, a menu): its frame should refine at once, not after stillDelay.
+  discreteChange(fields) {
+    this.queueView(fields);
+    requestAnimationFrame(() => this.stream.sendInteraction("end"));
+  }
+
+  // ---- controls ----
+
+  wireControls() {
+    $("reset-view").onclick = () => {
+      this.camera = copyCamera(this.description.defaultView.camera);
+      this.cameraChanged();
+      this.discreteChange({ camera: this.camera });
+    };
+    for (const key of ["A", "P", "L", "R", "S", "I"]) {
+      $(`view-${key}`).onclick = () => {
+        this.camera = anatomicalView(this.camera, key, this.description);
+        this.cameraChanged();
+        this.discreteChange({ camera: this.camera });
+      };
+    }
+    $("method").onchange = () => {
+      this.method = $("method").value;
+      this.discreteChange({ method: this.method });
+    };
+    $("lighting").onchange = () => {
+      this.lighting = $("lighting").checked;
+      this.discreteChange({ lighting: this.currentView().lighting });
+    };
+    $("dataset").onchange = () => this.switchDataset($("dataset").value);
+    for (const [, control] of Object.entries(SETTINGS)) {
+      const input = $(control.id);
+      input.addEventListener(control.checkbox ? "change" : "input", () => {
+        this.settings = this.readSettingsControls();
+        this.stream.send({ type: "settings", settings: this.settings });
+        writeUrlState(() => this.urlState());
+      });
+    }
+    $("screenshot").onclick = () => this.screenshot();
+    $("panel-toggle").onclick = () => {
+      const panel = $("panel");
+      panel.hidden = !panel.hidden;
+      $("panel-toggle").setAttribute("aria-expanded", String(!panel.hidden));
+    };
+  }
+
+  readSettingsControls() {
+    const settings = {};
+    for (const [key, control] of Object.entries(SETTINGS)) {
+      const input = $(control.id);
+      settings[key] = control.checkbox ? input.checked : control.parse(input.value);
+      const output = document.querySelector(`output[for="${control.id}"]`);
+      if (output) output.value = String(settings[key]);
+    }
+    return settings;
+  }
+
+  // Settings from a link: each one that is valid for its control; the rest keep their values.
+  writeSettingsControls(settings) {
+    for (const [key, control] of Object.entries(SETTINGS)) {
+      const value = settings[key];
+      const input = $(control.id);
+      if (control.checkbox) {
+        if (typeof value === "boolean") input.checked = value;
+      } else if (Number.isFinite(value)) {
+        input.value = String(value);
+      }
+    }
+    this.settings = this.readSettingsControls();
+  }
+
+  async switchDataset(name) {
+    try {
+      await this.useDataset(name);
+    } catch (e) {
+      $("dataset").value = this.dataset;
+      return this.showMessage("error", `Cannot open ${name}: ${e.message}`, 8000);
+    }
+    this.stream.send({ type: "dataset", dataset: name, view: this.currentView() });
+    requestAnimationFrame(() => this.stream.sendInteraction("end"));
+  }
+
+  async screenshot() {
+    const button = $("screenshot");
+    button.disabled = true;
+    try {
+      const [width, height] = this.frames.viewport();
+      const png = await this.api.renderPng({
+        dataset: this.dataset, ...this.currentView(), size: [width, height],
+        tolerance: this.settings.tauStill,
+      });
+      const link = document.createElement("a");
+      link.href = URL.createObjectURL(png);
+      link.download = `svr-${this.dataset}-${new Date().toISOString().replace(/[:.]/g, "-")}.png`;
+      document.body.append(link);
+      link.click();
+      link.remove();
+      setTimeout(() => URL.revokeObjectURL(link.href), 10000);
+    } catch (e) {
+      this.showMessage("error", `Screenshot failed: ${e.message}`, 8000);
+    } finally {
+      button.disabled = false;
+    }
+  }
+
+  // ---- the stream's events ----
+
+  onReady(message) {
+    this.frames.resetSequence();
+    this.frames.setMaxSide(message.limits?.maxImageSide ?? 4096);
+    this.status.setVolume(message.volume);
+    if (this.connectionMessage) this.hideMessage();
+    // The viewport may have changed while the hello was on its way.
+    const [width, height] = this.frames.viewport();
+    const size = message.view?.size;
+    if (size && (size[0] !== width || size[1] !== height))
+      this.stream.send({ type: "viewport", width, height });
+  }
+
+  onText(message) {
+    if (message.type === "error") this.showMessage("warning", `The server did not take an edit: ${message.message}`, 6000);
+    else if (message.type === "notice") this.showMessage("info", message.message, 6000);
+  }
+
+  async onStreamState(s) {
+    if (s.state === "connecting" && s.attempt === 0) this.status.setConnection("connecting");
+    if (s.state === "retrying") {
+      this.status.setConnection("disconnected");
+      const seconds = Math.max(1, Math.round(s.delayMs / 1000));
+      const up = await this.api.healthy();
+      const text = up
+        ? `The server refused the stream (too many sessions, or this page's origin is not allowed). Reconnecting in ${seconds} s (attempt ${s.attempt}).`
+        : `Lost the connection to the server. Reconnecting in ${seconds} s (attempt ${s.attempt}); the view comes back as you left it.`;
+      this.showMessage(up ? "warning" : "error", text, 0, true);
+    }
+    if (s.state === "refused") {
+      this.status.setConnection("error");
+      if (/token/i.test(s.reason)) {
+        await this.askToken("The server refused the token.");
+        return this.stream.restart();
+      }
+      if (/dataset/i.test(s.reason)) {
+        this.showMessage("error", `The server cannot open dataset "${this.dataset}" (${s.reason}); showing the first of its datasets.`, 10000);
+        this.datasets = await this.loadDatasets();
+        if (this.datasets.length) {
+          await this.useDataset(this.datasets[0].name);
+          return this.stream.restart();
+        }
+      }
+      this.showMessage("error", `The server closed the stream: ${s.reason || `code ${s.code}`}. Reload the page to try again.`);
+    }
+  }
+
+  // ---- the banner ----
+
+  showMessage(kind, text, timeoutMs = 0, connection = false) {
+    const banner = $("message");
+    banner.dataset.kind = kind;
+    banner.textContent = text;
+    banner.hidden = false;
+    this.connectionMessage = connection;
+    clearTimeout(this.messageTimer);
+    if (timeoutMs > 0) this.messageTimer = setTimeout(() => this.hideMessage(), timeoutMs);
+  }
+
+  hideMessage() {
+    $("message").hidden = true;
+    this.connectionMessage = false;
+  }
+}
+
+const viewer = new Viewer();
+viewer.start().catch((e) => viewer.showMessage("error", `The viewer could not start: ${e.message}`));
