@@ -29,6 +29,8 @@ using Clock = std::chrono::steady_clock;
 namespace {
 
 constexpr auto kHelloTimeout = std::chrono::seconds(10);
+// An interaction held this long without input is taken as ended (its end message was lost).
+constexpr auto kHeldInteractionTimeout = std::chrono::milliseconds(5000);
 constexpr auto kCloseTimeout = std::chrono::seconds(1);
 constexpr int kSendBuffer = 1 << 20;
 constexpr int kFinalRetries = 2; // a final frame still missing bricks after this is sent as it is
@@ -273,6 +275,9 @@ private:
             case MessageType::Dataset:
                 return onDataset(m);
             case MessageType::Interaction:
+                // While the user holds the view (between start and end) frames stay
+                // interactive, as vtk.js RemoteView does; end refines at once.
+                mInteracting = !m.interactionEnd;
                 if (m.interactionEnd && mPhase == Phase::Moving) {
                     mStillTimer.cancel();
                     startRefinement();
@@ -368,9 +373,20 @@ private:
         } else {
             startFrame(StreamFrameKind::Interactive, mSettings.tauInteractive);
         }
-        mStillTimer.expires_after(std::chrono::milliseconds(mSettings.stillDelayMs));
-        mStillTimer.async_wait([self = shared_from_this()](beast::error_code e) {
-            if (!e && self->mPhase == Phase::Moving) self->startRefinement();
+        armStillTimer(std::chrono::milliseconds(mSettings.stillDelayMs), false);
+    }
+
+    // Refinement starts after stillDelayMs without input; while an interaction is held it waits
+    // for the end, or until kHeldInteractionTimeout without input (a client that lost its end).
+    void armStillTimer(std::chrono::milliseconds delay, bool held) {
+        mStillTimer.expires_after(delay);
+        mStillTimer.async_wait([self = shared_from_this(), delay, held](beast::error_code e) {
+            if (e || self->mPhase != Phase::Moving) return;
+            if (self->mInteracting && !held && delay < kHeldInteractionTimeout)
+                return self->armStillTimer(
+                    std::chrono::duration_cast<std::chrono::milliseconds>(kHeldInteractionTimeout - delay), true);
+            self->mInteracting = false;
+            self->startRefinement();
         });
     }
 
@@ -545,6 +561,7 @@ private:
     ServerContext& mContext;
     beast::flat_buffer mBuffer;
     asio::steady_timer mStillTimer, mWriteTimer, mHelloTimer, mRetryTimer, mCloseTimer;
+    bool mInteracting = false; // between interaction start and end
     const std::uint64_t mId;
 
     // Output: one write in flight, then the queue, then the latest replaceable frame.

@@ -122,6 +122,34 @@ TEST(Stream, ATransferFunctionChangeReadsNoBrickTheCutHolds) {
     EXPECT_EQ(final.json["input"], 2);
 }
 
+TEST(Stream, AHeldInteractionStaysInteractiveUntilItsEnd) {
+    ServerProcess server;
+    StreamClient c(server.port());
+    c.send(hello("ct", 96, 64)); // stillDelayMs 50
+    expectReady(c, "ct");
+    c.readUntilFinal();
+    c.send({{"type", "interaction"}, {"state", "start"}});
+    c.send(camera(1, 1.0));
+    // Held still for 12 still delays: interactive frames only, no refinement.
+    const auto until = std::chrono::steady_clock::now() + std::chrono::milliseconds(600);
+    int interactive = 0;
+    for (;;) {
+        const auto left = std::chrono::duration_cast<std::chrono::milliseconds>(until - std::chrono::steady_clock::now());
+        if (left.count() <= 0) break;
+        try {
+            StreamMessage m = c.read(left);
+            ASSERT_TRUE(m.binary) << m.json.dump();
+            EXPECT_EQ(m.json["kind"], "interactive");
+            ++interactive;
+        } catch (const StreamTimeout&) {
+            break;
+        }
+    }
+    EXPECT_GE(interactive, 1);
+    c.send({{"type", "interaction"}, {"state", "end"}});
+    EXPECT_EQ(c.readUntilFinal().json["input"], 1);
+}
+
 TEST(Stream, MethodAndDatasetSwitchMidSession) {
     ServerProcess server;
     StreamClient c(server.port());
