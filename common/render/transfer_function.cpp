@@ -32,20 +32,9 @@ struct Rgb {
     Rgb operator*(float s) const { return {r * s, g * s, b * s}; }
 };
 
-// A fixed, well-spread palette for labels without a colour (golden-angle hues).
 Rgb paletteColor(std::uint32_t label) {
-    double h = std::fmod(double(label) * 0.618033988749895, 1.0) * 6.0;
-    double f = h - std::floor(h);
-    float v = 0.9f, s = 0.7f;
-    float p = v * (1 - s), q = float(v * (1 - s * f)), t = float(v * (1 - s * (1 - f)));
-    switch (int(h)) {
-    case 0: return {v, t, p};
-    case 1: return {q, v, p};
-    case 2: return {p, v, t};
-    case 3: return {p, q, v};
-    case 4: return {t, p, v};
-    default: return {v, p, q};
-    }
+    const std::array<std::uint8_t, 4> c = labelPaletteColor(label);
+    return {c[0] / 255.f, c[1] / 255.f, c[2] / 255.f};
 }
 
 } // namespace

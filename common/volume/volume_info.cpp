@@ -8,6 +8,25 @@
 
 namespace svr {
 
+std::array<std::uint8_t, 4> labelPaletteColor(std::uint32_t value) {
+    const double h = std::fmod(double(value) * 0.618033988749895, 1.0) * 6.0;
+    const double f = h - std::floor(h);
+    const double v = 0.9, s = 0.7;
+    const double p = v * (1 - s), q = v * (1 - s * f), t = v * (1 - s * (1 - f));
+    double r = v, g = p, b = q;
+    switch (int(h)) {
+    case 0: r = v, g = t, b = p; break;
+    case 1: r = q, g = v, b = p; break;
+    case 2: r = p, g = v, b = t; break;
+    case 3: r = p, g = q, b = v; break;
+    case 4: r = t, g = p, b = v; break;
+    default: break;
+    }
+    auto byte = [](double c) { return std::uint8_t(std::lround(c * 255.0)); };
+    return {{byte(r), byte(g), byte(b), 255}};
+}
+
+
 const char* toString(VoxelType type) {
     switch (type) {
     case VoxelType::UInt8: return "uint8";

@@ -47,6 +47,10 @@ struct LabelInfo {
     std::array<std::uint8_t, 4> rgba{{255, 255, 255, 255}};
 };
 
+// The colour of a label whose file gives none: golden-angle hues, so neighbouring values differ
+// (readers give it to named labels without a colour table; the renderer to unlisted values).
+std::array<std::uint8_t, 4> labelPaletteColor(std::uint32_t value);
+
 struct VolumeInfo {
     std::array<std::int64_t, 3> dims{{0, 0, 0}};
     std::array<double, 3> spacing{{1.0, 1.0, 1.0}};          // mm per voxel along x, y, z

@@ -349,11 +349,12 @@ VoxelLayout niftiLayout(const std::string& path, bool noLabels) {
             layout.info.labels.push_back(label);
         }
     }
-    if (hasLut)
-        for (LabelInfo& label : layout.info.labels)
-            if (label.value < 256)
-                label.rgba = {{colours[label.value][0], colours[label.value][1],
-                               colours[label.value][2], 255}};
+    for (LabelInfo& label : layout.info.labels)
+        label.rgba = hasLut && label.value < 256
+                         ? std::array<std::uint8_t, 4>{{colours[label.value][0],
+                                                        colours[label.value][1],
+                                                        colours[label.value][2], 255}}
+                         : labelPaletteColor(label.value);
     return layout;
 }
 

@@ -227,6 +227,23 @@ TEST(NiftiReader, MricronSiblingsMakeALabelAtlas) {
     EXPECT_TRUE(plain->info().labels.empty());
 }
 
+TEST(NiftiReader, NamesWithoutAColourTableGetDistinctPaletteColours) {
+    test::TempFolder dir;
+    test::writeFile(dir.file("atlas.nii"),
+                    test::niftiHeader(spec(2, 8, false)) + std::string(std::size_t(N), '\x01'));
+    test::writeFile(dir.file("atlas.nii.txt"), "1 Precentral_L\n2 Precentral_R\n3 Frontal_Sup_L\n");
+    auto source = openVolume(dir.file("atlas.nii"));
+    const std::vector<LabelInfo>& labels = source->info().labels;
+    ASSERT_EQ(labels.size(), 3u);
+    const std::array<std::uint8_t, 4> white{{255, 255, 255, 255}};
+    for (const LabelInfo& l : labels) {
+        EXPECT_NE(l.rgba, white) << l.name; // the colour the renderer draws, not a placeholder
+        EXPECT_EQ(l.rgba, labelPaletteColor(l.value));
+    }
+    EXPECT_NE(labels[0].rgba, labels[1].rgba);
+    EXPECT_NE(labels[1].rgba, labels[2].rgba);
+}
+
 TEST(NiftiReader, LutAloneMakesALabelVolume) {
     test::TempFolder dir;
     test::writeFile(dir.file("a.nii"),
