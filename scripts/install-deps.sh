@@ -1,6 +1,8 @@
 #!/usr/bin/env bash
 # Installs the Debian 12 packages svr needs that are missing (nothing else is touched).
-# Usage: scripts/install-deps.sh [build|test|eval]   (eval adds gnuplot for scripts/eval.sh's charts)
+# Usage: scripts/install-deps.sh [build|test|eval]   (test adds Xvfb for svr-client's window test
+# and Chromium, Node.js and npm for the browser viewer's tests; eval adds gnuplot for
+# scripts/eval.sh's charts)
 set -euo pipefail
 
 what=${1:-build}
@@ -8,8 +10,13 @@ packages=(
     build-essential cmake pkg-config ca-certificates
     libboost-dev liblzo2-dev libdb5.3++-dev libturbojpeg0-dev libpng-dev zlib1g-dev
     nlohmann-json3-dev libgtest-dev
+    libsdl2-dev       # svr-client's window (built only when SDL2 is found)
     dpkg-dev          # dpkg-deb, to unpack the sample-data packages without installing them
 )
+if [ "$what" = test ]; then
+    packages+=(xvfb xauth)   # svr-client's window test runs under a virtual X server
+    packages+=(chromium nodejs npm) # tests/web: the viewer in headless Chromium (playwright-core)
+fi
 if [ "$what" = eval ]; then
     packages+=(gnuplot-nox)
 fi
@@ -17,6 +24,8 @@ fi
 missing=()
 for p in "${packages[@]}"; do
     if ! dpkg-query -W -f='${Status}' "$p" 2>/dev/null | grep -q "install ok installed"; then
+        # a nodejs that bundles npm (NodeSource's) conflicts with Debian's npm package
+        [ "$p" = npm ] && command -v npm >/dev/null && continue
         missing+=("$p")
     fi
 done

@@ -17,6 +17,7 @@ endfunction()
 # The evaluation metrics (tests/bench/eval) are used by unit tests and by svr-bench alike.
 add_subdirectory(bench/eval)
 add_subdirectory(unit)
+add_subdirectory(web) # the browser viewer in headless Chromium (Node, playwright-core)
 if(SVR_BUILD_BENCH)
     add_subdirectory(bench)
 endif()

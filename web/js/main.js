@@ -235,6 +235,7 @@ class Viewer {
     $("panel-toggle").onclick = () => {
       const panel = $("panel");
       panel.hidden = !panel.hidden;
+      document.body.classList.toggle("panel-hidden", panel.hidden);
       $("panel-toggle").setAttribute("aria-expanded", String(!panel.hidden));
     };
   }

@@ -1,0 +1,408 @@
+// End-to-end tests of the browser viewer (web/) in headless Chromium against the real
+// svr-server (CPU backend): node --test tests/web/viewer.test.mjs (see tests/web/README.md).
+import { describe, test, before, after } from 'node:test';
+import assert from 'node:assert/strict';
+import { readFileSync } from 'node:fs';
+import * as h from './harness.mjs';
+import { ORIENTED, LABELS, labelNames } from './volumes.mjs';
+
+const chromium = await h.loadPlaywright(); // fails, never skips, when something is missing
+
+const T = { timeout: 60000 };
+const TOKEN = 's3cret';
+
+describe('svr viewer in headless Chromium', () => {
+    let data, server, browser;
+
+    before(async () => {
+        data = await h.makeData();
+        server = await h.Server.start({ data: data.data });
+        browser = await h.launchBrowser(chromium);
+    });
+
+    after(async () => {
+        await browser?.close().catch(() => {});
+        await server?.stop();
+        data?.remove();
+    });
+
+    // A fresh context on `dataset` (the page's default when null); closed whatever happens.
+    async function withViewer(dataset, fn, srv = server) {
+        const { context, page } = dataset ? await h.openDataset(browser, srv, dataset) : await h.newPage(browser, srv.url, { server: srv });
+        try {
+            return await h.withContext(page, srv, () => fn(page, context));
+        } finally {
+            await context.close();
+        }
+    }
+
+    const text = (page, sel) => page.locator(sel).innerText({ timeout: 5000 });
+
+    test('the first frame appears: a final frame, not uniform, FINAL in the status, the volume dims', T, async () => {
+        await withViewer(null, async (page) => {
+            const a = await h.viewAttrs(page);
+            assert.ok(Number(a.frames) >= 1, `data-frames ${a.frames}`);
+            assert.equal(a.final, 'true');
+            assert.equal(a.kind, 'final');
+            assert.ok(Number(a.width) > 0 && Number(a.height) > 0, `frame size ${a.width}x${a.height}`);
+            const sig = await h.viewSignature(page);
+            assert.ok(sig.std > 4, `the canvas is (nearly) uniform: luminance std ${sig.std.toFixed(2)}, mean ${sig.mean.toFixed(1)}`);
+            await h.waitForState(page, 'final');
+            assert.match(await text(page, '#status'), /FINAL/);
+            const name = await page.inputValue('#dataset');
+            const { dims } = await server.api(`/api/v1/datasets/${name}`);
+            const volume = await text(page, '#status-volume');
+            assert.match(volume, new RegExp(dims.join('\\D+')), `#status-volume "${volume}" does not show ${dims.join('x')} (${name})`);
+        });
+    });
+
+    test('a left drag gives interactive frames, then a final frame; the status goes interactive -> final', T, async () => {
+        await withViewer('ct', async (page) => {
+            const before = await h.viewSignature(page);
+            const n0 = await h.frameCount(page);
+            const [f0, s0] = await page.evaluate(() => [window.__svrTest.frames.length, window.__svrTest.states.length]);
+            await h.drag(page, { from: [0.25, 0.5], to: [0.5, 0.42], steps: 25, stepMs: 40 });
+            const tUp = await page.evaluate(() => performance.now());
+            await h.waitForFinal(page, n0, { what: 'after a left drag on #view' });
+            await h.waitForState(page, 'final');
+            const { frames, states } = await page.evaluate(([f0, s0]) => ({
+                frames: window.__svrTest.frames.slice(f0), states: window.__svrTest.states.slice(s0),
+            }), [f0, s0]);
+            const during = frames.filter((f) => f.t <= tUp).map((f) => f.kind);
+            const kinds = frames.map((f) => f.kind).join(' ');
+            assert.ok(during.includes('interactive'), `no interactive frame while dragging: ${kinds}`);
+            assert.equal(frames[frames.length - 1].kind, 'final', `the last frame after the drag: ${kinds}`);
+            assert.equal(frames[frames.length - 1].final, 'true');
+            const st = states.map((s) => s.state);
+            assert.ok(st.includes('interactive'), `#status never said interactive: ${st.join(' > ')}`);
+            assert.ok(st.indexOf('interactive') < st.lastIndexOf('final'), `#status did not go interactive -> final: ${st.join(' > ')}`);
+            assert.match(await text(page, '#status'), /FINAL/);
+            const d = h.difference(before, await h.viewSignature(page));
+            assert.ok(h.differs(d), `the final frame after the drag looks like the one before (${h.fmtDiff(d)})`);
+        });
+    });
+
+    test('a #tf-editor curve-point drag and a #tf-preset change each change the picture', T, async () => {
+        await withViewer('ct', async (page) => {
+            await h.need(page, '#tf-preset', '#tf-editor');
+            const presets = await page.$$eval('#tf-preset option', (os) => os.map((o) => o.value));
+            for (const p of ['ct-bone', 'ct-soft-tissue', 'ct-spike'])
+                assert.ok(presets.includes(p), `#tf-preset lacks ${p}: ${presets.join(', ')}`);
+            if ((await page.inputValue('#tf-preset')) !== 'ct-bone') await h.selectAndSettle(page, '#tf-preset', 'ct-bone');
+            const sig0 = await h.viewSignature(page);
+
+            // ct-bone's most opaque interior point (1000 HU, the phantom's skull is 1216 HU),
+            // dragged to the bottom (transparent): the skull turns translucent.
+            const editor = page.locator('#tf-editor');
+            const pointsAttr = await editor.getAttribute('data-points');
+            const points = JSON.parse(pointsAttr || '[]');
+            assert.ok(points.length >= 3, `#tf-editor data-points: ${pointsAttr}`);
+            const box = await editor.boundingBox();
+            const [px, py] = points.slice(1, -1).reduce((best, p) => (p[1] < best[1] ? p : best));
+            const ty = box.height - 2;
+            const n0 = await h.frameCount(page);
+            await page.mouse.move(box.x + px, box.y + py);
+            await page.mouse.down();
+            for (let i = 1; i <= 10; ++i) {
+                await page.mouse.move(box.x + px, box.y + py + ((ty - py) * i) / 10);
+                await page.waitForTimeout(30);
+            }
+            await page.mouse.up();
+            await h.waitForFinal(page, n0, { what: `after dragging the #tf-editor point at (${px}, ${py}) to y ${ty}` });
+            const moved = await editor.getAttribute('data-points');
+            assert.notEqual(moved, pointsAttr, `dragging the point at (${px}, ${py}) moved nothing: ${moved}`);
+            const sig1 = await h.viewSignature(page);
+            const d1 = h.difference(sig0, sig1);
+            assert.ok(h.differs(d1), `the curve-point drag did not change the picture (${h.fmtDiff(d1)})`);
+
+            await h.selectAndSettle(page, '#tf-preset', 'ct-soft-tissue');
+            const d2 = h.difference(sig1, await h.viewSignature(page));
+            assert.ok(h.differs(d2), `preset ct-soft-tissue: the picture did not change (${h.fmtDiff(d2)})`);
+        });
+    });
+
+    test('the #method selector changes the method of the next final frame and the picture', T, async () => {
+        await withViewer('ct', async (page) => {
+            await h.need(page, '#method');
+            const first = await page.inputValue('#method');
+            assert.equal((await h.viewAttrs(page)).method, first, 'data-method of the first frame vs #method');
+            let prev = await h.viewSignature(page);
+            // Every step to or from split (nearest and linear differ little at level 0).
+            const steps = { split: ['linear', 'split', 'nearest'], nearest: ['split', 'linear'], linear: ['split', 'nearest'] }[first];
+            assert.ok(steps, `#method shows "${first}"`);
+            for (const method of steps) {
+                const a = await h.selectAndSettle(page, '#method', method);
+                assert.equal(a.method, method, `data-method of the final frame after choosing ${method}`);
+                const sig = await h.viewSignature(page);
+                const d = h.difference(prev, sig);
+                assert.ok(h.differs(d), `method ${method}: the picture did not change (${h.fmtDiff(d)})`);
+                prev = sig;
+            }
+        });
+    });
+
+    test('the anatomical view buttons A P L R S I put the oriented phantom\'s blobs on the expected sides', T, async () => {
+        const desc = await server.api('/api/v1/datasets/oriented');
+        assert.deepEqual(desc.directions, ORIENTED.directions, 'directions of the oriented NRRD');
+        assert.deepEqual(desc.dims, ORIENTED.dims);
+        assert.deepEqual(desc.spacing, ORIENTED.spacing);
+        // B: the bright blob (patient left, superior); M: the medium one (anterior). Signs of
+        // B - M in the image (x to the right, y up) under the conventions of the views.
+        const expected = {
+            A: [+1, +1], // from the front: patient's left on the image's right, superior up
+            P: [-1, +1], // from behind: left on the left
+            L: [+1, +1], // from the left: anterior (M) on the image's left, superior up
+            R: [-1, +1], // from the right: anterior on the right
+            S: [-1, -1], // from above, anterior up: left on the left, M above B
+            I: [+1, -1], // from below, anterior up: left on the right
+        };
+        await withViewer('oriented', async (page) => {
+            await h.need(page, ...Object.keys(expected).map((v) => `#view-${v}`));
+            const problems = [], seen = [];
+            let firstClick = true;
+            for (const [view, [sx, sy]] of Object.entries(expected)) {
+                const n = await h.frameCount(page);
+                await page.click(`#view-${view}`);
+                await h.waitForFinal(page, n, { allowSame: firstClick, what: `after #view-${view}` });
+                firstClick = false;
+                const { width, height, blobs } = await h.blobs(page, { threshold: 20 });
+                if (blobs.length < 2) {
+                    problems.push(`${view}: ${blobs.length} blob(s) in the picture, 2 expected: ${JSON.stringify(blobs)}`);
+                    continue;
+                }
+                const [B, M] = blobs.slice(0, 2).sort((a, b) => b.mean - a.mean);
+                const dx = B.x - M.x, dy = M.y - B.y, min = 0.03 * Math.min(width, height);
+                seen.push(`${view}: B (${B.x.toFixed(0)}, ${B.y.toFixed(0)}) M (${M.x.toFixed(0)}, ${M.y.toFixed(0)})`);
+                if (Math.sign(dx) !== sx || Math.abs(dx) < min)
+                    problems.push(`${view}: bright blob ${dx > 0 ? 'right' : 'left'} of the anterior one by ${dx.toFixed(0)} px, expected ${sx > 0 ? 'right' : 'left'}`);
+                if (Math.sign(dy) !== sy || Math.abs(dy) < min)
+                    problems.push(`${view}: bright blob ${dy > 0 ? 'above' : 'below'} the anterior one by ${dy.toFixed(0)} px, expected ${sy > 0 ? 'above' : 'below'}`);
+            }
+            assert.deepEqual(problems, [], `centroids: ${seen.join('; ')}`);
+        });
+    });
+
+    // The values the view controls show (null for one the page lacks).
+    const controls = (page) => page.evaluate(() => {
+        const ids = ['dataset', 'method', 'tf-preset', 'colormap', 'window', 'level', 'tau-interactive', 'tau-still',
+            'adaptive', 'frame-budget', 'quality-interactive', 'quality-still', 'lighting'];
+        return Object.fromEntries(ids.map((id) => {
+            const el = document.getElementById(id);
+            return [id, !el ? null : el.type === 'checkbox' ? el.checked : el.value];
+        }));
+    });
+
+    // Sets a range (or number) input to another value on its grid and fires input + change.
+    const nudge = (page, sel, fraction) => page.$eval(sel, (el, fraction) => {
+        const min = Number(el.min || 0), max = Number(el.max || 100);
+        const old = el.value;
+        el.value = String(min + fraction * (max - min));
+        if (el.value === old) el.value = String(min + (1 - fraction) * (max - min));
+        el.dispatchEvent(new Event('input', { bubbles: true }));
+        el.dispatchEvent(new Event('change', { bubbles: true }));
+        return el.value;
+    }, fraction);
+
+    async function roundTrip(page, what) {
+        await h.waitForFinal(page, 0);
+        const url = page.url();
+        const original = await h.viewSignature(page);
+        const shown = await controls(page);
+        assert.ok(!url.includes(TOKEN), 'the token is in the URL');
+        const { context, page: p2 } = await h.newPage(browser, url, { server });
+        try {
+            await h.withContext(p2, server, async () => {
+                assert.deepEqual(await controls(p2), shown, `${what}: the controls of the restored view (${url})`);
+                const d = h.difference(original, await h.viewSignature(p2));
+                if (process.env.SVR_WEB_DEBUG) console.log(`${what}: restored ${h.fmtDiff(d)}`);
+                assert.ok(h.sameWithinJpeg(d), `${what}: the restored view's final frame differs from the original's (${h.fmtDiff(d)}) (${url})`);
+            });
+        } finally {
+            await context.close();
+        }
+    }
+
+    test('the URL state round-trips: a fresh page on page.url() shows the same view and controls', { timeout: 120000 }, async () => {
+        // 1: another dataset, an orbit, lighting off, a colour map, the linear method, a τ; done
+        // one after the other as a user would, then one settled final frame.
+        await withViewer('oriented', async (page) => {
+            await h.need(page, '#lighting', '#colormap', '#method', '#tau-still');
+            const maps = await page.$$eval('#colormap option', (os) => os.map((o) => o.value));
+            const map = maps.find((m) => /viridis/i.test(m)) || maps[1];
+            assert.ok(map, `#colormap offers ${JSON.stringify(maps)}`);
+            const n = await h.frameCount(page);
+            await h.drag(page, { from: [0.2, 0.5], to: [0.5, 0.3], steps: 15, stepMs: 30 });
+            await page.click('#lighting');
+            await page.selectOption('#colormap', map);
+            await page.selectOption('#method', 'linear');
+            await nudge(page, '#tau-still', 0.25);
+            await h.waitForFinal(page, n);
+            await roundTrip(page, 'oriented + orbit + lighting + colour map + linear + tau');
+        });
+        // 2: the CT, zoomed and panned, another preset, the nearest method.
+        await withViewer('ct', async (page) => {
+            await h.need(page, '#tf-preset', '#method');
+            const n = await h.frameCount(page);
+            const box = await page.locator('#view').boundingBox();
+            await page.mouse.move(box.x + box.width * 0.35, box.y + box.height / 2);
+            await page.mouse.wheel(0, -400);
+            await h.drag(page, { from: [0.35, 0.5], to: [0.42, 0.56], steps: 10, stepMs: 30, button: 'right' });
+            const preset = (await page.inputValue('#tf-preset')) === 'ct-soft-tissue' ? 'ct-bone' : 'ct-soft-tissue';
+            await page.selectOption('#tf-preset', preset);
+            await page.selectOption('#method', 'nearest');
+            await h.waitForFinal(page, n);
+            await roundTrip(page, 'ct + zoom + pan + preset + nearest');
+        });
+    });
+
+    test('the screenshot is a valid PNG of the final frame, at the frame\'s size', T, async () => {
+        await withViewer('ct', async (page) => {
+            const attrs = await h.waitForFinal(page, 0);
+            await h.need(page, '#screenshot');
+            const canvasSig = await h.viewSignature(page);
+            const canvas = await page.$eval('#view', (v) => [v.width, v.height]);
+            const rendered = page.waitForResponse((r) => r.request().method() === 'POST' && new URL(r.url()).pathname === '/api/v1/render', { timeout: h.TIMEOUT })
+                .catch(() => null);
+            const [download] = await Promise.all([page.waitForEvent('download', { timeout: h.TIMEOUT }), page.click('#screenshot')]);
+            const response = await rendered;
+            assert.ok(response, 'the screenshot was not rendered by the server (no POST /api/v1/render)');
+            assert.equal(response.status(), 200);
+            assert.match(response.headers()['content-type'] || '', /^image\/png/, 'POST /api/v1/render answered');
+            const path = await download.path();
+            assert.ok(path, `the download failed: ${await download.failure()}`);
+            const bytes = readFileSync(path);
+            const png = h.readPng(bytes); // signature, IHDR first, IEND last
+            assert.ok(png.chunks.includes('IDAT'), `PNG chunks: ${png.chunks.join(' ')}`);
+            assert.deepEqual([png.width, png.height], [Number(attrs.width), Number(attrs.height)], 'PNG size vs the final frame (data-width/height)');
+            assert.deepEqual([png.width, png.height], canvas, 'PNG size vs the #view canvas');
+            assert.match(download.suggestedFilename(), /\.png$/i);
+            const d = h.difference(canvasSig, await h.imageSignature(page, bytes));
+            if (process.env.SVR_WEB_DEBUG) console.log(`screenshot vs canvas: ${h.fmtDiff(d)}`);
+            assert.ok(h.sameWithinJpeg(d), `the PNG differs from the final frame on the canvas (${h.fmtDiff(d)})`);
+        });
+    });
+
+    test('a stopped and restarted server: the banner says reconnecting, then the picture comes back without a reload', { timeout: 90000 }, async () => {
+        const own = await h.Server.start({ data: data.data });
+        try {
+            await withViewer(null, async (page) => {
+                await page.evaluate(() => { window.__svrMarker = 'not reloaded'; });
+                let navigations = 0;
+                page.on('framenavigated', (f) => { if (f === page.mainFrame()) navigations++; });
+                const n0 = await h.frameCount(page);
+                await own.stop();
+                await page.waitForFunction(() => {
+                    const m = document.querySelector('#message');
+                    if (!m || m.hidden) return false;
+                    const cs = getComputedStyle(m);
+                    return cs.display !== 'none' && cs.visibility !== 'hidden' && ['error', 'warning'].includes(m.dataset.kind) &&
+                        /reconnect/i.test(m.textContent);
+                }, null, { polling: 100, timeout: 15000 }).catch(() => { throw new Error('no #message banner (error/warning) mentioning reconnecting after the server stopped'); });
+                await own.restart();
+                // A reload would start the frame count again: stop waiting as soon as the marker is gone.
+                await page.waitForFunction((n0) => {
+                    const v = document.querySelector('#view');
+                    return !window.__svrMarker || (v?.dataset.final === 'true' && Number(v.dataset.frames) > n0);
+                }, n0, { polling: 100, timeout: 30000 }).catch(() => { throw new Error(`no new final frame within 30 s of the restart (frames before the stop: ${n0})`); });
+                assert.equal(await page.evaluate(() => window.__svrMarker), 'not reloaded', 'the page was reloaded');
+                await h.waitForFinal(page, n0);
+                await h.waitForState(page, 'final');
+                assert.match(await text(page, '#status'), /FINAL/);
+                assert.equal(await page.evaluate(() => window.__svrMarker), 'not reloaded', 'the page was reloaded');
+                assert.equal(navigations, 0, 'the page navigated');
+                await page.locator('#message').waitFor({ state: 'hidden', timeout: 10000 })
+                    .catch(async () => { throw new Error(`#message still shown after the reconnection: ${await text(page, '#message')}`); });
+            }, own);
+        } finally {
+            await own.stop();
+        }
+    });
+
+    test('the label table lists 725 labels, the search narrows them, clearing restores; hide all changes the picture', T, async () => {
+        const names = labelNames();
+        const count = (q) => names.filter((l) => l.name.toLowerCase().includes(q.toLowerCase())).length;
+        const shown = (page) => page.evaluate(() => {
+            const m = /(\d+)\D+(\d+)/.exec(document.querySelector('#label-count').textContent) || /(\d+)/.exec(document.querySelector('#label-count').textContent);
+            return m ? m.slice(1).map(Number) : [];
+        });
+        const waitCount = (page, n) => page.waitForFunction((n) => {
+            const m = /(\d+)/.exec(document.querySelector('#label-count')?.textContent || '');
+            return m && Number(m[1]) === n;
+        }, n, { polling: 50, timeout: 10000 }).catch(async () => { throw new Error(`#label-count never said ${n}: "${await text(page, '#label-count')}"`); });
+        // The rows shown (a virtual list may keep spare row elements, hidden).
+        const rows = (page) => page.$$eval('#label-list .label-row', (rs) => rs.filter((r) => !r.hidden && r.getClientRects().length).map((r) => ({
+            value: r.dataset.value, name: r.querySelector('.label-name')?.textContent.trim(),
+            parts: ['.label-visible', '.label-swatch', '.label-opacity'].filter((s) => r.querySelector(s)).length,
+        })));
+        await withViewer('labels725', async (page) => {
+            await h.need(page, '#label-panel', '#label-search', '#label-count', '#label-list', '#labels-hide-all');
+            await page.locator('#label-panel').waitFor({ state: 'visible' });
+            await waitCount(page, LABELS.count);
+            assert.ok((await shown(page)).includes(LABELS.count), `#label-count: ${await text(page, '#label-count')}`);
+            const all = await rows(page);
+            assert.ok(all.length > 0 && all.length <= LABELS.count, `${all.length} rows`);
+            assert.ok(all.every((r) => r.parts === 3), 'a row lacks .label-visible, .label-swatch or .label-opacity');
+            const firstName = names.find((l) => String(l.value) === all[0].value)?.name;
+            assert.ok(firstName && all[0].name.includes(firstName), `the first row (data-value ${all[0].value}) shows "${all[0].name}", not ${firstName}`);
+
+            for (const q of ['hippocampus', 'left_hippocampus', names[303].name]) {
+                const n = count(q);
+                await page.fill('#label-search', q);
+                await waitCount(page, n);
+                assert.deepEqual(await shown(page), [n, LABELS.count], `#label-count for "${q}": ${await text(page, '#label-count')}`);
+                const rs = await rows(page);
+                assert.ok(rs.length >= Math.min(n, 5) && rs.length <= n, `"${q}": ${rs.length} rows for ${n} matches`);
+                const wrong = rs.filter((r) => !r.name?.toLowerCase().includes(q.toLowerCase()));
+                assert.deepEqual(wrong, [], `"${q}": rows that do not match`);
+                if (n === 1) assert.equal(rs[0].value, String(names[303].value));
+            }
+            await page.fill('#label-search', '');
+            await waitCount(page, LABELS.count);
+            assert.ok((await rows(page)).length > count('hippocampus'), 'clearing the search did not restore the rows');
+
+            const before = await h.viewSignature(page);
+            const n = await h.frameCount(page);
+            await page.click('#labels-hide-all');
+            await h.waitForFinal(page, n, { what: 'after #labels-hide-all' });
+            const d = h.difference(before, await h.viewSignature(page));
+            assert.ok(h.differs(d), `hide all did not change the picture (${h.fmtDiff(d)})`);
+            const checked = await page.$$eval('#label-list .label-row .label-visible', (cs) => cs.filter((c) => c.checked && !c.closest('.label-row').hidden).length);
+            assert.equal(checked, 0, 'rows still checked visible after hide all');
+        });
+    });
+
+    test('the token prompt: a wrong token is refused with a message, the right one gives a frame, never in the URL', T, async () => {
+        const guarded = await h.Server.start({ data: data.data, token: TOKEN });
+        try {
+            const { context, page } = await h.newPage(browser, guarded.url, { waitFirstFrame: false, server: guarded });
+            const urls = [];
+            page.on('request', (r) => urls.push(r.url()));
+            page.on('websocket', (ws) => urls.push(ws.url()));
+            try {
+                await h.withContext(page, guarded, async () => {
+                    const dialogOpen = () => page.waitForFunction(() => document.querySelector('#token-dialog')?.open === true, null, { polling: 50, timeout: 15000 })
+                        .catch(() => { throw new Error('#token-dialog did not open'); });
+                    await dialogOpen();
+                    await page.fill('#token-input', 'wrong-token');
+                    await page.click('#token-submit');
+                    await page.waitForFunction(() => {
+                        const d = document.querySelector('#token-dialog'), m = document.querySelector('#message');
+                        const said = (d?.textContent || '') + ' ' + (m && !m.hidden ? m.textContent : '');
+                        return d?.open === true && /wrong|invalid|incorrect|refused|rejected|denied|not accepted|unauthori[sz]ed|401/i.test(said);
+                    }, null, { polling: 50, timeout: 15000 }).catch(() => { throw new Error('after a wrong token the dialog is not open again with a message saying so'); });
+                    assert.equal(await h.frameCount(page), 0, 'frames drawn with a wrong token');
+                    await page.fill('#token-input', TOKEN);
+                    await page.click('#token-submit');
+                    await h.waitForFinal(page, 0, { what: 'after the right token' });
+                    assert.equal(await page.evaluate(() => document.querySelector('#token-dialog').open), false, 'the dialog is still open');
+                    for (const u of [page.url(), ...urls])
+                        assert.ok(!u.includes(TOKEN) && !decodeURIComponent(u).includes(TOKEN), `the token is in a URL: ${u}`);
+                });
+            } finally {
+                await context.close();
+            }
+        } finally {
+            await guarded.stop();
+        }
+    });
+});
