@@ -97,7 +97,7 @@ for (const signal of ['SIGINT', 'SIGTERM'])
 
 export class Server {
     constructor(options) {
-        this.options = options; // {data, token, port}
+        this.options = options; // {data, token, port, extra: more svr-server options}
         this.stderr = [];
         this.proc = null;
         this.url = null;
@@ -115,6 +115,7 @@ export class Server {
         const args = ['--data', this.options.data, '--listen', `127.0.0.1:${this.port}`, '--backend', 'cpu', '--web', t.webDir,
             '--render-workers', '2'];
         if (this.options.token) args.push('--token', this.options.token);
+        args.push(...(this.options.extra ?? [])); // later options win (a benchmark's --backend)
         const env = { ...process.env };
         delete env.SVR_TOKEN; // only --token decides
         const proc = spawn(t.server, args, { stdio: ['ignore', 'pipe', 'pipe'], env });

@@ -22,6 +22,7 @@ const SETTINGS = {
   frameBudgetMs: { id: "frame-budget", parse: (v) => Math.min(10000, Math.max(1, Math.round(Number(v)))) },
   qualityInteractive: { id: "quality-interactive", parse: (v) => Math.round(Number(v)) },
   qualityStill: { id: "quality-still", parse: (v) => Math.round(Number(v)) },
+  resolutionScale: { id: "resolution-scale", parse: Number },
 };
 const METHODS = ["split", "nearest", "linear"];
 const UNLIT = { ambient: 1, diffuse: 0, specular: 0, shininess: 1 };
