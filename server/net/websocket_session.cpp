@@ -29,6 +29,8 @@ using Clock = std::chrono::steady_clock;
 namespace {
 
 constexpr auto kHelloTimeout = std::chrono::seconds(10);
+// Refinement passes at most, the final one included (τ halves each pass).
+constexpr int kRefineSteps = 3;
 // An interaction held this long without input is taken as ended (its end message was lost).
 constexpr auto kHeldInteractionTimeout = std::chrono::milliseconds(5000);
 constexpr auto kCloseTimeout = std::chrono::seconds(1);
@@ -392,7 +394,11 @@ private:
 
     void startRefinement() {
         mPhase = Phase::Refining;
-        mRefineTau = mSettings.tauInteractive;
+        // The ladder starts at most kRefineSteps halvings above τ_still: when adaptive τ has
+        // pushed τ_interactive up (a slow backend), passes at 32 or 16 would show little more
+        // than the interactive frame and delay the final one.
+        mRefineTau = std::min(mSettings.tauInteractive,
+                              float(1 << kRefineSteps) * std::max(mSettings.tauStill, 1.f));
         if (!mInFlight) nextRefinement();
     }
 

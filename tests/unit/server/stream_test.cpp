@@ -150,6 +150,21 @@ TEST(Stream, AHeldInteractionStaysInteractiveUntilItsEnd) {
     EXPECT_EQ(c.readUntilFinal().json["input"], 1);
 }
 
+TEST(Stream, RefinementTakesAtMostThreePassesFromAHighInteractiveTau) {
+    ServerProcess server;
+    StreamClient c(server.port());
+    c.send(hello("ct", 96, 64, {{"tauInteractive", 64}, {"tauMax", 64}, {"adaptive", false}}));
+    expectReady(c, "ct");
+    std::vector<StreamMessage> before;
+    StreamMessage final = c.readUntilFinal(&before);
+    std::vector<double> refineTaus;
+    for (const StreamMessage& m : before)
+        if (m.binary && m.json["kind"] == "refine") refineTaus.push_back(m.json["tau"].get<double>());
+    // 64 would halve through 32, 16, 8, 4, 2: the ladder starts at 8 × τ_still instead.
+    EXPECT_EQ(refineTaus, (std::vector<double>{4.0, 2.0}));
+    EXPECT_EQ(final.json["tau"], 1.0);
+}
+
 TEST(Stream, MethodAndDatasetSwitchMidSession) {
     ServerProcess server;
     StreamClient c(server.port());
