@@ -7,6 +7,7 @@
 #include <cstring>
 #include <fstream>
 #include <iterator>
+#include <limits>
 #include <memory>
 
 #include <unistd.h>
@@ -168,6 +169,19 @@ tjhandle threadCompressor() {
     return handle.h;
 }
 
+// One decompressor per thread, as for compression (a client decodes every frame).
+tjhandle threadDecompressor() {
+    struct Handle {
+        tjhandle h = tjInitDecompress();
+        ~Handle() {
+            if (h) tjDestroy(h);
+        }
+    };
+    thread_local Handle handle;
+    if (!handle.h) throw Error("jpeg: cannot initialise libjpeg-turbo");
+    return handle.h;
+}
+
 std::vector<std::uint8_t> takeJpeg(tjhandle handle, int rc, unsigned char* buffer, unsigned long size) {
     if (rc != 0) {
         std::string message = tjGetErrorStr2(handle);
@@ -205,6 +219,25 @@ std::vector<std::uint8_t> encodeJpegFromYuv420(const std::uint8_t* const planes[
     int rc = tjCompressFromYUVPlanes(handle, src, width, strides, height, TJSAMP_420, &buffer, &size,
                                      quality, TJFLAG_FASTDCT);
     return takeJpeg(handle, rc, buffer, size);
+}
+
+Image8 decodeJpeg(const std::uint8_t* data, std::size_t size, const std::string& what) {
+    if (!data || size < 4 || size > std::size_t(std::numeric_limits<unsigned long>::max()))
+        throw fileError(what, "not a JPEG (" + std::to_string(size) + " bytes)");
+    tjhandle handle = threadDecompressor();
+    int width = 0, height = 0, subsampling = 0, colourspace = 0;
+    if (tjDecompressHeader3(handle, data, (unsigned long)size, &width, &height, &subsampling,
+                            &colourspace) != 0)
+        throw fileError(what, std::string("not a JPEG: ") + tjGetErrorStr2(handle));
+    checkSize(width, height, what);
+    Image8 image;
+    image.width = width;
+    image.height = height;
+    image.rgba.resize(std::size_t(width) * std::size_t(height) * 4);
+    if (tjDecompress2(handle, data, (unsigned long)size, image.rgba.data(), width, 0, height,
+                      TJPF_RGBA, TJFLAG_FASTDCT) != 0)
+        throw fileError(what, std::string("damaged JPEG: ") + tjGetErrorStr2(handle));
+    return image;
 }
 
 } // namespace svr

@@ -22,6 +22,10 @@ void writePng(const std::string& path, const std::uint8_t* rgba, int width, int 
 Image8 readPng(const std::string& path);
 Image8 decodePng(const std::uint8_t* data, std::size_t size, const std::string& what);
 
+// Decodes a baseline or progressive JPEG to RGBA8 (alpha 255); svr::Error naming `what` for
+// data that is not a JPEG or larger than 16384 x 16384.
+Image8 decodeJpeg(const std::uint8_t* data, std::size_t size, const std::string& what);
+
 // Encodes RGB from the RGBA pixels (alpha dropped) at quality 1..100.
 std::vector<std::uint8_t> encodeJpeg(const std::uint8_t* rgba, int width, int height, int quality);
 // Encodes a frame already in YCbCr 4:2:0 planes (render/yuv.h, FrameOutput Yuv420: Y is

@@ -1,6 +1,6 @@
 // Test fixture: a WebSocket client of the stream (Beast), every read and write bounded in time
 // (async operations run for at most the given time), with the frame format of
-// docs/PROTOCOL.md decoded: a 4-byte big-endian header length, the JSON header, the image.
+// docs/PROTOCOL.md decoded by the clients' parser (client/core/stream_frame.h).
 #pragma once
 
 #include <chrono>
@@ -14,6 +14,8 @@
 #include <boost/beast/core.hpp>
 #include <boost/beast/websocket.hpp>
 #include <nlohmann/json.hpp>
+
+#include "client/core/stream_frame.h"
 
 namespace svr::test {
 
@@ -131,12 +133,9 @@ private:
                 m.json = nlohmann::json::parse(data);
                 return m;
             }
-            if (data.size() < 4) throw std::runtime_error("a binary frame shorter than its length prefix");
-            const std::size_t n = (std::size_t(std::uint8_t(data[0])) << 24) | (std::size_t(std::uint8_t(data[1])) << 16) |
-                                  (std::size_t(std::uint8_t(data[2])) << 8) | std::size_t(std::uint8_t(data[3]));
-            if (4 + n > data.size()) throw std::runtime_error("a frame header longer than the frame");
-            m.json = nlohmann::json::parse(data.substr(4, n));
-            m.image = data.substr(4 + n);
+            client::FrameMessage frame = client::parseFrameMessage(data);
+            m.json = std::move(frame.header);
+            m.image = std::move(frame.image);
         } catch (const std::exception& e) {
             m.error = e.what();
         }

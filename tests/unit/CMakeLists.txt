@@ -1,7 +1,7 @@
 # One folder (and one gtest executable) per module.
 add_subdirectory(core)
 add_subdirectory(octree)
-foreach(module readers phantoms builder store render engine image eval stability server)
+foreach(module readers phantoms builder store render engine image eval stability server client viewer)
     if(EXISTS ${CMAKE_CURRENT_SOURCE_DIR}/${module}/CMakeLists.txt)
         add_subdirectory(${module})
     endif()

@@ -1,9 +1,11 @@
-// PNG round trip, PNG rejection of bad files, JPEG encoding that decodes to the same picture.
+// PNG round trip, PNG rejection of bad files, JPEG encoding that decodes to the same picture,
+// JPEG decoding (the clients') and its rejection of what is not a JPEG.
 #include <gtest/gtest.h>
 
 #include <turbojpeg.h>
 
 #include <cstdio>
+#include <cstdlib>
 #include <fstream>
 
 #include "core/error.h"
@@ -97,6 +99,27 @@ TEST(Jpeg, EncodesFromYcbcrPlanes) {
     }
     const std::uint8_t* none[3] = {nullptr, nullptr, nullptr};
     EXPECT_THROW(encodeJpegFromYuv420(none, 8, 8, 90), Error);
+}
+
+// decodeJpeg gives back the encoded picture (within JPEG's loss), opaque; other bytes and a
+// cut-off JPEG are one-line errors.
+TEST(Jpeg, DecodesWhatItEncodes) {
+    const int w = 64, h = 48;
+    auto pixels = gradient(w, h);
+    auto jpeg = encodeJpeg(pixels.data(), w, h, 95);
+    Image8 image = decodeJpeg(jpeg.data(), jpeg.size(), "frame");
+    ASSERT_EQ(image.width, w);
+    ASSERT_EQ(image.height, h);
+    double error = 0;
+    for (std::size_t i = 0; i < image.rgba.size(); i += 4) {
+        for (int k = 0; k < 3; ++k) error += std::abs(int(image.rgba[i + k]) - int(pixels[i + k]));
+        EXPECT_EQ(image.rgba[i + 3], 255);
+    }
+    EXPECT_LT(error / double(w * h * 3), 4.0);
+    const std::vector<std::uint8_t> junk(100, 7);
+    EXPECT_THROW(decodeJpeg(junk.data(), junk.size(), "frame"), Error);
+    EXPECT_THROW(decodeJpeg(jpeg.data(), 2, "frame"), Error);
+    EXPECT_THROW(decodeJpeg(jpeg.data(), jpeg.size() / 2, "frame"), Error);
 }
 
 } // namespace

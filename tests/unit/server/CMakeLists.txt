@@ -3,7 +3,7 @@
 file(GLOB server_test_sources CONFIGURE_DEPENDS ${CMAKE_CURRENT_SOURCE_DIR}/*_test.cpp)
 svr_test(server_test
     SOURCES ${server_test_sources}
-    LIBS svr::server svr::image svr::store svr::builder svr::phantoms svr::dep_boost svr::dep_turbojpeg
+    LIBS svr::server svr::client_core svr::image svr::store svr::builder svr::phantoms svr::dep_boost svr::dep_turbojpeg
          nlohmann_json::nlohmann_json)
 target_include_directories(server_test PRIVATE ${PROJECT_SOURCE_DIR}/preprocess
                                                ${CMAKE_CURRENT_SOURCE_DIR})
