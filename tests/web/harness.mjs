@@ -216,8 +216,9 @@ function recorder() {
     }).observe(document, { subtree: true, attributes: true, attributeFilter: ['data-frames', 'data-state'] });
 }
 
-// A fresh context and page on `url`, with the recorder, the console and the page's errors kept.
-export async function newPage(browser, url, { waitFirstFrame = true, server = null } = {}) {
+// A fresh context and page on `url`, with the recorder, the console and the page's errors kept;
+// `setup(page)` runs before the page loads (routes).
+export async function newPage(browser, url, { waitFirstFrame = true, server = null, setup = null } = {}) {
     const context = await browser.newContext({ viewport: VIEWPORT, deviceScaleFactor: 1, acceptDownloads: true });
     context.setDefaultTimeout(TIMEOUT);
     await context.addInitScript(recorder);
@@ -235,6 +236,7 @@ export async function newPage(browser, url, { waitFirstFrame = true, server = nu
     });
     page.__log = log;
     try {
+        if (setup) await setup(page);
         await page.goto(url, { waitUntil: 'load' });
         if (waitFirstFrame) await withContext(page, server, () => waitForFinal(page, 0));
     } catch (e) {

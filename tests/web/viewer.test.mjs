@@ -2,7 +2,8 @@
 // svr-server (CPU backend): node --test tests/web/viewer.test.mjs (see tests/web/README.md).
 import { describe, test, before, after } from 'node:test';
 import assert from 'node:assert/strict';
-import { readFileSync } from 'node:fs';
+import { cpSync, readFileSync } from 'node:fs';
+import { join } from 'node:path';
 import * as h from './harness.mjs';
 import { ORIENTED, LABELS, labelNames } from './volumes.mjs';
 
@@ -37,6 +38,16 @@ describe('svr viewer in headless Chromium', () => {
     }
 
     const text = (page, sel) => page.locator(sel).innerText({ timeout: 5000 });
+
+    // `promise`, or a failure saying `what` after `ms`; the timer does not outlive it.
+    async function within(promise, ms, what) {
+        let timer;
+        try {
+            return await Promise.race([promise, new Promise((_, reject) => { timer = setTimeout(() => reject(new Error(`${what} within ${ms} ms`)), ms); })]);
+        } finally {
+            clearTimeout(timer);
+        }
+    }
 
     test('the first frame appears: a final frame, not uniform, FINAL in the status, the volume dims', T, async () => {
         await withViewer(null, async (page) => {
@@ -318,6 +329,127 @@ describe('svr viewer in headless Chromium', () => {
         }
     });
 
+    test('a server restarted with other data: the old dataset is refused, the #dataset menu follows, another dataset shows', { timeout: 90000 }, async () => {
+        const only = join(data.root, 'only-oriented');
+        cpSync(join(data.data, 'oriented'), join(only, 'oriented'), { recursive: true });
+        const own = await h.Server.start({ data: data.data });
+        try {
+            await withViewer('ct', async (page) => {
+                const n = await h.frameCount(page);
+                own.options.data = only;
+                await own.restart();
+                await page.waitForFunction(() => [...document.querySelectorAll('#dataset option')].map((o) => o.value).join() === 'oriented', null, { polling: 100, timeout: 30000 })
+                    .catch(async () => { throw new Error(`#dataset still offers ${await page.$$eval('#dataset option', (os) => os.map((o) => o.value).join(', '))} after a restart with only oriented`); });
+                await h.waitForFinal(page, n, { timeout: 30000, what: 'after the restart with only oriented' });
+                assert.equal(await page.inputValue('#dataset'), 'oriented');
+                assert.match(await text(page, '#status-volume'), new RegExp(ORIENTED.dims.join('\\D+')));
+            }, own);
+        } finally {
+            await own.stop();
+        }
+    });
+
+    test('edits made while the ready is on its way reach the server, and a drag\'s last camera goes before its interaction end', T, async () => {
+        // The route holds the server's messages back from the page from the ready on, until the
+        // test releases them, and records what the page sends.
+        const sent = [];
+        let held = [], toPage = null, readyHeld;
+        const ready = new Promise((resolve) => { readyHeld = resolve; });
+        const setup = (page) => page.routeWebSocket(/\/api\/v1\/stream$/, (ws) => {
+            const toServer = ws.connectToServer();
+            toPage = ws;
+            ws.onMessage((m) => { sent.push(JSON.parse(m)); toServer.send(m); });
+            toServer.onMessage((m) => {
+                if (!held) return ws.send(m);
+                held.push(m);
+                if (typeof m === 'string' && JSON.parse(m).type === 'ready') readyHeld();
+            });
+        });
+        const { context, page } = await h.newPage(browser, `${server.url}#dataset=ct`, { server, waitFirstFrame: false, setup });
+        const views = () => sent.filter((m) => m.type === 'view');
+        const names = (ms) => ms.map((m) => (m.type === 'interaction' ? m.state : m.type)).join(' ');
+        try {
+            await h.withContext(page, server, async () => {
+                await within(ready, h.TIMEOUT, 'no ready from the server');
+                await h.drag(page, { from: [0.3, 0.5], to: [0.6, 0.45], steps: 8, stepMs: 20 });
+                const release = held;
+                held = null;
+                for (const m of release) toPage.send(m);
+                let a = await h.waitForFinal(page, 0, { what: 'after the held ready' });
+                assert.ok(views().length > 0, `the drag before the ready sent no view: ${names(sent)}`);
+                assert.equal(Number(a.input), views().at(-1).seq, `the final frame is not of the drag's last camera: ${names(sent)}`);
+
+                // The last move and the pointerup in one frame, as a quick release gives them
+                // (dispatched in the page: Playwright's mouse takes a round trip per event).
+                const n = await h.frameCount(page), from = sent.length;
+                await page.evaluate(async () => {
+                    const v = document.querySelector('#view'), r = v.getBoundingClientRect();
+                    const at = (type, x, buttons) => v.dispatchEvent(new PointerEvent(type, {
+                        pointerId: 1, pointerType: 'mouse', isPrimary: true, button: 0, buttons, bubbles: true,
+                        clientX: r.left + x * r.width, clientY: r.top + r.height / 2,
+                    }));
+                    at('pointerdown', 0.3, 1);
+                    for (const x of [0.35, 0.4]) {
+                        at('pointermove', x, 1);
+                        await new Promise((resolve) => requestAnimationFrame(resolve));
+                    }
+                    at('pointermove', 0.5, 1);
+                    at('pointerup', 0.5, 0);
+                });
+                a = await h.waitForFinal(page, n, { what: 'after a move and a pointerup in one frame' });
+                const drag = sent.slice(from);
+                assert.equal(names(drag.slice(-1)), 'end', `a message after the interaction end: ${names(drag)}`);
+                assert.equal(Number(a.input), views().at(-1).seq, `the final frame is not of the drag's last camera: ${names(drag)}`);
+            });
+        } finally {
+            await context.close();
+        }
+    });
+
+    test('quick choices in the #dataset menu: the last one wins though an earlier description answers later', T, async () => {
+        let answered;
+        const slowAnswered = new Promise((resolve) => { answered = resolve; });
+        const setup = (page) => page.route('**/api/v1/datasets/labels725', async (route) => {
+            await new Promise((resolve) => setTimeout(resolve, 800));
+            await route.continue();
+            answered();
+        });
+        const { context, page } = await h.newPage(browser, `${server.url}#dataset=ct`, { server, setup });
+        try {
+            await h.withContext(page, server, async () => {
+                const n = await h.frameCount(page);
+                await page.selectOption('#dataset', 'labels725');
+                await page.selectOption('#dataset', 'oriented');
+                await within(slowAnswered, h.TIMEOUT, 'the labels725 description did not answer');
+                await h.waitForFinal(page, n, { what: 'after choosing labels725 then oriented' });
+                assert.equal(await page.inputValue('#dataset'), 'oriented', 'the slower, earlier choice won');
+                assert.match(await text(page, '#status-volume'), new RegExp(ORIENTED.dims.join('\\D+')));
+            });
+        } finally {
+            await context.close();
+        }
+    });
+
+    test('a link with malformed values opens a view: a camera the server refuses, a preset without its curves, an unknown method', T, async () => {
+        const camera = { position: [1e300, 0, 0], focalPoint: [0, 0, 0], viewUp: [0, 0, 1] };
+        const tf = { kind: 'scalar', preset: 'ct-soft-tissue' };
+        const hash = `#dataset=ct&camera=${encodeURIComponent(JSON.stringify(camera))}&tf=${encodeURIComponent(JSON.stringify(tf))}&method=bogus&settings=[1]`;
+        const { context, page } = await h.newPage(browser, server.url + hash, { server }); // waits for a final frame
+        try {
+            await h.withContext(page, server, async () => {
+                assert.match(await page.$eval('#message', (m) => m.textContent), /camera/, 'no word that the link\'s camera was not used');
+                assert.equal(await page.inputValue('#method'), 'split');
+                assert.equal(await page.inputValue('#tf-preset'), 'ct-soft-tissue');
+                const linked = await page.getAttribute('#tf-editor', 'data-points');
+                await h.selectAndSettle(page, '#tf-preset', 'ct-bone');
+                await h.selectAndSettle(page, '#tf-preset', 'ct-soft-tissue');
+                assert.equal(linked, await page.getAttribute('#tf-editor', 'data-points'), 'the link\'s preset shows another preset\'s curve');
+            });
+        } finally {
+            await context.close();
+        }
+    });
+
     test('the label table lists 725 labels, the search narrows them, clearing restores; hide all changes the picture', T, async () => {
         const names = labelNames();
         const count = (q) => names.filter((l) => l.name.toLowerCase().includes(q.toLowerCase())).length;
@@ -383,13 +515,24 @@ describe('svr viewer in headless Chromium', () => {
                     const dialogOpen = () => page.waitForFunction(() => document.querySelector('#token-dialog')?.open === true, null, { polling: 50, timeout: 15000 })
                         .catch(() => { throw new Error('#token-dialog did not open'); });
                     await dialogOpen();
-                    await page.fill('#token-input', 'wrong-token');
-                    await page.click('#token-submit');
-                    await page.waitForFunction(() => {
-                        const d = document.querySelector('#token-dialog'), m = document.querySelector('#message');
-                        const said = (d?.textContent || '') + ' ' + (m && !m.hidden ? m.textContent : '');
-                        return d?.open === true && /wrong|invalid|incorrect|refused|rejected|denied|not accepted|unauthori[sz]ed|401/i.test(said);
-                    }, null, { polling: 50, timeout: 15000 }).catch(() => { throw new Error('after a wrong token the dialog is not open again with a message saying so'); });
+                    // Esc closes a modal dialog; nothing works without the token, so it comes back.
+                    await page.evaluate(() => {
+                        window.__closes = 0;
+                        document.querySelector('#token-dialog').addEventListener('close', () => window.__closes++);
+                    });
+                    await page.keyboard.press('Escape');
+                    await page.waitForFunction(() => window.__closes >= 1 && document.querySelector('#token-dialog').open, null, { polling: 50, timeout: 5000 })
+                        .catch(() => { throw new Error('#token-dialog closed with Esc did not come back: the viewer waits on a dialog no one sees'); });
+                    for (const wrong of ['wrong-token', 'still-wrong']) {
+                        await page.fill('#token-input', wrong);
+                        await page.click('#token-submit');
+                        await page.waitForFunction(() => {
+                            const d = document.querySelector('#token-dialog'), m = document.querySelector('#message');
+                            const said = (d?.textContent || '') + ' ' + (m && !m.hidden ? m.textContent : '');
+                            return d?.open === true && document.querySelector('#token-input').value === '' &&
+                                /wrong|invalid|incorrect|refused|rejected|denied|not accepted|unauthori[sz]ed|401/i.test(said);
+                        }, null, { polling: 50, timeout: 15000 }).catch(() => { throw new Error(`after the wrong token "${wrong}" the dialog is not open again with a message saying so`); });
+                    }
                     assert.equal(await h.frameCount(page), 0, 'frames drawn with a wrong token');
                     await page.fill('#token-input', TOKEN);
                     await page.click('#token-submit');

@@ -151,16 +151,24 @@ export function volumeToPatient(directions, v) {
 
 export const PATIENT_DIRECTIONS = LPS;
 
-// A camera from untrusted JSON (a URL), or null: every field present, finite and sane.
+// A camera from untrusted JSON (a URL), or null: every field present, finite and one the server
+// takes. It checks in float32 (render/camera.cpp): a hello it refuses gets no ready, and the
+// viewer would wait on it at every reload of the link. Coordinates stay within 1e9 mm (kMaxX)
+// so their squares fit a float; the sine between viewUp and the view direction has a margin
+// over the server's 1e-4.
+const MAX_COORDINATE = 1e9;
 export function validCamera(c) {
-  const vec = (v) => Array.isArray(v) && v.length === 3 && v.every(Number.isFinite);
+  const vec = (v) => Array.isArray(v) && v.length === 3 &&
+                     v.every((x) => Number.isFinite(x) && Math.abs(x) <= MAX_COORDINATE);
   if (!c || !vec(c.position) || !vec(c.focalPoint) || !vec(c.viewUp)) return null;
-  if (length(sub(c.position, c.focalPoint)) <= 0 || length(c.viewUp) <= 0) return null;
-  if (length(cross(normalize(sub(c.focalPoint, c.position)), normalize(c.viewUp))) < 1e-6)
-    return null;
-  const angle = Number.isFinite(c.viewAngle) && c.viewAngle > 0 && c.viewAngle < 180
+  const [position, focalPoint, viewUp] = [c.position, c.focalPoint, c.viewUp].map((v) => v.map(Math.fround));
+  const dir = sub(focalPoint, position);
+  if (!(length(dir) >= 1e-6) || !(length(viewUp) >= 1e-6)) return null;
+  if (!(length(cross(normalize(dir), normalize(viewUp))) > 1e-3)) return null;
+  const angle = Number.isFinite(c.viewAngle) && Math.fround(c.viewAngle) > 0 && Math.fround(c.viewAngle) < 180
     ? c.viewAngle : 30;
-  const scaleOk = Number.isFinite(c.parallelScale) && c.parallelScale > 0;
+  const scaleOk = Number.isFinite(c.parallelScale) && Math.fround(c.parallelScale) > 0 &&
+                  c.parallelScale <= MAX_COORDINATE;
   return {
     position: c.position.slice(), focalPoint: c.focalPoint.slice(), viewUp: c.viewUp.slice(),
     viewAngle: angle, parallelProjection: c.parallelProjection === true,

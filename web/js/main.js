@@ -41,6 +41,9 @@ class Viewer {
     this.pendingView = null; // view fields waiting for the next animation frame
     this.frameScheduled = false;
     this.messageTimer = 0;
+    this.datasetTurn = 0;         // counts useDataset calls: the last one wins
+    this.streamTurn = 0;          // counts stream states other than "connecting"
+    this.refusedDatasets = new Set(); // refused by the server since the last ready
 
     this.frames = new FrameView($("view"), {
       onDrawn: (header, latency) => this.status.frame(header, latency),
@@ -48,7 +51,7 @@ class Viewer {
     });
     this.panel = new TransferFunctionPanel($("tf-root"), {
       onChange: (fields) => this.queueView(fields),
-      onInteraction: (state) => this.stream.sendInteraction(state),
+      onInteraction: (state) => this.interaction(state),
     });
     const wsUrl = `${location.protocol === "https:" ? "wss" : "ws"}://${location.host}/api/v1/stream`;
     this.stream = new Stream(wsUrl, () => this.hello(), {
@@ -58,12 +61,12 @@ class Viewer {
         this.frames.push(header, blob);
       },
       onText: (m) => this.onText(m),
-      onState: (s) => this.onStreamState(s),
+      onState: (s) => this.onStreamState(s).catch((e) => this.showMessage("error", `The stream failed: ${e.message}`)),
     });
     new CameraControls($("view"), {
       getCamera: () => this.camera,
       onCamera: (camera) => this.setCamera(camera),
-      onInteraction: (state) => this.stream.sendInteraction(state),
+      onInteraction: (state) => this.interaction(state),
       minDistance: () => 0.01 * length(this.description?.extent ?? [1, 1, 1]),
     });
     this.wireControls();
@@ -73,11 +76,11 @@ class Viewer {
 
   async start() {
     const { state, problems } = readUrlState();
+    if (state.camera !== undefined && !validCamera(state.camera)) problems.push("camera");
     if (problems.length)
       this.showMessage("warning", `The link's ${problems.join(", ")} could not be read; using defaults for it.`, 8000);
     this.datasets = await this.loadDatasets();
-    const select = $("dataset");
-    select.replaceChildren(...this.datasets.map((d) => new Option(d.title && d.title !== d.name ? `${d.name} (${d.title})` : d.name, d.name)));
+    this.showDatasets();
     if (this.datasets.length === 0) {
       this.status.setConnection("error", "no data");
       return this.showMessage("error", "The server has no datasets. Build one with `svr-preprocess build VOLUME -o DIR/NAME` and restart svr-server --data DIR.");
@@ -89,6 +92,11 @@ class Viewer {
     }
     await this.useDataset(name ?? this.datasets[0].name, name ? state : {});
     this.stream.start();
+  }
+
+  showDatasets() {
+    $("dataset").replaceChildren(...this.datasets.map((d) => new Option(d.title && d.title !== d.name ? `${d.name} (${d.title})` : d.name, d.name)));
+    $("dataset").value = this.dataset;
   }
 
   // The dataset list, asking for a token while the server refuses and retrying while it is down.
@@ -104,7 +112,8 @@ class Viewer {
         }
         const delay = Math.min(10000, 500 * 2 ** attempt);
         this.status.setConnection("disconnected");
-        this.showMessage("error", `${e.message} Retrying in ${Math.round(delay / 1000)} s.`);
+        // a connection message: the ready that follows the list hides it
+        this.showMessage("error", `${e.message} Retrying in ${Math.round(delay / 1000)} s.`, 0, true);
         await new Promise((resolve) => setTimeout(resolve, delay));
       }
     }
@@ -115,18 +124,32 @@ class Viewer {
     $("token-problem").textContent = problem;
     $("token-input").value = "";
     return new Promise((resolve) => {
+      let submitted = false;
       $("token-form").onsubmit = () => {
+        submitted = true;
         this.api.setToken($("token-input").value.trim());
         resolve();
+      };
+      // Esc closes a modal dialog whatever the page does; nothing can go on without the token,
+      // so the dialog comes back rather than leave the viewer waiting on one no one sees.
+      dialog.onclose = () => {
+        if (submitted || dialog.open) return;
+        $("token-problem").textContent = "The viewer cannot connect without the server's token.";
+        dialog.showModal();
       };
       if (!dialog.open) dialog.showModal();
     });
   }
 
   // Describes `name` and makes it the current dataset, taking what `state` gives (from a link)
-  // over the dataset's defaults.
+  // over the dataset's defaults. False when a later call came while this one was described
+  // (quick choices in the menu): the last one wins, whatever order the answers come in.
   async useDataset(name, state = {}) {
-    const description = await this.api.describe(name);
+    const turn = ++this.datasetTurn;
+    const description = await this.api.describe(name).catch((e) => {
+      if (turn === this.datasetTurn) throw e;
+    });
+    if (turn !== this.datasetTurn) return false;
     this.description = description;
     this.dataset = name;
     $("dataset").value = name;
@@ -139,6 +162,7 @@ class Viewer {
     if (typeof state.lighting === "boolean") this.lighting = state.lighting;
     $("lighting").checked = this.lighting;
     this.cameraChanged();
+    return true;
   }
 
   // ---- the view ----
@@ -188,16 +212,28 @@ class Viewer {
     this.frameScheduled = true;
     requestAnimationFrame(() => {
       this.frameScheduled = false;
-      const view = this.pendingView;
-      this.pendingView = null;
-      if (view) this.stream.send({ type: "view", view });
+      this.flushView();
     });
+  }
+
+  flushView() {
+    const view = this.pendingView;
+    this.pendingView = null;
+    if (view) this.stream.send({ type: "view", view });
+  }
+
+  // Interaction start and end go at once; the edit still waiting for its animation frame goes
+  // before an end (a pointerup often comes in the frame of the last move), so the server
+  // refines the view the user stopped at instead of starting over after stillDelayMs.
+  interaction(state) {
+    if (state === "end") this.flushView();
+    this.stream.sendInteraction(state);
   }
 
   // A one-off change (a button, a menu): its frame should refine at once, not after stillDelay.
   discreteChange(fields) {
     this.queueView(fields);
-    requestAnimationFrame(() => this.stream.sendInteraction("end"));
+    this.interaction("end");
   }
 
   // ---- controls ----
@@ -268,13 +304,15 @@ class Viewer {
 
   async switchDataset(name) {
     try {
-      await this.useDataset(name);
+      if (!(await this.useDataset(name))) return; // a later choice wins
     } catch (e) {
       $("dataset").value = this.dataset;
       return this.showMessage("error", `Cannot open ${name}: ${e.message}`, 8000);
     }
+    // The message carries the whole view; an edit still waiting was made on the old dataset.
+    this.pendingView = null;
     this.stream.send({ type: "dataset", dataset: name, view: this.currentView() });
-    requestAnimationFrame(() => this.stream.sendInteraction("end"));
+    this.stream.sendInteraction("end");
   }
 
   async screenshot() {
@@ -302,16 +340,13 @@ class Viewer {
 
   // ---- the stream's events ----
 
+  // A viewport that changed while the hello was on its way went after it (Stream.isOpen).
   onReady(message) {
+    this.refusedDatasets.clear();
     this.frames.resetSequence();
     this.frames.setMaxSide(message.limits?.maxImageSide ?? 4096);
     this.status.setVolume(message.volume);
     if (this.connectionMessage) this.hideMessage();
-    // The viewport may have changed while the hello was on its way.
-    const [width, height] = this.frames.viewport();
-    const size = message.view?.size;
-    if (size && (size[0] !== width || size[1] !== height))
-      this.stream.send({ type: "viewport", width, height });
   }
 
   onText(message) {
@@ -320,11 +355,14 @@ class Viewer {
   }
 
   async onStreamState(s) {
+    if (s.state !== "connecting") ++this.streamTurn;
+    const turn = this.streamTurn;
     if (s.state === "connecting" && s.attempt === 0) this.status.setConnection("connecting");
     if (s.state === "retrying") {
       this.status.setConnection("disconnected");
       const seconds = Math.max(1, Math.round(s.delayMs / 1000));
       const up = await this.api.healthy();
+      if (turn !== this.streamTurn) return; // connected (or closed again) while /healthz answered
       const text = up
         ? `The server refused the stream (too many sessions, or this page's origin is not allowed). Reconnecting in ${seconds} s (attempt ${s.attempt}).`
         : `Lost the connection to the server. Reconnecting in ${seconds} s (attempt ${s.attempt}); the view comes back as you left it.`;
@@ -337,10 +375,15 @@ class Viewer {
         return this.stream.restart();
       }
       if (/dataset/i.test(s.reason)) {
-        this.showMessage("error", `The server cannot open dataset "${this.dataset}" (${s.reason}); showing the first of its datasets.`, 10000);
+        // The server may have restarted with other data: the menu follows, and a dataset it
+        // refused is not asked for again (a listed but unreadable one would loop).
+        this.refusedDatasets.add(this.dataset);
         this.datasets = await this.loadDatasets();
-        if (this.datasets.length) {
-          await this.useDataset(this.datasets[0].name);
+        const next = this.datasets.find((d) => !this.refusedDatasets.has(d.name));
+        if (next) {
+          this.showMessage("error", `The server cannot open dataset "${this.dataset}" (${s.reason}); showing ${next.name}.`, 10000);
+          await this.useDataset(next.name);
+          this.showDatasets();
           return this.stream.restart();
         }
       }

@@ -22,6 +22,7 @@ export class Stream {
     this.attempt = 0;
     this.retryTimer = 0;
     this.stopped = true;
+    this.helloSent = false; // on this connection
   }
 
   start() {
@@ -46,8 +47,10 @@ export class Stream {
     this.start();
   }
 
+  // True once this connection's hello is sent: the server reads what follows after the hello, so
+  // an edit made while the ready is on its way is not lost (the hello was built before it).
   get isOpen() {
-    return this.ws !== null && this.ws.readyState === WebSocket.OPEN && this.ready;
+    return this.ws !== null && this.ws.readyState === WebSocket.OPEN && this.helloSent;
   }
 
   // Sends an input message; it gets the next seq and the client's time, which the frames that
@@ -66,7 +69,7 @@ export class Stream {
 
   open() {
     clearTimeout(this.retryTimer);
-    this.ready = false;
+    this.helloSent = false;
     this.handlers.onState({ state: "connecting", attempt: this.attempt });
     const ws = new WebSocket(this.url);
     ws.binaryType = "arraybuffer";
@@ -75,6 +78,7 @@ export class Stream {
       if (this.ws !== ws) return;
       const hello = { ...this.makeHello(), type: "hello", seq: ++this.seq, time: performance.now() };
       ws.send(JSON.stringify(hello));
+      this.helloSent = true;
     };
     ws.onmessage = (event) => {
       if (this.ws !== ws) return;
@@ -84,7 +88,7 @@ export class Stream {
     ws.onclose = (event) => {
       if (this.ws !== ws) return;
       this.ws = null;
-      this.ready = false;
+      this.helloSent = false;
       if (this.stopped) return;
       if (event.code === POLICY || event.code === TOO_BIG) {
         this.handlers.onState({ state: "refused", code: event.code, reason: event.reason });
@@ -113,7 +117,6 @@ export class Stream {
       return; // the server only sends JSON; a garbled message is not worth a crash
     }
     if (message.type === "ready") {
-      this.ready = true;
       this.attempt = 0;
       this.handlers.onState({ state: "open" });
       this.handlers.onReady(message);

@@ -226,6 +226,10 @@ export class LabelTable {
     row.classList.toggle("is-hidden", hidden);
     row.classList.toggle("is-edited", this.overrides.has(label.value));
     visible.checked = !hidden;
+    // a screen reader says which of the rows' like controls it is on
+    visible.setAttribute("aria-label", `Show ${label.name}`);
+    swatch.setAttribute("aria-label", `Colour of ${label.name}`);
+    opacity.setAttribute("aria-label", `Opacity of ${label.name}`);
     swatch.value = `#${hex(this.colorOf(label))}`;
     name.firstChild.textContent = label.name;
     name.lastChild.textContent = String(label.value);

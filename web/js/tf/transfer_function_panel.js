@@ -167,7 +167,8 @@ export class TransferFunctionPanel {
   setState(state) {
     const d = this.dataset;
     if (!d || !isObject(state) || state.kind !== d.kind) return;
-    if (d.presetNames.includes(state.preset)) this.preset = state.preset;
+    // the preset's own curves first, so what the state lacks is the named preset's, not the default's
+    if (d.presetNames.includes(state.preset) && state.preset !== this.preset) this.applyPreset(state.preset);
     if (d.kind === "label") this.table.setState(state);
     else {
       const window = numberPair(state.window);

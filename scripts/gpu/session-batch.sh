@@ -1,0 +1,34 @@
+#!/bin/bash
+# One device call for issues 9, 10 and 12 when time on the GPU is short (every step bounded so
+# the whole stays under ~500 s): the engine tests and cuda_test with the CUDA backend, sessions
+# on one renderer (session_bench), the load test's targets (svr-loadtest: 1×1080p q80, 8 and 32
+# sessions at 800×600, a sweep to 64), the small-pool render benchmark, JPEG on this CPU.
+# Binaries as in engine-and-server.sh plus svr-loadtest, in .gpu with this script.
+B=$(dirname "$0"); W=/tmp/wb; mkdir -p $W/data
+S=$OUT/summary.txt
+nvidia-smi -L | tee $S; date -u >> $S
+t() { echo "== $* $(date +%T)" >> $S; }
+t engine_test cuda
+SVR_TEST_BACKEND=cuda SVR_PROGRESS=0 timeout 60 $B/engine_test > $W/engine.txt 2>&1; tail -3 $W/engine.txt >> $S
+t cuda_test
+SVR_PROGRESS=0 timeout 60 $B/cuda_test > $W/cuda.txt 2>&1; tail -3 $W/cuda.txt >> $S
+grep -E "FAILED|Failure" $W/engine.txt $W/cuda.txt | head -20 >> $S
+t build ct
+timeout 40 $B/svr-preprocess build phantom:ct:512x512x400 -o $W/data/ct --quiet >> $S 2>&1
+t session_bench
+timeout 50 $B/session_bench --backend cuda --dataset $W/data/ct --size 1920x1080 --sessions 1,8,1,8 --frames 150 --views 16 > $OUT/session.txt 2>&1
+timeout 50 $B/session_bench --backend cuda --dataset $W/data/ct --size 800x600 --sessions 1,8,32,1,32 --frames 100 --views 16 >> $OUT/session.txt 2>&1
+t loadtest
+$B/svr-server --data $W/data --listen 127.0.0.1:18090 --backend cuda --rate-limit 0 --max-sessions 128 > $W/server.log 2>&1 &
+sleep 3
+L="$B/svr-loadtest ws://127.0.0.1:18090 --dataset ct"
+timeout 30 $L --sessions 1 --duration 10 --size 1920x1080 --settings '{"qualityInteractive": 80}' --out $W/lt1.json > $OUT/loadtest.txt 2>&1
+timeout 30 $L --sessions 8 --duration 10 --size 800x600 --out $W/lt8.json >> $OUT/loadtest.txt 2>&1
+timeout 30 $L --sessions 32 --duration 10 --size 800x600 --out $W/lt32.json >> $OUT/loadtest.txt 2>&1
+timeout 90 $L --sweep 1,2,4,8,16,32,64 --duration 5 --size 800x600 --out $OUT/lt-sweep.json >> $OUT/loadtest.txt 2>&1
+kill -TERM %1; wait; tail -3 $W/server.log >> $OUT/loadtest.txt
+t gpu_render_bench
+timeout 60 $B/gpu_render_bench --work $W/g --views 4 --repeats 5 --small-pool-mb 213 > $OUT/gpu_render_bench.txt 2>&1
+t jpeg
+timeout 25 $B/jpeg_bench --dataset $W/data/ct --reps 31 >> $OUT/session.txt 2>&1
+t done
