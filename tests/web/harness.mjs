@@ -7,7 +7,7 @@ import { tmpdir } from 'node:os';
 import { join, resolve, dirname } from 'node:path';
 import { fileURLToPath } from 'node:url';
 import { promisify } from 'node:util';
-import { writeOrientedNrrd, writeLabelNifti } from './volumes.mjs';
+import { MIRRORED, writeOrientedNrrd, writeLabelNifti } from './volumes.mjs';
 
 const here = dirname(fileURLToPath(import.meta.url));
 const repo = resolve(here, '..', '..');
@@ -57,7 +57,8 @@ export async function launchBrowser(chromium) {
 
 // ---------------------------------------------------------------- the data ---------------------
 
-// A temp dir with the data folder the servers serve: ct (phantom), oriented (NRRD), labels725 (NIfTI).
+// A temp dir with the data folder the servers serve: ct (phantom), oriented and mirrored (NRRD),
+// labels725 (NIfTI).
 export async function makeData() {
     const t = tools();
     const root = mkdtempSync(join(tmpdir(), 'svr-web-e2e-'));
@@ -65,6 +66,7 @@ export async function makeData() {
     mkdirSync(src);
     mkdirSync(data);
     writeOrientedNrrd(join(src, 'oriented.nrrd'));
+    writeOrientedNrrd(join(src, 'mirrored.nrrd'), MIRRORED);
     writeLabelNifti(join(src, 'labels725.nii'));
     const build = async (input, name) => {
         try {
@@ -78,6 +80,7 @@ export async function makeData() {
         await Promise.all([
             build('phantom:ct:96x96x72', 'ct'),
             build(join(src, 'oriented.nrrd'), 'oriented'),
+            build(join(src, 'mirrored.nrrd'), 'mirrored'),
             build(join(src, 'labels725.nii'), 'labels725'),
         ]);
     } catch (e) {

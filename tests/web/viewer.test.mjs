@@ -5,7 +5,7 @@ import assert from 'node:assert/strict';
 import { cpSync, readFileSync } from 'node:fs';
 import { join } from 'node:path';
 import * as h from './harness.mjs';
-import { ORIENTED, LABELS, labelNames } from './volumes.mjs';
+import { ORIENTED, MIRRORED, LABELS, labelNames } from './volumes.mjs';
 
 const chromium = await h.loadPlaywright(); // fails, never skips, when something is missing
 
@@ -152,11 +152,12 @@ describe('svr viewer in headless Chromium', () => {
         });
     });
 
-    test('the anatomical view buttons A P L R S I put the oriented phantom\'s blobs on the expected sides', T, async () => {
-        const desc = await server.api('/api/v1/datasets/oriented');
-        assert.deepEqual(desc.directions, ORIENTED.directions, 'directions of the oriented NRRD');
-        assert.deepEqual(desc.dims, ORIENTED.dims);
-        assert.deepEqual(desc.spacing, ORIENTED.spacing);
+    for (const [name, volume] of [['oriented', ORIENTED], ['mirrored', MIRRORED]])
+    test(`the anatomical view buttons A P L R S I put the ${name} phantom's blobs on the expected sides`, T, async () => {
+        const desc = await server.api(`/api/v1/datasets/${name}`);
+        assert.deepEqual(desc.directions, volume.directions, `directions of the ${name} NRRD`);
+        assert.deepEqual(desc.dims, volume.dims);
+        assert.deepEqual(desc.spacing, volume.spacing);
         // B: the bright blob (patient left, superior); M: the medium one (anterior). Signs of
         // B - M in the image (x to the right, y up) under the conventions of the views.
         const expected = {
@@ -167,7 +168,7 @@ describe('svr viewer in headless Chromium', () => {
             S: [-1, -1], // from above, anterior up: left on the left, M above B
             I: [+1, -1], // from below, anterior up: left on the right
         };
-        await withViewer('oriented', async (page) => {
+        await withViewer(name, async (page) => {
             await h.need(page, ...Object.keys(expected).map((v) => `#view-${v}`));
             const problems = [], seen = [];
             let firstClick = true;

@@ -24,8 +24,22 @@ export const ORIENTED = {
     medium: { centre: [32, 36, 15.5], radius: 10, value: 120 },
 };
 
-export function writeOrientedNrrd(path) {
-    const o = ORIENTED;
+// ---- mirrored: the same scene in a left-handed frame (det -1, as many NIfTI files are) ----
+//
+// Axis 0 points to patient Left instead of Right, so the bright blob (patient left) sits at high
+// axis 0. No camera turns a mirror image the right way round: a viewer that draws this frame
+// unmirrored shows every anatomical view left for right.
+export const MIRRORED = {
+    ...ORIENTED,
+    directions: [
+        [1, 0, 0], //  axis 0 -> patient Left
+        [0, 0, 1], //  axis 1 -> patient Superior
+        [0, 1, 0], //  axis 2 -> patient Posterior
+    ],
+    bright: { ...ORIENTED.bright, centre: [48, 54, 35] },
+};
+
+export function writeOrientedNrrd(path, o = ORIENTED) {
     const [nx, ny, nz] = o.dims;
     const data = Buffer.alloc(nx * ny * nz, o.background);
     const inside = (b, p) => Math.hypot(p[0] - b.centre[0], p[1] - b.centre[1], p[2] - b.centre[2]) <= b.radius;
@@ -40,7 +54,7 @@ export function writeOrientedNrrd(path) {
     const vec = (d, s) => `(${d.map((x) => x * s).join(',')})`;
     const header = [
         'NRRD0004',
-        '# svr viewer tests: axis 0 -> Right, axis 1 -> Superior, axis 2 -> Posterior',
+        `# svr viewer tests: index axes in LPS ${JSON.stringify(o.directions)}`,
         'type: uint8',
         'dimension: 3',
         'space: left-posterior-superior',

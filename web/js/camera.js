@@ -142,6 +142,14 @@ export function anatomicalView(c, key, description) {
   return next;
 }
 
+// True when the scanner frame is left-handed (det(directions) < 0): the volume frame's picture
+// is then the patient's mirror image (FrameView.setMirrored).
+export function isMirrored(directions) {
+  const ok = Array.isArray(directions) && directions.length === 3 &&
+             directions.every((r) => Array.isArray(r) && r.length === 3 && r.every(Number.isFinite));
+  return ok && dot(directions[0], cross(directions[1], directions[2])) < 0;
+}
+
 // The letter of the patient direction closest to a volume-frame direction (for the marker).
 export function volumeToPatient(directions, v) {
   const ok = Array.isArray(directions) && directions.length === 3;

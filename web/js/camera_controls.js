@@ -9,12 +9,15 @@ const WHEEL_END_MS = 250; // a wheel "interaction" ends this long after the last
 
 export class CameraControls {
   // getCamera() → the current camera; onCamera(camera); onInteraction("start" | "end").
-  constructor(canvas, { getCamera, onCamera, onInteraction, minDistance }) {
+  // mirrored() → true while the picture is drawn flipped left-right (FrameView.setMirrored): the
+  // horizontal motion flips too, so the volume still follows the pointer.
+  constructor(canvas, { getCamera, onCamera, onInteraction, minDistance, mirrored = () => false }) {
     this.canvas = canvas;
     this.getCamera = getCamera;
     this.onCamera = onCamera;
     this.onInteraction = onInteraction;
     this.minDistance = minDistance;
+    this.mirrored = mirrored;
     this.pointers = new Map(); // pointerId → {x, y}
     this.mode = null;          // "orbit" | "pan" | "touch"
     this.active = false;
@@ -64,7 +67,7 @@ export class CameraControls {
   move(e) {
     const last = this.pointers.get(e.pointerId);
     if (!last) return;
-    const dx = e.clientX - last.x, dy = e.clientY - last.y;
+    const dx = (e.clientX - last.x) * (this.mirrored() ? -1 : 1), dy = e.clientY - last.y;
     last.x = e.clientX;
     last.y = e.clientY;
     if (dx === 0 && dy === 0) return;
@@ -76,7 +79,8 @@ export class CameraControls {
     if (this.pointers.size === 1) return this.onCamera(orbit(camera, dx, dy, h));
     if (this.pointers.size === 2 && this.pinch) {
       const now = this.pinchState();
-      let next = pan(camera, now.cx - this.pinch.cx, now.cy - this.pinch.cy, h);
+      const sx = this.mirrored() ? -1 : 1;
+      let next = pan(camera, sx * (now.cx - this.pinch.cx), now.cy - this.pinch.cy, h);
       if (this.pinch.spread > 0 && now.spread > 0)
         next = dolly(next, now.spread / this.pinch.spread, this.minDistance());
       this.pinch = now;

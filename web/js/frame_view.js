@@ -22,6 +22,7 @@ export class FrameView {
     this.decoding = false;
     this.pending = null;     // the newest frame waiting for the decoder
     this.image = null;       // the last bitmap, redrawn when the canvas is resized
+    this.mirrored = false;   // drawn flipped left-right (a left-handed scanner frame)
     this.size = [0, 0];
     new ResizeObserver(() => this.measure()).observe(canvas);
     window.addEventListener("resize", () => this.measure());
@@ -106,8 +107,22 @@ export class FrameView {
   }
 
   // Interactive frames at a resolution scale below 1 are smaller than the canvas: scaled up.
+  // A left-handed scanner frame is drawn mirrored (see setMirrored).
   paint(bitmap) {
-    this.context.imageSmoothingEnabled = true;
-    this.context.drawImage(bitmap, 0, 0, this.canvas.width, this.canvas.height);
+    const g = this.context;
+    g.imageSmoothingEnabled = true;
+    if (this.mirrored) g.setTransform(-1, 0, 0, 1, this.canvas.width, 0);
+    g.drawImage(bitmap, 0, 0, this.canvas.width, this.canvas.height);
+    g.setTransform(1, 0, 0, 1, 0, 0);
+  }
+
+  // The server renders in the volume's own (right-handed) frame; when the scanner frame is
+  // left-handed (directions with determinant < 0, as many NIfTI files are) that picture is the
+  // patient's mirror image, and no camera turns it round: the frame is drawn flipped left-right
+  // instead, and the camera controls flip their horizontal motion to match.
+  setMirrored(mirrored) {
+    if (this.mirrored === mirrored) return;
+    this.mirrored = mirrored;
+    if (this.image) this.paint(this.image);
   }
 }

@@ -3,7 +3,7 @@
 // the URL, and every (re)connection's hello carries the whole of it.
 
 import { Api, ApiError } from "./api.js";
-import { anatomicalView, copyCamera, length, validCamera } from "./camera.js";
+import { anatomicalView, copyCamera, isMirrored, length, validCamera } from "./camera.js";
 import { CameraControls } from "./camera_controls.js";
 import { FrameView } from "./frame_view.js";
 import { drawOrientationMarker } from "./orientation_marker.js";
@@ -26,6 +26,20 @@ const SETTINGS = {
 };
 const METHODS = ["split", "nearest", "linear"];
 const UNLIT = { ambient: 1, diffuse: 0, specular: 0, shininess: 1 };
+
+// A PNG flipped left-right, still lossless (the picture of a left-handed scanner frame as shown).
+async function mirroredPng(blob) {
+  const bitmap = await createImageBitmap(blob);
+  const canvas = document.createElement("canvas");
+  canvas.width = bitmap.width;
+  canvas.height = bitmap.height;
+  const g = canvas.getContext("2d");
+  g.setTransform(-1, 0, 0, 1, bitmap.width, 0);
+  g.drawImage(bitmap, 0, 0);
+  bitmap.close();
+  return new Promise((resolve, reject) =>
+    canvas.toBlob((b) => (b ? resolve(b) : reject(new Error("the PNG could not be flipped"))), "image/png"));
+}
 
 class Viewer {
   constructor() {
@@ -68,6 +82,7 @@ class Viewer {
       onCamera: (camera) => this.setCamera(camera),
       onInteraction: (state) => this.interaction(state),
       minDistance: () => 0.01 * length(this.description?.extent ?? [1, 1, 1]),
+      mirrored: () => this.frames.mirrored,
     });
     this.wireControls();
   }
@@ -152,6 +167,7 @@ class Viewer {
     if (turn !== this.datasetTurn) return false;
     this.description = description;
     this.dataset = name;
+    this.frames.setMirrored(isMirrored(description.directions));
     $("dataset").value = name;
     this.panel.setDataset(description);
     if (state.tf) this.panel.setState(state.tf);
@@ -200,7 +216,8 @@ class Viewer {
   }
 
   cameraChanged() {
-    drawOrientationMarker($("orientation"), this.camera, this.description?.directions);
+    drawOrientationMarker($("orientation"), this.camera, this.description?.directions,
+                          this.frames.mirrored);
     writeUrlState(() => this.urlState());
   }
 
@@ -320,10 +337,11 @@ class Viewer {
     button.disabled = true;
     try {
       const [width, height] = this.frames.viewport();
-      const png = await this.api.renderPng({
+      let png = await this.api.renderPng({
         dataset: this.dataset, ...this.currentView(), size: [width, height],
         tolerance: this.settings.tauStill,
       });
+      if (this.frames.mirrored) png = await mirroredPng(png); // as it is shown
       const link = document.createElement("a");
       link.href = URL.createObjectURL(png);
       link.download = `svr-${this.dataset}-${new Date().toISOString().replace(/[:.]/g, "-")}.png`;

@@ -10,7 +10,8 @@ const AXES = [
   { end: "S", opposite: "I", colour: "#4ea1ff" },
 ];
 
-export function drawOrientationMarker(canvas, camera, directions) {
+// mirrored: the picture is drawn flipped left-right (a left-handed scanner frame), so is the marker.
+export function drawOrientationMarker(canvas, camera, directions, mirrored = false) {
   const dpr = window.devicePixelRatio || 1;
   const size = canvas.clientWidth || 84;
   if (canvas.width !== Math.round(size * dpr)) {
@@ -26,7 +27,7 @@ export function drawOrientationMarker(canvas, camera, directions) {
   const ends = [];
   for (const axis of AXES) {
     const v = patientToVolume(directions, PATIENT_DIRECTIONS[axis.end]);
-    const x = dot(v, right), y = -dot(v, up), depth = dot(v, dir);
+    const x = dot(v, right) * (mirrored ? -1 : 1), y = -dot(v, up), depth = dot(v, dir);
     ends.push({ ...axis, x, y, depth, letter: axis.end, strong: true });
     ends.push({ ...axis, x: -x, y: -y, depth: -depth, letter: axis.opposite, strong: false });
   }
