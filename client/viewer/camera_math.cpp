@@ -140,8 +140,8 @@ double wheelFactor(double pixels) {
     return std::exp(-pixels * 0.002);
 }
 
-Vec3d patientToVolume(const nlohmann::json& directions, const Vec3d& lps) {
-    double d[3][3] = {{1, 0, 0}, {0, 1, 0}, {0, 0, 1}};
+// The 3×3 `directions` rows into d; false (d untouched past the first bad entry) when malformed.
+static bool readDirections(const nlohmann::json& directions, double d[3][3]) {
     bool ok = directions.is_array() && directions.size() == 3;
     for (std::size_t i = 0; ok && i < 3; ++i) {
         ok = directions[i].is_array() && directions[i].size() == 3;
@@ -150,7 +150,20 @@ Vec3d patientToVolume(const nlohmann::json& directions, const Vec3d& lps) {
             if (ok) d[i][k] = directions[i][k].get<double>();
         }
     }
-    if (!ok) return normalize(lps);
+    return ok;
+}
+
+bool isMirrored(const nlohmann::json& directions) {
+    double d[3][3];
+    if (!readDirections(directions, d)) return false;
+    const Vec3d r0{d[0][0], d[0][1], d[0][2]}, r1{d[1][0], d[1][1], d[1][2]},
+        r2{d[2][0], d[2][1], d[2][2]};
+    return dot(r0, cross(r1, r2)) < 0;
+}
+
+Vec3d patientToVolume(const nlohmann::json& directions, const Vec3d& lps) {
+    double d[3][3] = {{1, 0, 0}, {0, 1, 0}, {0, 0, 1}};
+    if (!readDirections(directions, d)) return normalize(lps);
     // Solve Dᵀ v = w: the columns of (Dᵀ)⁻¹ are cross products of Dᵀ's rows over the determinant;
     // Dᵀ's rows are D's columns.
     const Vec3d c0{d[0][0], d[1][0], d[2][0]}, c1{d[0][1], d[1][1], d[2][1]},

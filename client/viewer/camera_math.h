@@ -36,6 +36,11 @@ ViewCamera dolly(const ViewCamera& c, double factor, double minDistance);
 // deltaY), as the viewer's exp(-pixels * 0.002).
 double wheelFactor(double pixels);
 
+// True when the scanner frame is left-handed (det(directions) < 0, as many NIfTI files are): the
+// server's picture of the volume frame is then the patient's mirror image, so the window shows it
+// flipped left-right and the controls flip their horizontal motion (as the browser viewer does).
+bool isMirrored(const nlohmann::json& directions);
+
 // A patient direction (LPS) in the volume frame: row i of `directions` is the LPS direction of
 // volume axis i, so v = (Dᵀ)⁻¹ w; a missing or singular matrix is the identity.
 Vec3d patientToVolume(const nlohmann::json& directions, const Vec3d& lps);

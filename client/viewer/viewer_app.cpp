@@ -9,6 +9,7 @@
 
 #include "client/core/stream_frame.h"
 #include "client/viewer/camera_controls.h"
+#include "client/viewer/camera_math.h"
 #include "client/viewer/dataset_description.h"
 #include "client/viewer/frame_decoder.h"
 #include "client/viewer/status_line.h"
@@ -123,7 +124,7 @@ private:
             if (!mControls.active()) mWindow.captureMouse(false);
             return;
         case Type::MouseMove:
-            mControls.mouseMove(e.dx, e.dy, mWindow.windowPoints().height);
+            mControls.mouseMove(mMirrored ? -e.dx : e.dx, e.dy, mWindow.windowPoints().height);
             return;
         case Type::Wheel:
             mControls.wheel(e.wheelPixels, StreamConnection::nowMs());
@@ -188,7 +189,11 @@ private:
         if (mDescription.valid() &&
             mDescription.wait_for(std::chrono::seconds(0)) == std::future_status::ready) {
             try {
-                mState.setDescription(mDescription.get());
+                const json description = mDescription.get();
+                mState.setDescription(description);
+                mMirrored = isMirrored(description.value("directions", json()));
+                mWindow.setMirrored(mMirrored);
+                mRedraw = true;
             } catch (const std::exception& e) {
                 std::fprintf(stderr, "svr-client: %s (presets and anatomical views are off)\n",
                              e.what());
@@ -277,6 +282,7 @@ private:
     StreamConnection mConnection;
     CameraControls mControls;
     std::future<json> mDescription;
+    bool mMirrored = false; // a left-handed scanner frame: shown flipped, motion flipped too
     json mShown = json::object();
     bool mQuit = false, mRedraw = true, mCameraDirty = false, mScreenshotDone = false;
     int mExit = 0;

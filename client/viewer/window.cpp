@@ -123,7 +123,8 @@ void Window::draw() {
     if (mFrame) {
         const Rect r = letterbox(mFrameSize, out);
         const SDL_Rect dst{r.x, r.y, r.width, r.height};
-        SDL_RenderCopy(mRenderer, mFrame, nullptr, &dst);
+        SDL_RenderCopyEx(mRenderer, mFrame, nullptr, &dst, 0.0, nullptr,
+                         mMirrored ? SDL_FLIP_HORIZONTAL : SDL_FLIP_NONE);
     }
     if (mOverlay) {
         const SDL_Rect dst{0, out.height - mOverlaySize.height, mOverlaySize.width,

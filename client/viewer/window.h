@@ -46,6 +46,7 @@ public:
     void setTitle(const std::string& title);
     void setFrame(const Image8& frame); // uploads the newest frame
     void setOverlay(const Image8& bar); // the status bar, drawn at the bottom, full width
+    void setMirrored(bool mirrored) { mMirrored = mirrored; } // frames drawn flipped left-right
     bool hasFrame() const { return mFrameSize.width > 0; }
     Size frameSize() const { return mFrameSize; }
 
@@ -68,6 +69,7 @@ private:
     SDL_Texture* mFrame = nullptr;
     SDL_Texture* mOverlay = nullptr;
     Size mFrameSize, mOverlaySize;
+    bool mMirrored = false;
     std::uint32_t mWakeEvent = 0;
 };
 

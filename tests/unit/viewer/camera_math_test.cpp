@@ -69,6 +69,15 @@ TEST(CameraMath, WheelDollyMatchesTheBrowserViewer) {
     expectNear(dolly(ortho, 2, 1).position, ortho.position);
 }
 
+TEST(CameraMath, LeftHandedScannerFramesAreMirrored) {
+    EXPECT_FALSE(isMirrored(nlohmann::json::parse("[[1,0,0],[0,1,0],[0,0,1]]")));
+    EXPECT_FALSE(isMirrored(nlohmann::json::parse("[[-1,0,0],[0,-1,0],[0,0,1]]"))); // a rotation
+    EXPECT_TRUE(isMirrored(nlohmann::json::parse("[[1,0,0],[0,-1,0],[0,0,1]]")));   // MNI-style NIfTI
+    EXPECT_TRUE(isMirrored(nlohmann::json::parse("[[1,0,0],[0,0,1],[0,1,0]]")));
+    EXPECT_FALSE(isMirrored(nlohmann::json::parse("\"none\"")));                  // malformed: as is
+    EXPECT_FALSE(isMirrored(nlohmann::json::parse("[[1,0,0],[0,1,0]]")));
+}
+
 TEST(CameraMath, AnatomicalViewsFollowTheLpsDirections) {
     const nlohmann::json flipped{{"extent", {200, 180, 150}},
                                  {"directions", {{-1, 0, 0}, {0, -1, 0}, {0, 0, 1}}}};
