@@ -1,9 +1,14 @@
 #!/bin/bash
-# One device call for issues 9, 10 and 12 when time on the GPU is short (every step bounded so
-# the whole stays under ~500 s): the engine tests and cuda_test with the CUDA backend, sessions
-# on one renderer (session_bench), the load test's targets (svr-loadtest: 1×1080p q80, 8 and 32
-# sessions at 800×600, a sweep to 64), the small-pool render benchmark, JPEG on this CPU.
-# Binaries as in engine-and-server.sh plus svr-loadtest, in .gpu with this script.
+# The GPU batch for issues 9, 10 and 12, one device call (every step bounded; the whole stays
+# under ~550 s of the 600 s a call may take), the most needed first: the engine tests and
+# cuda_test with the CUDA backend, sessions on one renderer (session_bench), the load test's
+# targets (svr-loadtest: 1×1080p q80, 8 and 32 sessions at 800×600, a sweep to 64), the
+# small-pool render benchmark (cold start, decoded size), JPEG on this CPU, memcheck. Build and
+# fill .gpu first, then run through the device tool with .gpu carried:
+#   cmake --preset gpu && cmake --build build-gpu -j2 --target svr-server svr-preprocess \
+#       svr-loadtest cuda_test engine_test session_bench gpu_render_bench jpeg_bench
+#   mkdir -p .gpu && cp build-gpu/bin/{svr-server,svr-preprocess,svr-loadtest,cuda_test,engine_test,session_bench,gpu_render_bench,jpeg_bench} .gpu/
+#   strip .gpu/*; cp scripts/gpu/session-batch.sh .gpu/        (then: bash .gpu/session-batch.sh)
 B=$(dirname "$0"); W=/tmp/wb; mkdir -p $W/data
 S=$OUT/summary.txt
 nvidia-smi -L | tee $S; date -u >> $S
@@ -25,10 +30,12 @@ L="$B/svr-loadtest ws://127.0.0.1:18090 --dataset ct"
 timeout 30 $L --sessions 1 --duration 10 --size 1920x1080 --settings '{"qualityInteractive": 80}' --out $W/lt1.json > $OUT/loadtest.txt 2>&1
 timeout 30 $L --sessions 8 --duration 10 --size 800x600 --out $W/lt8.json >> $OUT/loadtest.txt 2>&1
 timeout 30 $L --sessions 32 --duration 10 --size 800x600 --out $W/lt32.json >> $OUT/loadtest.txt 2>&1
-timeout 90 $L --sweep 1,2,4,8,16,32,64 --duration 5 --size 800x600 --out $OUT/lt-sweep.json >> $OUT/loadtest.txt 2>&1
+timeout 80 $L --sweep 1,2,4,8,16,32,64 --duration 4 --size 800x600 --out $OUT/lt-sweep.json >> $OUT/loadtest.txt 2>&1
 kill -TERM %1; wait; tail -3 $W/server.log >> $OUT/loadtest.txt
 t gpu_render_bench
 timeout 60 $B/gpu_render_bench --work $W/g --views 4 --repeats 5 --small-pool-mb 213 > $OUT/gpu_render_bench.txt 2>&1
 t jpeg
 timeout 25 $B/jpeg_bench --dataset $W/data/ct --reps 31 >> $OUT/session.txt 2>&1
+t memcheck
+SVR_TEST_BACKEND=cuda SVR_PROGRESS=0 timeout 50 compute-sanitizer --tool memcheck $B/engine_test --gtest_filter='Output.*:Cancel.A*:BrokenBrick.*' > $W/memcheck.txt 2>&1; tail -4 $W/memcheck.txt >> $S
 t done
