@@ -70,6 +70,29 @@ void checkCommon(int bursts, int steps, double stepMs, double stillMs) {
         throw Error("camera path: step and still times must be finite and >= 0");
 }
 
+// The timing both generators share: `bursts` bursts of `steps` camera steps `stepMs` apart,
+// "start" with the first, "end" right after the last (as a viewer sends it on pointer up), then
+// `stillMs` without input; a last step with neither view nor interaction marks the end of the
+// last still period. cameraAt(burst, step) gives each step's camera.
+template <class CameraAt>
+CameraPath burstPath(int bursts, int steps, double stepMs, double stillMs, CameraAt cameraAt) {
+    CameraPath path;
+    double t = 0;
+    for (int b = 0; b < bursts; ++b) {
+        for (int i = 0; i < steps; ++i) {
+            PathStep s;
+            s.timeMs = t + double(i) * stepMs;
+            s.view = json{{"camera", cameraAt(b, i)}};
+            if (i == 0) s.interaction = "start";
+            path.steps.push_back(std::move(s));
+        }
+        path.steps.push_back({path.steps.back().timeMs, std::nullopt, "end"});
+        t = path.steps.back().timeMs + stillMs;
+    }
+    path.steps.push_back({t, std::nullopt, std::nullopt});
+    return path;
+}
+
 } // namespace
 
 std::size_t CameraPath::viewCount() const {
@@ -167,28 +190,12 @@ CameraPath orbitPath(const DatasetFrame& frame, const OrbitOptions& o) {
     const V3 position = vec(frame.camera, "position", "camera path");
     const V3 focal = vec(frame.camera, "focalPoint", "camera path");
     const V3 axis = normalised(vec(frame.camera, "viewUp", "camera path"));
-    CameraPath path;
-    double t = 0;
     const double stepAngle = o.degreesPerBurst * M_PI / 180.0 / double(o.stepsPerBurst);
-    int step = 0;
-    for (int b = 0; b < o.bursts; ++b) {
-        for (int i = 0; i < o.stepsPerBurst; ++i, ++step) {
-            const double angle = stepAngle * double(step + 1);
-            PathStep s;
-            s.timeMs = t + double(i) * o.stepMs;
-            s.view =
-                json{{"camera", cameraJson(frame.camera, rotateAbout(position, centre, axis, angle),
-                                           rotateAbout(focal, centre, axis, angle))}};
-            if (i == 0) s.interaction = "start";
-            path.steps.push_back(std::move(s));
-        }
-        // "end" right after the last move, as a viewer sends it on pointer up.
-        path.steps.push_back({path.steps.back().timeMs, std::nullopt, "end"});
-        t = path.steps.back().timeMs + o.stillMs;
-    }
-    // The last still period: a step with neither view nor interaction marks its end.
-    path.steps.push_back({t, std::nullopt, std::nullopt});
-    return path;
+    return burstPath(o.bursts, o.stepsPerBurst, o.stepMs, o.stillMs, [&](int b, int i) {
+        const double angle = stepAngle * double(b * o.stepsPerBurst + i + 1);
+        return cameraJson(frame.camera, rotateAbout(position, centre, axis, angle),
+                          rotateAbout(focal, centre, axis, angle));
+    });
 }
 
 CameraPath zoomPanPath(const DatasetFrame& frame, const ZoomPanOptions& o) {
@@ -202,34 +209,27 @@ CameraPath zoomPanPath(const DatasetFrame& frame, const ZoomPanOptions& o) {
     const V3 right = normalised(cross(sub(focal, position), up));
     const double extent = std::sqrt(dot(frame.extent, frame.extent));
     const V3 panBy = scale(right, o.panFraction * extent);
-    CameraPath path;
-    double t = 0, zoom = 1, pan = 0; // zoom: fraction of the distance; pan: fraction of panBy
-    for (int b = 0; b < o.bursts; ++b) {
-        // In four phases: zoom in, pan right, zoom out, pan back.
-        const int phase = b % 4;
-        const double zoomFrom = zoom, panFrom = pan;
-        const double zoomTo = phase == 0 ? o.zoomFactor : phase == 2 ? 1.0 : zoom;
-        const double panTo = phase == 1 ? 1.0 : phase == 3 ? 0.0 : pan;
-        for (int i = 0; i < o.stepsPerBurst; ++i) {
-            const double u = ease(double(i + 1) / double(o.stepsPerBurst));
-            zoom = zoomFrom + (zoomTo - zoomFrom) * u;
-            pan = panFrom + (panTo - panFrom) * u;
-            const V3 f = add(focal, scale(panBy, pan));
-            const V3 p = add(f, scale(sub(position, focal), zoom));
-            json camera = cameraJson(frame.camera, p, f);
-            if (camera.value("parallelProjection", false) && camera.contains("parallelScale"))
-                camera["parallelScale"] = camera["parallelScale"].get<double>() * zoom;
-            PathStep s;
-            s.timeMs = t + double(i) * o.stepMs;
-            s.view = json{{"camera", camera}};
-            if (i == 0) s.interaction = "start";
-            path.steps.push_back(std::move(s));
+    // In four phases, one a burst: zoom in, pan right, zoom out, pan back. zoom: fraction of the
+    // distance; pan: fraction of panBy; each burst eases from where the last one ended.
+    double zoom = 1, pan = 0, zoomFrom = 1, panFrom = 0, zoomTo = 1, panTo = 0;
+    return burstPath(o.bursts, o.stepsPerBurst, o.stepMs, o.stillMs, [&](int b, int i) {
+        if (i == 0) {
+            const int phase = b % 4;
+            zoomFrom = zoom;
+            panFrom = pan;
+            zoomTo = phase == 0 ? o.zoomFactor : phase == 2 ? 1.0 : zoom;
+            panTo = phase == 1 ? 1.0 : phase == 3 ? 0.0 : pan;
         }
-        path.steps.push_back({path.steps.back().timeMs, std::nullopt, "end"});
-        t = path.steps.back().timeMs + o.stillMs;
-    }
-    path.steps.push_back({t, std::nullopt, std::nullopt});
-    return path;
+        const double u = ease(double(i + 1) / double(o.stepsPerBurst));
+        zoom = zoomFrom + (zoomTo - zoomFrom) * u;
+        pan = panFrom + (panTo - panFrom) * u;
+        const V3 f = add(focal, scale(panBy, pan));
+        const V3 p = add(f, scale(sub(position, focal), zoom));
+        json camera = cameraJson(frame.camera, p, f);
+        if (camera.value("parallelProjection", false) && camera.contains("parallelScale"))
+            camera["parallelScale"] = camera["parallelScale"].get<double>() * zoom;
+        return camera;
+    });
 }
 
 } // namespace svr::client
