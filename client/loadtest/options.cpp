@@ -5,6 +5,7 @@
 
 #include <boost/asio/ip/address.hpp>
 
+#include "client/core/host_port.h"
 #include "core/args.h"
 
 namespace svr::loadtest {
@@ -45,8 +46,7 @@ Exit: 0 the report was written, 1 the run failed, 2 bad options.
 }
 
 std::string Target::hostHeader() const {
-    const bool v6 = host.find(':') != std::string::npos;
-    return (v6 ? "[" + host + "]" : host) + ":" + std::to_string(port);
+    return client::hostHeader(host, port);
 }
 
 bool isLoopbackHost(const std::string& host) {
@@ -73,32 +73,12 @@ Target parseTarget(const std::string& url) {
             throw UsageError("the target '" + url + "': give the server's root, not a path");
         rest = rest.substr(0, slash);
     }
-    std::string port;
-    if (!rest.empty() && rest[0] == '[') {
-        const auto close = rest.find(']');
-        if (close == std::string::npos)
-            throw UsageError("the target '" + url + "': unclosed [ in the host");
-        t.host = rest.substr(1, close - 1);
-        if (close + 1 < rest.size()) {
-            if (rest[close + 1] != ':')
-                throw UsageError("the target '" + url + "': expected :PORT after ]");
-            port = rest.substr(close + 2);
-        }
-    } else {
-        const auto colon = rest.rfind(':');
-        t.host = rest.substr(0, colon);
-        if (colon != std::string::npos) port = rest.substr(colon + 1);
-    }
-    if (t.host.empty()) throw UsageError("the target '" + url + "' has no host");
-    if (!port.empty()) {
-        std::int64_t p = 0;
-        try {
-            p = parseInteger(port, "the target's port");
-        } catch (const Error& e) {
-            throw UsageError(e.what());
-        }
-        if (p < 1 || p > 65535) throw UsageError("the target's port must be 1..65535");
-        t.port = (unsigned short)p;
+    try {
+        const client::HostPort hp = client::parseAuthority(rest, url);
+        t.host = hp.host;
+        if (hp.port) t.port = *hp.port;
+    } catch (const Error& e) {
+        throw UsageError(e.what());
     }
     t.loopback = isLoopbackHost(t.host);
     return t;

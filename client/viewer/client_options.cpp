@@ -1,5 +1,7 @@
 #include "client/viewer/client_options.h"
 
+#include "client/core/host_port.h"
+
 #include "core/args.h"
 #include "core/error.h"
 
@@ -32,26 +34,9 @@ ServerAddress parseServerUrl(const std::string& url) {
     std::string path = slash == std::string::npos ? "" : rest.substr(slash);
     std::string authority = rest.substr(0, slash);
     if (authority.empty()) throw Error("'" + url + "': no host (ws://HOST:PORT)");
-    std::string portText;
-    if (authority[0] == '[') { // [::1]:8080
-        const auto close = authority.find(']');
-        if (close == std::string::npos) throw Error("'" + url + "': unclosed '[' in the host");
-        a.host = authority.substr(1, close - 1);
-        if (close + 1 < authority.size()) {
-            if (authority[close + 1] != ':') throw Error("'" + url + "': expected ':' after ']'");
-            portText = authority.substr(close + 2);
-        }
-    } else {
-        const auto colon = authority.rfind(':');
-        a.host = authority.substr(0, colon);
-        if (colon != std::string::npos) portText = authority.substr(colon + 1);
-    }
-    if (a.host.empty()) throw Error("'" + url + "': no host (ws://HOST:PORT)");
-    if (!portText.empty() || authority.back() == ':') {
-        const std::int64_t port = parseInteger(portText, "'" + url + "' port");
-        if (port < 1 || port > 65535) throw Error("'" + url + "': the port must be 1..65535");
-        a.port = (unsigned short)port;
-    }
+    const HostPort hp = parseAuthority(authority, url);
+    a.host = hp.host;
+    if (hp.port) a.port = *hp.port;
     // The stream's path, or nothing: a prefix before /api/v1/stream is a reverse proxy's.
     const std::string stream = "/api/v1/stream";
     while (!path.empty() && path.back() == '/')
@@ -63,6 +48,10 @@ ServerAddress parseServerUrl(const std::string& url) {
         throw Error("'" + url + "': no query or fragment in the URL (the token goes in --token)");
     a.prefix = path;
     return a;
+}
+
+std::string ServerAddress::hostHeader() const {
+    return client::hostHeader(host, port);
 }
 
 namespace {

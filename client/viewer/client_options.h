@@ -13,7 +13,7 @@ struct ServerAddress {
     unsigned short port = 80;
     std::string prefix; // "" or "/svr": before /api/v1 (a reverse proxy's)
     std::string streamPath() const { return prefix + "/api/v1/stream"; }
-    std::string hostHeader() const { return host + ":" + std::to_string(port); }
+    std::string hostHeader() const; // "host:port", IPv6 bracketed
 };
 
 // Throws svr::Error for anything but ws:// URLs (wss needs TLS, which svr-client does not do).

@@ -1,7 +1,7 @@
 # The clients' core (camera paths, frame parsing, sample summaries, the bitmap font) and
 # svr-loadtest end to end against the real svr-server on loopback (the server tests' fixture).
 svr_test(client_test
-    SOURCES camera_path_test.cpp latency_stats_test.cpp loadtest_test.cpp stream_frame_test.cpp
+    SOURCES camera_path_test.cpp host_port_test.cpp latency_stats_test.cpp loadtest_test.cpp stream_frame_test.cpp
             text_test.cpp
     LIBS svr::client_core svr::image svr::render svr::server svr::builder svr::phantoms
          svr::dep_boost nlohmann_json::nlohmann_json)
