@@ -112,11 +112,14 @@ function invert3(m) {
   return [[r0[0], r1[0], r2[0]], [r0[1], r1[1], r2[1]], [r0[2], r1[2], r2[2]]];
 }
 
+// Three rows of three finite numbers (the description's `directions`, or whatever a server sent).
+const validDirections = (d) => Array.isArray(d) && d.length === 3 &&
+  d.every((r) => Array.isArray(r) && r.length === 3 && r.every(Number.isFinite));
+
 // A patient direction (LPS) in the volume frame. Row i of `directions` is the LPS direction of
 // volume axis i, so w = Σ v_i d_i and v = (Dᵀ)⁻¹ w; a missing or singular matrix is the identity.
 export function patientToVolume(directions, lps) {
-  const ok = Array.isArray(directions) && directions.length === 3 &&
-             directions.every((r) => Array.isArray(r) && r.length === 3 && r.every(Number.isFinite));
+  const ok = validDirections(directions);
   const d = ok ? directions : [[1, 0, 0], [0, 1, 0], [0, 0, 1]];
   const transpose = [[d[0][0], d[1][0], d[2][0]], [d[0][1], d[1][1], d[2][1]],
                      [d[0][2], d[1][2], d[2][2]]];
@@ -145,16 +148,7 @@ export function anatomicalView(c, key, description) {
 // True when the scanner frame is left-handed (det(directions) < 0): the volume frame's picture
 // is then the patient's mirror image (FrameView.setMirrored).
 export function isMirrored(directions) {
-  const ok = Array.isArray(directions) && directions.length === 3 &&
-             directions.every((r) => Array.isArray(r) && r.length === 3 && r.every(Number.isFinite));
-  return ok && dot(directions[0], cross(directions[1], directions[2])) < 0;
-}
-
-// The letter of the patient direction closest to a volume-frame direction (for the marker).
-export function volumeToPatient(directions, v) {
-  const ok = Array.isArray(directions) && directions.length === 3;
-  const d = ok ? directions : [[1, 0, 0], [0, 1, 0], [0, 0, 1]];
-  return normalize(add(add(scale(d[0], v[0]), scale(d[1], v[1])), scale(d[2], v[2])));
+  return validDirections(directions) && dot(directions[0], cross(directions[1], directions[2])) < 0;
 }
 
 export const PATIENT_DIRECTIONS = LPS;
