@@ -29,17 +29,22 @@ namespace {
 constexpr std::chrono::milliseconds kGrace{1200};
 constexpr std::chrono::milliseconds kAnswerLimit{1700};
 
-std::string urlOf(const net::ip::tcp::endpoint& endpoint) {
+// ADDRESS:PORT, the address bracketed when it is IPv6.
+std::string hostPort(const net::ip::tcp::endpoint& endpoint) {
     const auto address = endpoint.address();
     const std::string host =
         address.is_v6() ? "[" + address.to_string() + "]" : address.to_string();
-    return "http://" + host + ":" + std::to_string(endpoint.port()) + "/";
+    return host + ":" + std::to_string(endpoint.port());
+}
+
+std::string urlOf(const net::ip::tcp::endpoint& endpoint) {
+    return "http://" + hostPort(endpoint) + "/";
 }
 
 int serve(const ServerOptions& options) {
     // Startup: anything wrong here is the options' fault (exit 2).
     std::string note;
-    ServerContext context(options, makeServerRenderer(options, note));
+    ServerContext context(options, makeServerRenderers(options, note));
     if (!note.empty()) std::fprintf(stderr, "svr-server: %s\n", note.c_str());
     HttpApi api(context);
     net::io_context ioc(int(options.ioThreads));
@@ -59,8 +64,14 @@ int serve(const ServerOptions& options) {
         stopRequested.set_value();
     });
     const std::string url = urlOf(listener->localEndpoint());
+    if (context.name.empty()) context.name = hostPort(listener->localEndpoint());
+    std::string workers;
+    for (std::size_t i = 0; i < context.workers.size(); ++i)
+        workers += (i ? ", " : "") + context.workers[i].name;
     std::printf("svr-server listening on %s\n", url.c_str());
-    std::printf("backend %s, %zu datasets under %s%s\n", context.render.renderer().name(),
+    std::printf("backend %s (%zu render worker%s: %s), %zu datasets under %s%s\n",
+                context.workers.backend(), context.workers.size(),
+                context.workers.size() == 1 ? "" : "s", workers.c_str(),
                 context.registry.names().size(), options.dataDir.c_str(),
                 options.token.empty() ? "" : ", token required");
     std::printf("open %s in a browser%s\n", url.c_str(),
@@ -82,7 +93,7 @@ int serve(const ServerOptions& options) {
     waitFor(start + kGrace,
             [&] { return api.answering.load() > 0 || context.streamSessions.load() > 0; });
     api.cancelRenders();
-    context.render.shutdown(); // queued jobs answered as cancelled, running ones end early
+    context.workers.shutdown(); // queued jobs answered as cancelled, running ones end early
     waitFor(start + kAnswerLimit, [&] { return api.answering.load() > 0; }); // those answers
     work.reset();
     ioc.stop();

@@ -181,7 +181,9 @@ void HttpApi::handle(Request&& request, Reply reply) {
             if (method != http::verb::get) return reply(methodNotAllowed(request, "GET"));
             return reply(jsonResponse(request, http::status::ok,
                                       {{"status", "ok"},
-                                       {"backend", mContext.render.renderer().name()},
+                                       {"backend", mContext.workers.backend()},
+                                       {"server", mContext.name},
+                                       {"workers", mContext.workers.size()},
                                        {"datasets", mContext.registry.names().size()}}));
         }
         if (path == "/metrics") {
@@ -302,7 +304,7 @@ void HttpApi::render(const Request& request, const Reply& reply) {
         res.body().assign(reinterpret_cast<const char*>(frame.bytes.data()), frame.bytes.size());
         reply(withHeaders(std::move(res), head));
     };
-    if (!mContext.render.submit(std::move(job), std::move(done))) {
+    if (!mContext.workers.forRequest().service.submit(std::move(job), std::move(done))) {
         forget();
         throw HttpFailure{http::status::service_unavailable,
                           "the render queue is full; retry later"};

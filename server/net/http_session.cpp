@@ -156,11 +156,13 @@ void HttpSession::onRead(beast::error_code ec, std::size_t) {
         return answer(std::move(res));
     }
     if (request.target().substr(0, 7) == "/api/v1") {
-        if (const int wait = mContext.rateLimiter.take(mClient)) {
+        const std::string client = clientAddress(mClient, request["X-Forwarded-For"],
+                                                 mContext.options.trustedProxies);
+        if (const int wait = mContext.rateLimiter.take(client)) {
             mContext.metrics.error("rate_limit");
             Response res = jsonError(request, http::status::too_many_requests,
                                      "more than " + std::to_string(int(mContext.options.rateLimit)) +
-                                         " requests per second from " + mClient +
+                                         " requests per second from " + client +
                                          "; retry in " + std::to_string(wait) + " s");
             res.set(http::field::retry_after, std::to_string(wait));
             return answer(std::move(res));

@@ -140,7 +140,32 @@ std::string Metrics::prometheusText(const ServerContext& context) const {
     scalar(out, "svr_stream_sessions", "gauge", "Stream (WebSocket) sessions open now.",
            double(context.streamSessions.load()));
     scalar(out, "svr_render_queue", "gauge", "Frame jobs waiting for a render worker.",
-           double(context.render.queued()));
+           double(context.workers.queued()));
+    // Per render worker (one per GPU, or per --workers on the CPU).
+    struct PerWorker {
+        const char* name;
+        const char* type;
+        const char* help;
+        double (*value)(const RenderWorker&);
+    };
+    const PerWorker perWorker[] = {
+        {"svr_worker_sessions", "gauge", "Stream sessions placed on the worker now.",
+         [](const RenderWorker& w) { return double(w.sessions.load()); }},
+        {"svr_worker_queue", "gauge", "Frame jobs queued or rendering on the worker now.",
+         [](const RenderWorker& w) { return double(w.service.load()); }},
+        {"svr_worker_frames_total", "counter", "Frames the worker rendered (not cancelled).",
+         [](const RenderWorker& w) { return double(w.service.framesRendered()); }},
+        {"svr_worker_bricks_resident_bytes", "gauge",
+         "Brick bytes the worker's renderer held after its latest frame.",
+         [](const RenderWorker& w) { return double(w.service.bytesResident()); }},
+    };
+    for (const PerWorker& m : perWorker) {
+        line(out, "# HELP %s %s", m.name, m.help);
+        line(out, "# TYPE %s %s", m.name, m.type);
+        for (std::size_t i = 0; i < context.workers.size(); ++i)
+            line(out, "%s{worker=\"%s\"} %.17g", m.name, context.workers[i].name.c_str(),
+                 m.value(context.workers[i]));
+    }
     line(out, "# HELP svr_errors_total Errors answered, by kind.");
     line(out, "# TYPE svr_errors_total counter");
     std::lock_guard<std::mutex> lock(mErrorMutex);

@@ -24,13 +24,14 @@ struct RenderService::WorkerState {
     HostBuffer output;
 };
 
-RenderService::RenderService(std::unique_ptr<Renderer> renderer, unsigned workers,
+RenderService::RenderService(std::unique_ptr<Renderer> renderer, unsigned framesAtOnce,
                              std::size_t maxQueued)
     : mRenderer(std::move(renderer)), mMaxQueued(std::max<std::size_t>(1, maxQueued)) {
-    if (workers == 0) workers = std::string(mRenderer->name()) == "cuda" ? 8 : 2;
-    for (unsigned i = 0; i < workers; ++i)
+    if (framesAtOnce == 0) framesAtOnce = std::string(mRenderer->name()) == "cuda" ? 8 : 2;
+    mFramesAtOnce = framesAtOnce;
+    for (unsigned i = 0; i < framesAtOnce; ++i)
         mStates.push_back(std::make_unique<WorkerState>());
-    for (unsigned i = 0; i < workers; ++i)
+    for (unsigned i = 0; i < framesAtOnce; ++i)
         mThreads.emplace_back([this, i] { work(*mStates[i]); });
 }
 
@@ -55,6 +56,11 @@ bool RenderService::submit(FrameJob job, Done done) {
 std::size_t RenderService::queued() const {
     std::lock_guard<std::mutex> lock(mMutex);
     return mQueue.size();
+}
+
+std::size_t RenderService::load() const {
+    std::lock_guard<std::mutex> lock(mMutex);
+    return mQueue.size() + mRunning;
 }
 
 void RenderService::shutdown() {
@@ -110,7 +116,9 @@ EncodedFrame RenderService::run(Pending& p, WorkerState& state) {
     const auto renderStart = Clock::now();
     frame.stats = mRenderer->render(*job.context, *job.dataset->store, job.view, job.options, out);
     frame.renderMs = msSince(renderStart);
+    mBytesResident.store(frame.stats.bytesResident);
     if (frame.stats.cancelled) return frame;
+    ++mFramesRendered;
     const auto encodeStart = Clock::now();
     if (png) {
         frame.bytes = encodePng(out.rgba, w, h);
@@ -131,6 +139,7 @@ void RenderService::work(WorkerState& state) {
             if (mQueue.empty()) return; // stopping
             p = std::move(mQueue.front());
             mQueue.pop_front();
+            ++mRunning;
         }
         std::exception_ptr error;
         EncodedFrame frame;
@@ -142,6 +151,10 @@ void RenderService::work(WorkerState& state) {
         // The job's references (dataset, context) go before the callback returns control.
         Done done = std::move(p.done);
         p = Pending{};
+        {
+            std::lock_guard<std::mutex> lock(mMutex);
+            --mRunning;
+        }
         done(error, std::move(frame));
     }
 }

@@ -1,9 +1,11 @@
-// The render service every session shares: a queue of frame jobs served by a few render worker
-// threads (never the I/O threads), each job rendered by the one Renderer into renderer host
-// memory and encoded there (JPEG from YCbCr planes, PNG from RGBA). Jobs run in the order they
-// came; a stream session has at most one job queued or running, so sessions take turns.
+// One render worker's service: a queue of frame jobs served by a few threads (never the I/O
+// threads), each job rendered by the worker's Renderer into renderer host memory and encoded
+// there (JPEG from YCbCr planes, PNG from RGBA). Jobs run in the order they came; a stream
+// session has at most one job queued or running, so sessions take turns. A server has one per
+// GPU (or per --workers on the CPU): net/render_workers.h.
 #pragma once
 
+#include <atomic>
 #include <condition_variable>
 #include <cstdint>
 #include <deque>
@@ -46,8 +48,9 @@ public:
     // view, anything else for a failure of the renderer).
     using Done = std::function<void(std::exception_ptr error, EncodedFrame frame)>;
 
-    // workers: frames rendered at once (0: 2 on the CPU backend, 8 on the GPU).
-    RenderService(std::unique_ptr<Renderer> renderer, unsigned workers, std::size_t maxQueued);
+    // framesAtOnce: threads, each rendering one frame at a time (0: 2 on the CPU backend, 8 on
+    // the GPU).
+    RenderService(std::unique_ptr<Renderer> renderer, unsigned framesAtOnce, std::size_t maxQueued);
     ~RenderService(); // shutdown()
 
     Renderer& renderer() { return *mRenderer; }
@@ -60,7 +63,12 @@ public:
     void shutdown();
 
     std::size_t queued() const;
-    unsigned workers() const { return unsigned(mThreads.size()); }
+    // Jobs queued or rendering now: the load a new job would wait behind.
+    std::size_t load() const;
+    unsigned framesAtOnce() const { return mFramesAtOnce; }
+    std::uint64_t framesRendered() const { return mFramesRendered.load(); }
+    // Brick bytes the renderer held after its latest frame.
+    std::uint64_t bytesResident() const { return mBytesResident.load(); }
 
 private:
     struct Pending {
@@ -74,6 +82,9 @@ private:
 
     std::unique_ptr<Renderer> mRenderer;
     std::size_t mMaxQueued;
+    unsigned mFramesAtOnce = 0;
+    std::size_t mRunning = 0; // under mMutex
+    std::atomic<std::uint64_t> mFramesRendered{0}, mBytesResident{0};
     mutable std::mutex mMutex;
     std::condition_variable mWake;
     std::deque<Pending> mQueue;

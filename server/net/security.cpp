@@ -1,5 +1,6 @@
 #include "net/security.h"
 
+#include <algorithm>
 #include <cctype>
 #include <cstdint>
 
@@ -35,11 +36,26 @@ std::string normalised(std::string_view s) {
 }
 } // namespace
 
+std::string clientAddress(const std::string& peer, std::string_view forwardedFor,
+                          const std::vector<std::string>& trustedProxies) {
+    if (forwardedFor.empty() ||
+        std::find(trustedProxies.begin(), trustedProxies.end(), peer) == trustedProxies.end())
+        return peer;
+    std::string_view last = forwardedFor.substr(forwardedFor.rfind(',') + 1);
+    while (!last.empty() && (last.front() == ' ' || last.front() == '\t'))
+        last.remove_prefix(1);
+    while (!last.empty() && (last.back() == ' ' || last.back() == '\t'))
+        last.remove_suffix(1);
+    if (last.empty() || last.size() > 64) return peer;
+    return std::string(last);
+}
+
 bool originAllowed(std::string_view origin, std::string_view host,
                    const std::vector<std::string>& allowed) {
     if (origin.empty()) return true;
     const std::string o = normalised(origin);
-    if (allowed.empty()) return !host.empty() && o == "http://" + normalised(host);
+    if (allowed.empty())
+        return !host.empty() && (o == "http://" + normalised(host) || o == "https://" + normalised(host));
     for (const std::string& a : allowed)
         if (a == "*" || normalised(a) == o) return true;
     return false;

@@ -17,7 +17,14 @@ bool bearerTokenMatches(std::string_view authorization, const std::string& token
 
 // The Origin rule of the stream upgrade. An absent Origin (not a browser) passes. With an
 // allowlist the Origin must be one of it ("*" allows any); without one it must be the server's
-// own page: "http://" + the Host header. Compared without case, a trailing '/' ignored.
+// own page: "http://" or "https://" (TLS ended at a proxy) + the Host header. Compared without
+// case, a trailing '/' ignored.
+// The client a request is counted for (the rate limit): the peer's address, or, when the peer
+// is one of `trustedProxies` and the request has X-Forwarded-For, the address that proxy saw
+// (the list's last entry; entries before it are the client's own claims).
+std::string clientAddress(const std::string& peer, std::string_view forwardedFor,
+                          const std::vector<std::string>& trustedProxies);
+
 bool originAllowed(std::string_view origin, std::string_view host,
                    const std::vector<std::string>& allowed);
 

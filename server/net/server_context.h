@@ -1,5 +1,5 @@
 // What every connection of one svr-server shares: its options, the datasets, the render
-// service, the metrics, and the count of stream sessions. Made once in main and outlives every
+// workers, the metrics, and the count of stream sessions. Made once in main and outlives every
 // session (sessions hold it by reference).
 #pragma once
 
@@ -12,7 +12,7 @@
 
 #include "net/metrics.h"
 #include "net/rate_limiter.h"
-#include "net/render_service.h"
+#include "net/render_workers.h"
 #include "store/dataset_registry.h"
 
 namespace svr::net {
@@ -27,9 +27,13 @@ struct ServerOptions {
     int maxSessions = 64;                     // --max-sessions: stream sessions at once
     int maxConnections = 1024;                // --max-connections: HTTP connections (503 beyond)
     double rateLimit = 100;                   // --rate-limit: /api/v1 requests per s per address (0: off)
+    std::vector<std::string> trustedProxies;  // --trusted-proxy: X-Forwarded-For names the client
     std::string webDir;                       // --web: static files served at /
     unsigned ioThreads = 2;                   // --io-threads
-    unsigned renderWorkers = 0;               // --render-workers (0: backend's default)
+    std::string gpus;                         // --gpus all|N|D,D,...: one worker per entry (empty: GPU 0)
+    unsigned cpuWorkers = 1;                  // --workers: CPU render workers
+    unsigned framesAtOnce = 0;                // --concurrent-frames per worker (0: backend's default)
+    std::string name;                         // --name (empty: HOST:PORT once listening)
     std::uint64_t hostCacheBytes = 2ull << 30; // --host-cache MB
     std::uint64_t gpuMemoryBytes = 4ull << 30; // --gpu-memory MB (the CUDA brick budget)
     // Limits (SPEC §11); each answered with its status or close code.
@@ -41,21 +45,24 @@ struct ServerOptions {
 };
 
 struct ServerContext {
-    ServerContext(ServerOptions o, std::unique_ptr<Renderer> renderer)
+    ServerContext(ServerOptions o, std::vector<WorkerRenderer> renderers)
         : options(std::move(o)),
-          render(std::move(renderer), options.renderWorkers, std::size_t(4 * std::max(8, options.maxSessions))),
+          workers(std::move(renderers), options.framesAtOnce,
+                  std::size_t(4 * std::max(8, options.maxSessions))),
           registry(options.dataDir, RegistryOptions{options.hostCacheBytes, {}}),
-          rateLimiter(options.rateLimit, 2 * options.rateLimit) {
-        Renderer& r = render.renderer();
-        registry.onRelease([&r](const BrickProvider& p) { r.forget(p); });
+          rateLimiter(options.rateLimit, 2 * options.rateLimit), name(options.name) {
+        registry.onRelease([this](const BrickProvider& p) { workers.forget(p); });
     }
 
     const ServerOptions options;
-    RenderService render;     // before the registry: released datasets are forgotten by its renderer
+    RenderWorkers workers;    // before the registry: released datasets are forgotten by each renderer
     DatasetRegistry registry;
     Metrics metrics;
     RateLimiter rateLimiter; // --rate-limit per client address, bursts of twice that
     std::atomic<int> streamSessions{0}; // open streams, places reserved before the upgrade
+    // How this server calls itself in ready messages, /healthz and /metrics (--name, or the
+    // address it listens on); set in main before the I/O threads start, read-only after.
+    std::string name;
 
     // Takes one of the --max-sessions places, or returns false when all are taken. A
     // compare-and-swap, so upgrades on several I/O threads at once never exceed the cap.

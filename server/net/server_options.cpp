@@ -1,13 +1,19 @@
 #include "net/server_options.h"
 
+#include <algorithm>
 #include <cstring>
 #include <limits>
+#include <map>
+#include <thread>
 #include <vector>
+
+#include <boost/asio/ip/address.hpp>
 
 #include "core/args.h"
 #include "core/error.h"
 #if defined(SVR_WITH_CUDA_RENDERER)
 #include "cuda/cuda_renderer.h"
+#include "cuda/device_check.h"
 #endif
 
 namespace svr::net {
@@ -15,9 +21,11 @@ namespace svr::net {
 const char* const kServerUsage =
     "usage: svr-server --data DIR [--listen 127.0.0.1:8080] [--backend auto|cpu|cuda]\n"
     "                  [--token T | env SVR_TOKEN] [--allow-origin ORIGIN ...] [--max-sessions N]\n"
-    "                  [--web DIR] [--io-threads N] [--render-workers N] [--host-cache MB]\n"
-    "                  [--gpu-memory MB] [--max-body BYTES] [--max-image-side N]\n"
-    "                  [--write-timeout MS] [--max-message BYTES] [--rate-limit N]\n";
+    "                  [--web DIR] [--io-threads N] [--gpus all|N|D,D,...] [--workers N]\n"
+    "                  [--concurrent-frames N] [--host-cache MB] [--gpu-memory MB]\n"
+    "                  [--max-body BYTES] [--max-image-side N] [--write-timeout MS]\n"
+    "                  [--max-message BYTES] [--rate-limit N] [--name NAME]\n"
+    "                  [--trusted-proxy ADDR,...]\n";
 
 namespace {
 
@@ -96,7 +104,7 @@ ServerOptions parseServerOptions(int argc, const char* const* argv, const char* 
     o.allowedOrigins = takeOrigins(argc, argv, rest);
     Args args(int(rest.size()), rest.data(), {"help"});
     args.allowOnly({"help", "data", "listen", "backend", "token", "max-sessions", "max-connections",
-                    "web", "io-threads", "render-workers", "host-cache", "gpu-memory", "max-body",
+                    "web", "io-threads", "gpus", "workers", "concurrent-frames", "name", "trusted-proxy", "host-cache", "gpu-memory", "max-body",
                     "max-image-side", "write-timeout", "max-message", "rate-limit"});
     if (!args.positionals().empty())
         throw Error("unexpected argument '" + args.positionals()[0] + "'\n" + kServerUsage);
@@ -118,7 +126,34 @@ ServerOptions parseServerOptions(int argc, const char* const* argv, const char* 
     o.rateLimit = double(boundedInteger(args, "rate-limit", std::int64_t(o.rateLimit), 0, 1000000));
     o.webDir = args.str("web", "");
     o.ioThreads = unsigned(boundedInteger(args, "io-threads", o.ioThreads, 1, 256));
-    o.renderWorkers = unsigned(boundedInteger(args, "render-workers", o.renderWorkers, 0, 256));
+    o.framesAtOnce = unsigned(boundedInteger(args, "concurrent-frames", o.framesAtOnce, 0, 256));
+    o.cpuWorkers = unsigned(boundedInteger(args, "workers", o.cpuWorkers, 1, 256));
+    if (auto gpus = args.optionalStr("gpus")) {
+        parseGpus(*gpus, -1); // the form only; the devices are checked when the GPUs are opened
+        o.gpus = *gpus;
+    }
+    if (o.backend == "cpu" && !o.gpus.empty())
+        throw Error("--gpus needs the CUDA backend (--backend cuda or auto); the CPU backend "
+                    "takes --workers N");
+    if (o.backend == "cuda" && args.has("workers"))
+        throw Error("--workers is for the CPU backend; on the GPU use --gpus all|N|D,D,...");
+    o.name = args.str("name", "");
+    if (auto proxies = args.optionalStr("trusted-proxy")) {
+        std::size_t start = 0;
+        for (;;) {
+            const std::size_t comma = proxies->find(',', start);
+            const std::string one =
+                proxies->substr(start, comma == std::string::npos ? comma : comma - start);
+            boost::system::error_code ec;
+            const auto address = boost::asio::ip::make_address(one, ec);
+            if (ec)
+                throw Error("--trusted-proxy '" + one + "' is not an IP address (give the proxy's "
+                            "address as the server sees it, e.g. 127.0.0.1)");
+            o.trustedProxies.push_back(address.to_string());
+            if (comma == std::string::npos) break;
+            start = comma + 1;
+        }
+    }
     const std::int64_t maxMb = std::int64_t(1) << 30; // a petabyte: any real machine fits
     o.hostCacheBytes = std::uint64_t(boundedInteger(args, "host-cache",
                                                     std::int64_t(o.hostCacheBytes >> 20), 1, maxMb))
@@ -137,22 +172,108 @@ ServerOptions parseServerOptions(int argc, const char* const* argv, const char* 
     return o;
 }
 
-std::unique_ptr<Renderer> makeServerRenderer(const ServerOptions& options, std::string& note) {
-    if (options.backend == "cpu") return makeRenderer("cpu");
+std::vector<int> parseGpus(const std::string& text, int deviceCount) {
+    auto fail = [&text](const std::string& why) {
+        return Error("--gpus '" + text + "': " + why +
+                     " (use all, a count such as 2, or devices such as 0,1 or 0,0)");
+    };
+    std::vector<int> devices;
+    const bool check = deviceCount >= 0;
+    if (text == "all") {
+        for (int d = 0; d < deviceCount; ++d)
+            devices.push_back(d);
+        if (check && devices.empty()) throw fail("this machine has no GPU");
+        return devices;
+    }
+    if (text.find(',') == std::string::npos) { // a count
+        std::int64_t n = 0;
+        try {
+            n = parseInteger(text, "--gpus");
+        } catch (const Error&) {
+            throw fail("not a count");
+        }
+        if (n < 1 || n > 256) throw fail("the count must be 1..256");
+        if (check && n > deviceCount)
+            throw fail("this machine has " + std::to_string(deviceCount) + " GPU(s)");
+        for (int d = 0; d < int(n); ++d)
+            devices.push_back(d);
+        return devices;
+    }
+    std::size_t start = 0;
+    for (;;) {
+        const std::size_t comma = text.find(',', start);
+        const std::string one = text.substr(start, comma == std::string::npos ? comma : comma - start);
+        if (!one.empty()) { // "1," is the list of device 1 alone
+            std::int64_t d = -1;
+            try {
+                d = parseInteger(one, "--gpus");
+            } catch (const Error&) {
+                throw fail("'" + one + "' is not a device number");
+            }
+            if (d < 0) throw fail("a device number is 0 or more");
+            if (check && d >= deviceCount)
+                throw fail("device " + one + " does not exist (this machine has " +
+                           std::to_string(deviceCount) + " GPU(s), 0.." +
+                           std::to_string(deviceCount - 1) + ")");
+            if (d > 255) throw fail("device " + one + " is out of range");
+            devices.push_back(int(d));
+        }
+        if (comma == std::string::npos) break;
+        start = comma + 1;
+    }
+    if (devices.empty()) throw fail("no device");
+    if (devices.size() > 256) throw fail("at most 256 workers");
+    return devices;
+}
+
+namespace {
+
+// --workers CPU renderers sharing the machine's hardware threads.
+std::vector<WorkerRenderer> cpuWorkers(const ServerOptions& options) {
+    const unsigned hardware = std::max(1u, std::thread::hardware_concurrency());
+    const unsigned threads = std::max(1u, hardware / options.cpuWorkers);
+    std::vector<WorkerRenderer> workers;
+    for (unsigned i = 0; i < options.cpuWorkers; ++i)
+        workers.push_back({"cpu:" + std::to_string(i), makeRenderer("cpu", threads)});
+    return workers;
+}
+
 #if defined(SVR_WITH_CUDA_RENDERER)
-    cuda::CudaRendererOptions cudaOptions;
-    cudaOptions.poolBytes = options.gpuMemoryBytes;
-    if (options.backend == "cuda") return cuda::makeCudaRenderer(cudaOptions);
+// One CUDA renderer per --gpus entry; a device named twice gets two workers ("cuda:0",
+// "cuda:0.1"), each with its own brick pool of --gpu-memory.
+std::vector<WorkerRenderer> cudaWorkers(const ServerOptions& options) {
+    const std::vector<int> devices =
+        options.gpus.empty() ? std::vector<int>{0} : parseGpus(options.gpus, cuda::deviceCount());
+    std::vector<WorkerRenderer> workers;
+    std::map<int, int> seen;
+    for (int d : devices) {
+        cuda::CudaRendererOptions cudaOptions;
+        cudaOptions.poolBytes = options.gpuMemoryBytes;
+        cudaOptions.device = d;
+        const int k = seen[d]++;
+        workers.push_back({"cuda:" + std::to_string(d) + (k ? "." + std::to_string(k) : ""),
+                           cuda::makeCudaRenderer(cudaOptions)});
+    }
+    return workers;
+}
+#endif
+
+} // namespace
+
+std::vector<WorkerRenderer> makeServerRenderers(const ServerOptions& options, std::string& note) {
+    if (options.backend == "cpu") return cpuWorkers(options);
+#if defined(SVR_WITH_CUDA_RENDERER)
+    if (options.backend == "cuda") return cudaWorkers(options);
     try {
-        return cuda::makeCudaRenderer(cudaOptions);
+        return cudaWorkers(options);
     } catch (const std::exception& e) {
         note = std::string("no usable GPU (") + e.what() + "): using the CPU backend";
     }
 #else
-    if (options.backend == "cuda") return makeRenderer("cuda"); // its error says what to do
+    if (options.backend == "cuda") makeRenderer("cuda"); // throws: its error says what to do
     note = "this build has no CUDA backend: using the CPU backend";
 #endif
-    return makeRenderer("cpu");
+    return cpuWorkers(options);
 }
 
 } // namespace svr::net

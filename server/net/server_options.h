@@ -4,6 +4,7 @@
 
 #include <memory>
 #include <string>
+#include <vector>
 
 #include "net/server_context.h"
 
@@ -17,8 +18,14 @@ ServerOptions parseServerOptions(int argc, const char* const* argv, const char* 
 // "127.0.0.1:8080", "[::1]:0", "localhost:8080" -> address and port; svr::Error otherwise.
 void parseListen(const std::string& text, std::string& address, unsigned short& port);
 
-// The renderer --backend asks for. auto: CUDA when this build has it and a GPU answers (its
-// brick pool gpuMemoryBytes), else the CPU; `note` then says why the CPU was taken.
-std::unique_ptr<Renderer> makeServerRenderer(const ServerOptions& options, std::string& note);
+// --gpus: "all" (every device), a count N (devices 0..N-1) or a list "0,1" / "0,0" (a device
+// named twice gets two workers; "1," is device 1 alone), checked against `deviceCount` (< 0:
+// the form only, and "all" gives no devices).
+std::vector<int> parseGpus(const std::string& text, int deviceCount);
+
+// The render workers' renderers --backend asks for. auto: CUDA when this build has it and the
+// GPUs answer (one per --gpus entry, each with a brick pool of gpuMemoryBytes), else --workers
+// CPU renderers; `note` then says why the CPU was taken.
+std::vector<WorkerRenderer> makeServerRenderers(const ServerOptions& options, std::string& note);
 
 } // namespace svr::net

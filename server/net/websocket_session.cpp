@@ -64,6 +64,7 @@ public:
           mId(sessionList().nextId++) {}
     ~WebsocketSession() {
         --mContext.streamSessions; // reserved by the caller (reserveStreamSession)
+        if (mWorker) mContext.workers.releaseSession(*mWorker);
         std::lock_guard<std::mutex> lock(sessionList().mutex);
         auto found = sessionList().sessions.find(&mContext);
         if (found != sessionList().sessions.end()) found->second.erase(mId);
@@ -316,7 +317,9 @@ private:
         mDataset = std::move(dataset);
         mView = view;
         mSettings = settings;
-        mFrameContext = mContext.render.makeContext();
+        // The session stays on this worker: its frame context belongs to the worker's renderer.
+        mWorker = &mContext.workers.placeSession();
+        mFrameContext = mWorker->service.makeContext();
         sendText(readyMessage());
         onInput(m);
     }
@@ -343,6 +346,8 @@ private:
         const VolumeInfo& v = mDataset->store->volume();
         nlohmann::json j{{"type", "ready"},
                          {"session", mId},
+                         {"server", mContext.name},
+                         {"worker", mWorker->name},
                          {"dataset", mDataset->name},
                          {"volume",
                           {{"dims", v.dims},
@@ -437,7 +442,7 @@ private:
         mInFlightKind = kind;
         mDirty = false;
         auto self = shared_from_this();
-        const bool queued = mContext.render.submit(
+        const bool queued = mWorker->service.submit(
             std::move(job), [self, info](std::exception_ptr error, EncodedFrame frame) {
                 asio::post(self->mWs.get_executor(),
                            [self, info, error, frame = std::move(frame)]() mutable {
@@ -583,6 +588,7 @@ private:
     // Session state.
     bool mHello = false;
     std::shared_ptr<Dataset> mDataset;
+    RenderWorker* mWorker = nullptr; // placed at the hello, for the session's life
     std::shared_ptr<FrameContext> mFrameContext;
     View mView;
     StreamSettings mSettings;

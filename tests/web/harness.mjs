@@ -116,7 +116,7 @@ export class Server {
     async #spawn() {
         const t = tools();
         const args = ['--data', this.options.data, '--listen', `127.0.0.1:${this.port}`, '--backend', 'cpu', '--web', t.webDir,
-            '--render-workers', '2'];
+            '--concurrent-frames', '2'];
         if (this.options.token) args.push('--token', this.options.token);
         args.push(...(this.options.extra ?? [])); // later options win (a benchmark's --backend)
         const env = { ...process.env };

@@ -168,13 +168,15 @@ TEST(HttpApi, ForeignOriginIsRefusedBeforeTheUpgrade) {
     const unsigned short port = server.port();
     for (const std::string& origin :
          std::vector<std::string>{"http://evil.example", "null", "http://127.0.0.1:1",
-                                  "https://127.0.0.1:" + std::to_string(port)}) {
+                                  "https://127.0.0.1:1"}) {
         HttpResponse r = HttpConnection(port).raw(upgradeRequest(port, origin));
         EXPECT_EQ(r.result_int(), 403u) << origin;
     }
-    // The server's own page, and a client that is not a browser, pass the Origin check.
+    // The server's own page (over TLS too, ended at a proxy), and a client that is not a
+    // browser, pass the Origin check.
     for (const std::string& origin :
-         std::vector<std::string>{"http://127.0.0.1:" + std::to_string(port), ""}) {
+         std::vector<std::string>{"http://127.0.0.1:" + std::to_string(port),
+                                  "https://127.0.0.1:" + std::to_string(port), ""}) {
         HttpResponse r = HttpConnection(port).raw(upgradeRequest(port, origin));
         EXPECT_NE(r.result_int(), 403u) << origin;
         EXPECT_NE(r.result_int(), 503u) << origin;
@@ -252,6 +254,32 @@ TEST(HttpApi, RequestsOverTheRateLimitGet429WithRetryAfter) {
               std::string::npos);
     std::this_thread::sleep_for(std::chrono::milliseconds(1100));
     EXPECT_EQ(c.exchange(makeRequest(http::verb::get, "/api/v1/datasets")).result_int(), 200u); // refilled
+}
+
+// Statuses of `n` dataset-list requests on one connection, each forwarded for `client`.
+std::vector<unsigned> forwardedFor(HttpConnection& c, const std::string& client, int n) {
+    std::vector<unsigned> codes;
+    for (int i = 0; i < n; ++i) {
+        HttpRequest r = makeRequest(http::verb::get, "/api/v1/datasets");
+        r.set("X-Forwarded-For", client);
+        codes.push_back(c.exchange(std::move(r)).result_int());
+    }
+    return codes;
+}
+
+TEST(HttpApi, BehindATrustedProxyTheRateLimitCountsEachForwardedClient) {
+    ServerProcess proxied({"--rate-limit", "2", "--trusted-proxy", "127.0.0.1"});
+    HttpConnection c(proxied.port());
+    const auto a = forwardedFor(c, "10.0.0.1", 10);
+    EXPECT_GT(std::count(a.begin(), a.end(), 429u), 0);
+    const auto b = forwardedFor(c, "10.0.0.2", 3); // another client's own bucket
+    EXPECT_EQ(std::count(b.begin(), b.end(), 200u), 3);
+    // Without --trusted-proxy the header is the client's claim: one bucket for the peer.
+    ServerProcess direct({"--rate-limit", "2"});
+    HttpConnection d(direct.port());
+    forwardedFor(d, "10.0.0.1", 10);
+    const auto claimed = forwardedFor(d, "10.0.0.2", 3);
+    EXPECT_GT(std::count(claimed.begin(), claimed.end(), 429u), 0);
 }
 
 TEST(HttpApi, UpgradeElsewhereIsNotFound) {

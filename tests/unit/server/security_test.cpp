@@ -38,9 +38,25 @@ TEST(Security, OriginWithoutAnAllowlistIsTheServersOwnPage) {
     EXPECT_TRUE(originAllowed("http://127.0.0.1:8080", "127.0.0.1:8080", none));
     EXPECT_TRUE(originAllowed("http://LOCALHOST:8080/", "localhost:8080", none));
     EXPECT_FALSE(originAllowed("http://127.0.0.1:8081", "127.0.0.1:8080", none));
-    EXPECT_FALSE(originAllowed("https://127.0.0.1:8080", "127.0.0.1:8080", none));
+    // TLS ended at a proxy in front: the page is https:// on the host the browser asked for.
+    EXPECT_TRUE(originAllowed("https://127.0.0.1:8443", "127.0.0.1:8443", none));
+    EXPECT_FALSE(originAllowed("https://127.0.0.1:8444", "127.0.0.1:8443", none));
+    EXPECT_FALSE(originAllowed("wss://127.0.0.1:8443", "127.0.0.1:8443", none));
     EXPECT_FALSE(originAllowed("null", "127.0.0.1:8080", none));
     EXPECT_FALSE(originAllowed("http://127.0.0.1:8080", "", none));
+}
+
+TEST(Security, TheClientBehindATrustedProxyIsTheOneItForwarded) {
+    const std::vector<std::string> proxies{"127.0.0.1"};
+    EXPECT_EQ(clientAddress("127.0.0.1", "10.0.0.7", proxies), "10.0.0.7");
+    // Entries before the last are the client's own claims: the proxy appended the last one.
+    EXPECT_EQ(clientAddress("127.0.0.1", "1.2.3.4, 10.0.0.7", proxies), "10.0.0.7");
+    EXPECT_EQ(clientAddress("127.0.0.1", " 10.0.0.7 ", proxies), "10.0.0.7");
+    EXPECT_EQ(clientAddress("127.0.0.1", "", proxies), "127.0.0.1");
+    EXPECT_EQ(clientAddress("127.0.0.1", "1.2.3.4,", proxies), "127.0.0.1");
+    // A peer that is not a trusted proxy cannot pick its own rate-limit key.
+    EXPECT_EQ(clientAddress("10.9.9.9", "1.2.3.4", proxies), "10.9.9.9");
+    EXPECT_EQ(clientAddress("127.0.0.1", "1.2.3.4", {}), "127.0.0.1");
 }
 
 TEST(Security, OriginAllowlist) {

@@ -107,7 +107,7 @@ TEST(ServerProcess, SigintExitsZeroWithinTwoSeconds) {
 // Renders in flight when SIGTERM comes: each client gets an answer (the image, or 503 for a
 // cancelled frame), never a hang, and the process exits 0 within 2 s.
 TEST(ServerProcess, SigtermWithRendersInFlight) {
-    ServerProcess server({"--render-workers", "1"});
+    ServerProcess server({"--concurrent-frames", "1"});
     const unsigned short port = server.port();
     const std::string body = R"({"dataset": "ct", "size": [2048, 2048], "tolerance": 0})";
     std::vector<std::future<unsigned>> answers;
@@ -134,7 +134,7 @@ TEST(ServerProcess, SigtermWithRendersInFlight) {
 
 // With one worker busy on a large frame, more requests than the queue holds get 503 at once.
 TEST(ServerProcess, FullRenderQueueIs503) {
-    ServerProcess server({"--render-workers", "1", "--max-sessions", "1"}); // queue of 32
+    ServerProcess server({"--concurrent-frames", "1", "--max-sessions", "1"}); // queue of 32
     const unsigned short port = server.port();
     const std::string body = R"({"dataset": "ct", "size": [2048, 2048], "tolerance": 0})";
     std::vector<std::unique_ptr<HttpConnection>> connections;
