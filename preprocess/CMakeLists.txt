@@ -9,7 +9,8 @@ add_library(svr_commands STATIC
     commands/dataset_info.cpp
     commands/info_command.cpp
     commands/input.cpp
-    commands/phantom_command.cpp)
+    commands/phantom_command.cpp
+    commands/verify_command.cpp)
 add_library(svr::commands ALIAS svr_commands)
 target_include_directories(svr_commands PUBLIC ${CMAKE_CURRENT_SOURCE_DIR})
 target_link_libraries(svr_commands PUBLIC svr::readers svr::phantoms svr::builder

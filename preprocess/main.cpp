@@ -13,6 +13,7 @@ const char* kUsage =
     "  info FILE|DATASET_DIR [--raw-dims WxHxD --raw-type T ...]   header and statistics as JSON\n"
     "  phantom NAME --size WxHxD -o FILE.nrrd                       write a generated phantom\n"
     "  build INPUT -o DATASET_DIR                                   build the octree database\n"
+    "  verify DATASET_DIR                                           check every page and brick\n"
     "Run 'svr-preprocess COMMAND --help' for the options of one command.\n";
 
 } // namespace
@@ -28,6 +29,7 @@ int main(int argc, char** argv) {
         if (!std::strcmp(command, "info")) return infoCommand(argc - 1, argv + 1);
         if (!std::strcmp(command, "phantom")) return phantomCommand(argc - 1, argv + 1);
         if (!std::strcmp(command, "build")) return buildCommand(argc - 1, argv + 1);
+        if (!std::strcmp(command, "verify")) return verifyCommand(argc - 1, argv + 1);
         std::fprintf(stderr, "svr-preprocess: unknown command '%s'\n%s", command, kUsage);
         return 2;
     } catch (const svr::Error& e) {

@@ -6,6 +6,7 @@ add_library(svr_store STATIC
     brick_store.cpp
     dataset_dir.cpp
     dataset_registry.cpp
+    dataset_verify.cpp
     dataset_metadata.cpp
     dataset_writer.cpp
     linear_apron.cpp

@@ -7,5 +7,6 @@ namespace svr::preprocess {
 int infoCommand(int argc, const char* const* argv);    // info FILE|DATASET_DIR
 int phantomCommand(int argc, const char* const* argv); // phantom NAME --size WxHxD -o FILE
 int buildCommand(int argc, const char* const* argv);   // build INPUT -o DATASET_DIR
+int verifyCommand(int argc, const char* const* argv);  // verify DATASET_DIR
 
 } // namespace svr::preprocess
