@@ -1,6 +1,7 @@
 #include "loadtest/options.h"
 
 #include <algorithm>
+#include <cctype>
 #include <cstdlib>
 
 #include <boost/asio/ip/address.hpp>
@@ -16,7 +17,7 @@ const char* usageText() {
   svr-loadtest ws://HOST:PORT --dataset NAME --sessions N --duration S --out REPORT.json
                [--size WxH] [--path PATH.json] [--settings JSON] [--stagger MS] [--decode]
                [--token T] [--threads N] [--timeout S] [--drain S] [--chart-size WxH]
-               [--allow-remote] [--quiet]
+               [--reconnect N] [--session-prefix P] [--allow-remote] [--quiet]
   svr-loadtest http://HOST:PORT --http --dataset NAME --sessions N --duration S --out R.json
                [--format jpeg|png] [--size WxH] [--path PATH.json] [--token T]
   svr-loadtest ws://HOST:PORT --sweep 1,2,4,8,16,32 --dataset NAME --duration S --out R.json
@@ -40,6 +41,11 @@ latency histogram) are written, and a table printed. Ctrl-C stops early and stil
   --token T        the server's token (default: env SVR_TOKEN)
   --http           POST /api/v1/render from N clients (--format jpeg|png): requests/s, latency
   --sweep LIST     the stream test at each session count, one chart of fps and latency
+  --reconnect N    outages a session rides through (default 3, 0: an outage is an error): a
+                   lost stream reconnects, its hello carries the view, the final frame after
+                   it is the picture back (reported per session: reconnects, time to picture)
+  --session-prefix P  session ids P-0, P-1, ... in the stream URL (?session=ID, what a proxy
+                   routes by); default lt- and random hex
   --allow-remote   allow a host that is not loopback (refused otherwise)
 Exit: 0 the report was written, 1 the run failed, 2 bad options.
 )";
@@ -128,7 +134,7 @@ Options parse(int argc, char** argv) {
     args.allowOnly({"help",     "decode",   "http",      "allow-remote", "quiet",   "dataset",
                     "sessions", "duration", "size",      "path",         "out",     "o",
                     "token",    "settings", "stagger",   "drain",        "timeout", "threads",
-                    "format",   "sweep",    "chart-size"});
+                    "format",   "sweep",    "chart-size",   "reconnect", "session-prefix"});
     Options o;
     const auto& pos = args.positionals();
     if (pos.size() != 1)
@@ -181,6 +187,13 @@ Options parse(int argc, char** argv) {
     if (args.has("format") && !o.http)
         throw UsageError("--format is for --http (stream frames are the server's choice)");
     o.quiet = args.flag("quiet");
+    o.reconnects = int(args.integer("reconnect", o.reconnects));
+    if (o.reconnects < 0 || o.reconnects > 100) throw UsageError("--reconnect must be 0..100");
+    o.sessionPrefix = args.str("session-prefix", "");
+    for (char c : o.sessionPrefix)
+        if (!std::isalnum((unsigned char)c) && c != '-' && c != '_' && c != '.')
+            throw UsageError("--session-prefix: letters, digits, '-', '_' and '.' only");
+    if (o.sessionPrefix.size() > 64) throw UsageError("--session-prefix: at most 64 characters");
     return o;
 }
 

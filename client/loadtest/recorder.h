@@ -36,6 +36,9 @@ public:
     // Frame headers of the hello's warm-up: final?
     static bool isFinal(const client::FrameMessage& frame);
 
+    // A new connection (a reconnect): the server's frame numbers start again.
+    void connectionRestarted() { mLastFrameSeq = 0; }
+
     void finish() { mResult.inputSentMs = mSentMs; }
 
 private:

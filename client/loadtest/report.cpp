@@ -171,13 +171,32 @@ json streamReport(const Options& o, const json& config, const std::vector<Sessio
     Samples all;
     std::vector<ErrorRecord> errors;
     std::vector<double> fpsInteractive;
-    int completed = 0;
+    std::vector<double> pictureBack;    // lost -> the first final frame after the reconnect
+    std::vector<double> firstFrameBack; // lost -> the first frame after it
+    int completed = 0, reconnectCount = 0;
     for (const auto& s : sessions) {
         Samples one;
         one.add(s);
         all.add(s);
         json j = one.figures();
         j["index"] = s.index;
+        j["sessionId"] = s.sessionId;
+        j["servers"] = s.servers;
+        json reconnects = json::array();
+        for (const ReconnectRecord& r : s.reconnects) {
+            reconnects.push_back({{"lostMs", r.lostMs},
+                                  {"reason", r.reason},
+                                  {"server", r.server},
+                                  {"attempts", r.attempts},
+                                  {"lastFailure", r.lastFailure},
+                                  {"readyMs", r.readyMs >= 0 ? json(r.readyMs - r.lostMs) : json(nullptr)},
+                                  {"firstFrameMs", r.frameMs >= 0 ? json(r.frameMs - r.lostMs) : json(nullptr)},
+                                  {"finalMs", r.finalMs >= 0 ? json(r.finalMs - r.lostMs) : json(nullptr)}});
+            ++reconnectCount;
+            if (r.frameMs >= 0) firstFrameBack.push_back(r.frameMs - r.lostMs);
+            if (r.finalMs >= 0) pictureBack.push_back(r.finalMs - r.lostMs);
+        }
+        j["reconnects"] = reconnects;
         j["serverSession"] = s.serverSession;
         j["warmupMs"] = s.warmupMs;
         j["replayStartMs"] = s.replayStartMs;
@@ -212,6 +231,13 @@ json streamReport(const Options& o, const json& config, const std::vector<Sessio
     overall["sessions"] = sessions.size();
     overall["sessionsCompleted"] = completed;
     overall["errors"] = errorsJson(errors);
+    overall["reconnects"] = reconnectCount;
+    overall["reconnectFirstFrameMs"] = toJson(summarize(firstFrameBack));
+    overall["reconnectFinalMs"] = toJson(summarize(pictureBack));
+    std::map<std::string, int> perServer; // sessions by the server of their first ready
+    for (const auto& s : sessions)
+        if (!s.servers.empty()) ++perServer[s.servers.front()];
+    overall["sessionsPerServer"] = perServer;
     const json& l = overall["latencyMs"];
     const json& srv = overall["server"];
     json profile{

@@ -57,7 +57,23 @@ void printStreamTable(const json& r) {
                 p["tauInteractiveP50"].get<double>(), p["refineServerMsP50"].get<double>(),
                 p["finalRenderMsP50"].get<double>(), r["overall"]["finalsMissing"].get<int>(),
                 r["overall"]["bursts"].get<int>());
-    const json& e = r["overall"]["errors"];
+    const json& o = r["overall"];
+    if (o["sessionsPerServer"].size() > 1 || o["reconnects"].get<int>() > 0) {
+        std::printf("sessions by server:");
+        for (const auto& [server, n] : o["sessionsPerServer"].items())
+            std::printf(" %s %d", server.c_str(), n.get<int>());
+        std::printf("\n");
+    }
+    if (o["reconnects"].get<int>() > 0) {
+        const json& first = o["reconnectFirstFrameMs"];
+        const json& final = o["reconnectFinalMs"];
+        std::printf("reconnects: %d; from the lost server to the first frame p50 %.0f ms (max "
+                    "%.0f), to the final frame p50 %.0f ms (max %.0f; %d of them)\n",
+                    o["reconnects"].get<int>(), first["p50"].get<double>(),
+                    first["max"].get<double>(), final["p50"].get<double>(),
+                    final["max"].get<double>(), final["count"].get<int>());
+    }
+    const json& e = o["errors"];
     for (const auto& first : e["first"])
         std::printf("error: %s: %s\n", first["kind"].get<std::string>().c_str(),
                     first["message"].get<std::string>().c_str());

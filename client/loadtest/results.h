@@ -65,8 +65,23 @@ struct ErrorRecord {
     std::string message;
 };
 
+// A connection lost after the ready message and the session's way back.
+struct ReconnectRecord {
+    double lostMs = 0;
+    std::string reason;  // what failed: "read: ...", "close: ..."
+    double readyMs = -1; // the new server's ready message, -1 if it never came
+    double frameMs = -1; // the first frame after it: a picture back (coarse while refining)
+    double finalMs = -1; // the first final frame after it: the whole picture back
+    std::string server;  // the ready message's server name
+    int attempts = 1;    // connections tried
+    std::string lastFailure; // why the last failed try failed, or ""
+};
+
 struct SessionResult {
     int index = 0;
+    std::string sessionId;   // the stream URL's ?session= (what a proxy routes by)
+    std::vector<std::string> servers; // the ready messages' server names, in order
+    std::vector<ReconnectRecord> reconnects;
     int serverSession = -1;  // the ready message's session number
     double connectedMs = -1; // handshake done
     double warmupMs = -1;    // hello sent -> the hello's final frame

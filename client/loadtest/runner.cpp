@@ -1,6 +1,8 @@
 #include "loadtest/runner.h"
 
 #include <csignal>
+#include <cstdio>
+#include <random>
 #include <functional>
 #include <thread>
 
@@ -46,6 +48,14 @@ void runBounded(net::io_context& io, const Options& o, const RunContext& run,
         t.join();
 }
 
+// "lt-" and 8 random hex digits: the sessions of two runs get different ids (and servers).
+std::string randomSessionPrefix() {
+    std::random_device random;
+    char text[16];
+    std::snprintf(text, sizeof text, "lt-%08x", unsigned(random()));
+    return text;
+}
+
 } // namespace
 
 void installSignalHandlers() {
@@ -73,8 +83,10 @@ StreamRun runStream(const Options& o, const client::CameraPath& path) {
         // The stagger wraps at the path's length: sessions start at different points of its
         // rhythm, none later than one path after the first.
         const double cycle = std::max(1.0, path.durationMs());
+        const std::string prefix = o.sessionPrefix.empty() ? randomSessionPrefix() : o.sessionPrefix;
         for (int i = 0; i < o.sessions; ++i) {
             out.sessions[std::size_t(i)].index = i;
+            out.sessions[std::size_t(i)].sessionId = prefix + "-" + std::to_string(i);
             const double delay = std::fmod(double(i) * o.staggerMs, cycle);
             std::make_shared<StreamSession>(io, run, out.sessions[std::size_t(i)], delay)->start();
         }

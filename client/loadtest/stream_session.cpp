@@ -22,14 +22,21 @@ double numberOr(const json& j, const char* key, double fallback) {
     return it != j.end() && it->is_number() ? it->get<double>() : fallback;
 }
 
+// The stream's request target, with the session id a proxy routes by (hash $arg_session).
+std::string streamTarget(const std::string& sessionId) {
+    return sessionId.empty() ? "/api/v1/stream" : "/api/v1/stream?session=" + sessionId;
+}
+
 } // namespace
 
 StreamSession::StreamSession(net::io_context& io, const RunContext& run, SessionResult& result,
                              double startDelayMs)
     : mRun(run), mResult(result), mStartDelayMs(startDelayMs), mResolver(net::make_strand(io)),
-      mWs(mResolver.get_executor()), mStepTimer(mResolver.get_executor()),
-      mWatchdog(mResolver.get_executor()), mRecorder(result) {
+      mStepTimer(mResolver.get_executor()), mWatchdog(mResolver.get_executor()),
+      mRetryTimer(mResolver.get_executor()), mRecorder(result) {
     mRun.live->fetch_add(1);
+    const Options& o = *mRun.options;
+    mView = json{{"size", {o.width, o.height}}};
 }
 
 StreamSession::~StreamSession() {
@@ -40,28 +47,45 @@ void StreamSession::start() {
     net::dispatch(mResolver.get_executor(), [self = shared_from_this()] {
         self->mPhaseSinceMs = self->mRun.msSinceStart();
         self->arm();
-        const Target& t = self->mRun.options->target;
-        self->mResolver.async_resolve(t.host, std::to_string(t.port),
-                                      beast::bind_front_handler(&StreamSession::onResolve, self));
+        self->connect();
     });
 }
 
-void StreamSession::onResolve(beast::error_code ec, tcp::resolver::results_type results) {
-    if (mPhase == Phase::Done) return;
-    if (ec)
-        return fail("connect", "cannot resolve " + mRun.options->target.host + ": " + ec.message());
-    auto& stream = beast::get_lowest_layer(mWs);
-    stream.expires_after(std::chrono::milliseconds(int(mRun.options->timeoutS * 1000)));
-    stream.async_connect(results,
-                         beast::bind_front_handler(&StreamSession::onConnect, shared_from_this()));
+void StreamSession::connect() {
+    if (mWs) { // the connection before: closed now, kept until its handlers have run
+        beast::error_code ignored;
+        beast::get_lowest_layer(*mWs).socket().close(ignored);
+        mGivenUp.push_back(std::move(mWs));
+    }
+    mWs = std::make_unique<WebSocket>(mResolver.get_executor());
+    ++mConnection;
+    ++mConnectTries;
+    mBuffer.consume(mBuffer.size());
+    mOutbox.clear();
+    mWriting = false;
+    const Target& t = mRun.options->target;
+    mResolver.async_resolve(
+        t.host, std::to_string(t.port),
+        beast::bind_front_handler(&StreamSession::onResolve, shared_from_this(), mConnection));
 }
 
-void StreamSession::onConnect(beast::error_code ec, tcp::endpoint) {
-    if (mPhase == Phase::Done) return;
+void StreamSession::onResolve(std::uint64_t connection, beast::error_code ec,
+                              tcp::resolver::results_type results) {
+    if (mPhase == Phase::Done || connection != mConnection) return;
     if (ec)
-        return fail("connect", "cannot connect to " + mRun.options->target.hostHeader() + ": " +
+        return lost("connect", "cannot resolve " + mRun.options->target.host + ": " + ec.message());
+    auto& stream = beast::get_lowest_layer(*mWs);
+    stream.expires_after(std::chrono::milliseconds(int(mRun.options->timeoutS * 1000)));
+    stream.async_connect(results, beast::bind_front_handler(&StreamSession::onConnect,
+                                                            shared_from_this(), mConnection));
+}
+
+void StreamSession::onConnect(std::uint64_t connection, beast::error_code ec, tcp::endpoint) {
+    if (mPhase == Phase::Done || connection != mConnection) return;
+    if (ec)
+        return lost("connect", "cannot connect to " + mRun.options->target.hostHeader() + ": " +
                                    ec.message() + " (is svr-server running there?)");
-    auto& stream = beast::get_lowest_layer(mWs);
+    auto& stream = beast::get_lowest_layer(*mWs);
     stream.expires_never(); // the WebSocket's own timeouts and the watchdog from here on
     beast::error_code ignored;
     stream.socket().set_option(tcp::no_delay(true), ignored);
@@ -69,44 +93,61 @@ void StreamSession::onConnect(beast::error_code ec, tcp::endpoint) {
     timeouts.handshake_timeout = std::chrono::milliseconds(int(mRun.options->timeoutS * 1000));
     timeouts.idle_timeout = websocket::stream_base::none(); // the watchdog knows what is expected
     timeouts.keep_alive_pings = false;
-    mWs.set_option(timeouts);
-    mWs.set_option(websocket::stream_base::decorator(
+    mWs->set_option(timeouts);
+    mWs->set_option(websocket::stream_base::decorator(
         [](websocket::request_type& r) { r.set(beast::http::field::user_agent, "svr-loadtest"); }));
-    mWs.read_message_max(64u << 20);
-    mWs.async_handshake(mRun.options->target.hostHeader(), "/api/v1/stream",
-                        beast::bind_front_handler(&StreamSession::onHandshake, shared_from_this()));
+    mWs->read_message_max(64u << 20);
+    mWs->async_handshake(mRun.options->target.hostHeader(), streamTarget(mResult.sessionId),
+                         beast::bind_front_handler(&StreamSession::onHandshake, shared_from_this(),
+                                                   mConnection));
 }
 
-void StreamSession::onHandshake(beast::error_code ec) {
-    if (mPhase == Phase::Done) return;
-    if (ec) return fail("handshake", "the stream upgrade failed: " + ec.message());
+void StreamSession::onHandshake(std::uint64_t connection, beast::error_code ec) {
+    if (mPhase == Phase::Done || connection != mConnection) return;
+    if (ec) return lost("handshake", "the stream upgrade failed: " + ec.message());
     const double now = mRun.msSinceStart();
-    mResult.connectedMs = now;
-    mPhase = Phase::Hello;
-    mPhaseSinceMs = mLastMessageMs = mHelloSentMs = now;
-    const Options& o = *mRun.options;
-    json hello{{"type", "hello"},
-               {"seq", 0},
-               {"time", now},
-               {"dataset", o.dataset},
-               {"view", {{"size", {o.width, o.height}}}},
-               {"client", "svr-loadtest"}};
-    if (!o.settings.empty()) hello["settings"] = o.settings;
-    if (!o.token.empty()) hello["token"] = o.token;
-    mRecorder.helloSent(now);
-    send(hello.dump());
+    if (mPhase == Phase::Reconnecting) {
+        mRecorder.connectionRestarted();
+    } else {
+        mResult.connectedMs = now;
+        mPhase = Phase::Hello;
+        mPhaseSinceMs = now;
+    }
+    mLastMessageMs = now;
+    sendHello(now);
     doRead();
 }
 
-void StreamSession::doRead() {
-    mWs.async_read(mBuffer, beast::bind_front_handler(&StreamSession::onRead, shared_from_this()));
+void StreamSession::sendHello(double now) {
+    const Options& o = *mRun.options;
+    json hello{{"type", "hello"},  {"time", now},   {"dataset", o.dataset},
+               {"view", mView},    {"client", "svr-loadtest"}};
+    if (mPhase == Phase::Reconnecting && mResumePhase != Phase::Warmup) {
+        // After the warm-up the hello is the next input: its final frame is the picture back.
+        const bool inBurst = mRecorder.inBurst();
+        hello["seq"] = mRecorder.viewSent(now);
+        if (!inBurst) mRecorder.interactionEnd();
+    } else {
+        hello["seq"] = 0;
+        mHelloSentMs = now;
+        mRecorder.helloSent(now);
+    }
+    if (!o.settings.empty()) hello["settings"] = o.settings;
+    if (!o.token.empty()) hello["token"] = o.token;
+    send(hello.dump());
 }
 
-void StreamSession::onRead(beast::error_code ec, std::size_t) {
+void StreamSession::doRead() {
+    mWs->async_read(mBuffer, beast::bind_front_handler(&StreamSession::onRead, shared_from_this(),
+                                                       mConnection));
+}
+
+void StreamSession::onRead(std::uint64_t connection, beast::error_code ec, std::size_t) {
+    if (connection != mConnection) return;
     if (mPhase == Phase::Done || mPhase == Phase::Closing) {
         if (ec) { // our close was answered (or the socket was closed under it)
             if (mPhase == Phase::Closing)
-                onClose(ec == websocket::error::closed ? beast::error_code{} : ec);
+                onClose(connection, ec == websocket::error::closed ? beast::error_code{} : ec);
             return;
         }
         mBuffer.consume(mBuffer.size());
@@ -114,18 +155,23 @@ void StreamSession::onRead(beast::error_code ec, std::size_t) {
     }
     if (ec) {
         if (ec == websocket::error::closed) {
-            const auto& reason = mWs.reason();
-            return fail("close",
+            const auto& reason = mWs->reason();
+            // The server refused the session (a bad token or dataset, a policy): no reconnect.
+            const bool refused = reason.code == websocket::close_code::policy_error ||
+                                 reason.code == websocket::close_code::too_big ||
+                                 reason.code == websocket::close_code::bad_payload;
+            return lost("close",
                         "the server closed the stream (" + std::to_string(int(reason.code)) +
-                            (reason.reason.empty() ? "" : ": " + std::string(reason.reason)) + ")");
+                            (reason.reason.empty() ? "" : ": " + std::string(reason.reason)) + ")",
+                        refused);
         }
-        return fail("read", "the stream failed: " + ec.message());
+        return lost("read", "the stream failed: " + ec.message());
     }
     const double now = mRun.msSinceStart();
     mLastMessageMs = now;
     const std::string data = beast::buffers_to_string(mBuffer.data());
     mBuffer.consume(mBuffer.size());
-    if (mWs.got_binary())
+    if (mWs->got_binary())
         onBinary(data, now);
     else
         onText(data, now);
@@ -139,9 +185,21 @@ void StreamSession::onText(const std::string& text, double now) {
     if (mPhase >= Phase::Replay) mResult.bytesReceived += text.size();
     const std::string type = j.value("type", "");
     if (type == "ready") {
-        if (mPhase != Phase::Hello) return fail("protocol", "a ready message after the hello's");
+        if (mPhase != Phase::Hello && mPhase != Phase::Reconnecting)
+            return fail("protocol", "a ready message after the hello's");
         mResult.serverSession = int(numberOr(j, "session", -1));
-        mPhase = Phase::Warmup;
+        const std::string server = j.value("server", "");
+        if (mResult.servers.empty() || mResult.servers.back() != server)
+            mResult.servers.push_back(server);
+        if (mPhase == Phase::Reconnecting) {
+            mResult.reconnects.back().readyMs = now;
+            mResult.reconnects.back().server = server;
+            mPhase = mResumePhase;
+            mConnectTries = 0;
+            if (mPhase == Phase::Drain) mDrainUntilMs = std::max(mDrainUntilMs, now + mRun.options->drainS * 1000);
+        } else {
+            mPhase = Phase::Warmup;
+        }
         mPhaseSinceMs = now;
     } else if (type == "error") {
         mResult.errors.push_back({now, "server", j.value("message", text)});
@@ -157,10 +215,16 @@ void StreamSession::onBinary(const std::string& data, double now) {
     } catch (const std::exception& e) {
         return fail("protocol", e.what());
     }
-    if (mPhase == Phase::Hello) return fail("protocol", "a frame before the ready message");
+    if (mPhase == Phase::Hello || mPhase == Phase::Reconnecting)
+        return fail("protocol", "a frame before the ready message");
     const std::string error =
         mRecorder.frameArrived(m, data.size(), now, mPhase >= Phase::Replay, mRun.options->decode);
     if (!error.empty()) return fail("protocol", error);
+    if (!mResult.reconnects.empty()) {
+        ReconnectRecord& r = mResult.reconnects.back();
+        if (r.frameMs < 0) r.frameMs = now;
+        if (r.finalMs < 0 && SessionRecorder::isFinal(m)) r.finalMs = now;
+    }
     if (mPhase == Phase::Warmup && SessionRecorder::isFinal(m)) { // bricks loaded, buffers sized
         mResult.warmupMs = now - mHelloSentMs;
         mPhase = Phase::Replay;
@@ -173,6 +237,8 @@ void StreamSession::onBinary(const std::string& data, double now) {
 }
 
 void StreamSession::send(std::string text) {
+    if (mPhase == Phase::Reconnecting && !mWs->is_open())
+        return; // nothing to send it on yet: the hello will carry the view
     if (mOutbox.size() >= kMaxOutbox)
         return fail("write",
                     "the server took no input: " + std::to_string(kMaxOutbox) + " messages queued");
@@ -182,23 +248,26 @@ void StreamSession::send(std::string text) {
 
 void StreamSession::doWrite() {
     mWriting = true;
-    mWs.text(true);
-    mWs.async_write(net::buffer(mOutbox.front()),
-                    beast::bind_front_handler(&StreamSession::onWrite, shared_from_this()));
+    mWs->text(true);
+    mWs->async_write(net::buffer(mOutbox.front()),
+                     beast::bind_front_handler(&StreamSession::onWrite, shared_from_this(),
+                                               mConnection));
 }
 
-void StreamSession::onWrite(beast::error_code ec, std::size_t) {
+void StreamSession::onWrite(std::uint64_t connection, beast::error_code ec, std::size_t) {
+    if (connection != mConnection) return;
     mWriting = false;
     if (mPhase == Phase::Done) return;
     if (ec) {
         if (mPhase == Phase::Closing) return;
-        return fail("write", "sending to the server failed: " + ec.message());
+        return lost("write", "sending to the server failed: " + ec.message());
     }
     mOutbox.pop_front();
     if (!mOutbox.empty()) return doWrite();
     if (mPhase == Phase::Closing)
-        mWs.async_close(websocket::close_code::normal,
-                        beast::bind_front_handler(&StreamSession::onClose, shared_from_this()));
+        mWs->async_close(websocket::close_code::normal,
+                         beast::bind_front_handler(&StreamSession::onClose, shared_from_this(),
+                                                   mConnection));
 }
 
 void StreamSession::scheduleStep() {
@@ -220,10 +289,21 @@ void StreamSession::scheduleStep() {
 }
 
 void StreamSession::onStep(beast::error_code ec) {
-    if (ec || mPhase != Phase::Replay) return;
-    if (Clock::now() >= mRun.deadline || mRun.stop->load()) return beginDrain();
+    const bool reconnecting = mPhase == Phase::Reconnecting && mResumePhase == Phase::Replay;
+    if (ec || (mPhase != Phase::Replay && !reconnecting)) return;
+    if (Clock::now() >= mRun.deadline || mRun.stop->load()) {
+        if (!reconnecting) return beginDrain();
+        mResumePhase = Phase::Drain; // the drain begins once the session is back
+        mDrainUntilMs = mRun.msSinceStart() + mRun.options->drainS * 1000;
+        return;
+    }
     if (mCycle > 0 && mRun.path->durationMs() <= 0) return scheduleStep();
-    sendStep(mRun.path->steps[mStep], mRun.msSinceStart());
+    const client::PathStep& step = mRun.path->steps[mStep];
+    if (reconnecting) { // the view moves on; the hello (or the next step) sends it
+        if (step.view) mView.merge_patch(*step.view);
+    } else {
+        sendStep(step, mRun.msSinceStart());
+    }
     ++mStep;
     scheduleStep();
 }
@@ -234,6 +314,7 @@ void StreamSession::sendStep(const client::PathStep& step, double now) {
         send(json{{"type", "interaction"}, {"state", "start"}}.dump());
     }
     if (step.view) {
+        mView.merge_patch(*step.view);
         const std::uint64_t seq = mRecorder.viewSent(now);
         send(json{{"type", "view"}, {"seq", seq}, {"time", now}, {"view", *step.view}}.dump());
     }
@@ -264,12 +345,13 @@ void StreamSession::doClose() {
     mPhaseSinceMs = mRun.msSinceStart();
     mStepTimer.cancel();
     if (!mWriting)
-        mWs.async_close(websocket::close_code::normal,
-                        beast::bind_front_handler(&StreamSession::onClose, shared_from_this()));
+        mWs->async_close(websocket::close_code::normal,
+                         beast::bind_front_handler(&StreamSession::onClose, shared_from_this(),
+                                                   mConnection));
 }
 
-void StreamSession::onClose(beast::error_code ec) {
-    if (mPhase == Phase::Done) return;
+void StreamSession::onClose(std::uint64_t connection, beast::error_code ec) {
+    if (mPhase == Phase::Done || connection != mConnection) return;
     if (ec && ec != net::error::operation_aborted)
         mResult.errors.push_back(
             {mRun.msSinceStart(), "close", "closing the stream: " + ec.message()});
@@ -310,11 +392,18 @@ void StreamSession::onWatchdog(beast::error_code ec) {
         if (mPhase == Phase::Drain && now > mDrainUntilMs)
             doClose(); // the report counts the missing final
         break;
+    case Phase::Reconnecting:
+        if (stop) return fail("stopped", "stopped while reconnecting");
+        if (now - mLostMs > timeoutMs)
+            return fail("reconnect", "the session was not back within " +
+                                         std::to_string(int(timeoutMs)) + " ms of losing its server (" +
+                                         mResult.reconnects.back().reason + ")");
+        break;
     case Phase::Closing:
         if (now - mPhaseSinceMs > timeoutMs) {
             mResult.errors.push_back({now, "close", "the server did not answer the close in time"});
             beast::error_code ignored;
-            beast::get_lowest_layer(mWs).socket().close(ignored);
+            beast::get_lowest_layer(*mWs).socket().close(ignored);
             return finish();
         }
         break;
@@ -324,11 +413,46 @@ void StreamSession::onWatchdog(beast::error_code ec) {
     arm();
 }
 
+void StreamSession::lost(const std::string& kind, const std::string& message, bool refused) {
+    if (mPhase == Phase::Done) return;
+    if (mPhase == Phase::Reconnecting) {
+        if (refused) return fail(kind, message);
+        return retryConnect(kind + ": " + message);
+    }
+    const bool established =
+        mPhase == Phase::Warmup || mPhase == Phase::Replay || mPhase == Phase::Drain;
+    if (!established || refused || mRun.stop->load() ||
+        int(mResult.reconnects.size()) >= mRun.options->reconnects)
+        return fail(kind, message);
+    const double now = mRun.msSinceStart();
+    ReconnectRecord record;
+    record.lostMs = now;
+    record.reason = kind + ": " + message;
+    mResult.reconnects.push_back(record);
+    mResumePhase = mPhase;
+    mPhase = Phase::Reconnecting;
+    mPhaseSinceMs = mLostMs = now;
+    mConnectTries = 0;
+    connect();
+}
+
+void StreamSession::retryConnect(const std::string& why) {
+    // A proxy marks the dead server down after its first failure; a direct target may be
+    // restarting. Tries back off from 50 ms to 1 s, until the watchdog's timeout.
+    const int shift = std::min(mConnectTries, 5);
+    mRetryTimer.expires_after(std::chrono::milliseconds(std::min(1000, 50 << shift)));
+    mResult.reconnects.back().attempts = mConnectTries;
+    mResult.reconnects.back().lastFailure = why;
+    mRetryTimer.async_wait([self = shared_from_this()](beast::error_code ec) {
+        if (!ec && self->mPhase == Phase::Reconnecting) self->connect();
+    });
+}
+
 void StreamSession::fail(const std::string& kind, const std::string& message) {
     if (mPhase == Phase::Done) return;
     mResult.errors.push_back({mRun.msSinceStart(), kind, message});
     beast::error_code ignored;
-    beast::get_lowest_layer(mWs).socket().close(ignored);
+    if (mWs) beast::get_lowest_layer(*mWs).socket().close(ignored);
     finish();
 }
 
@@ -338,6 +462,7 @@ void StreamSession::finish() {
     mResult.endMs = mRun.msSinceStart();
     mStepTimer.cancel();
     mWatchdog.cancel();
+    mRetryTimer.cancel();
     mResolver.cancel();
 }
 

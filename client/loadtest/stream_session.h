@@ -3,6 +3,11 @@
 // replayed on a timer (looped, started `startDelayMs` after the warm-up) until the run's
 // deadline, the drain (the last burst's final frame), and a clean close. Runs on its strand;
 // every wait is bounded (Options::timeoutS), and a stop request (Ctrl-C) ends it early.
+// The stream URL carries the session's id (?session=ID), by which a proxy keeps it on one
+// server. A connection lost after the ready message (the server died or went away) is
+// reconnected, up to Options::reconnects times: the session holds its view, so the new hello
+// carries it and the new server (another one behind a proxy) draws the same picture; path
+// steps due meanwhile only move the view. Each outage is a ReconnectRecord, not an error.
 #pragma once
 
 #include <atomic>
@@ -10,6 +15,7 @@
 #include <deque>
 #include <memory>
 #include <string>
+#include <vector>
 
 #include <boost/asio/ip/tcp.hpp>
 #include <boost/asio/steady_timer.hpp>
@@ -34,27 +40,37 @@ public:
     void start();
 
 private:
-    enum class Phase { Connecting, Hello, Warmup, Replay, Drain, Closing, Done };
+    enum class Phase { Connecting, Hello, Warmup, Replay, Drain, Reconnecting, Closing, Done };
+    using WebSocket = boost::beast::websocket::stream<boost::beast::tcp_stream>;
 
-    void onResolve(boost::beast::error_code ec,
+    // Every handler of a connection carries its number: a handler of a connection given up
+    // (after a reconnect) returns at once.
+    void connect();
+    void onResolve(std::uint64_t connection, boost::beast::error_code ec,
                    boost::asio::ip::tcp::resolver::results_type results);
-    void onConnect(boost::beast::error_code ec, boost::asio::ip::tcp::endpoint);
-    void onHandshake(boost::beast::error_code ec);
+    void onConnect(std::uint64_t connection, boost::beast::error_code ec,
+                   boost::asio::ip::tcp::endpoint);
+    void onHandshake(std::uint64_t connection, boost::beast::error_code ec);
+    void sendHello(double now);
     void doRead();
-    void onRead(boost::beast::error_code ec, std::size_t bytes);
+    void onRead(std::uint64_t connection, boost::beast::error_code ec, std::size_t bytes);
     void onText(const std::string& text, double now);
     void onBinary(const std::string& data, double now);
     void send(std::string text);
     void doWrite();
-    void onWrite(boost::beast::error_code ec, std::size_t);
+    void onWrite(std::uint64_t connection, boost::beast::error_code ec, std::size_t);
     void scheduleStep();
     void onStep(boost::beast::error_code ec);
     void sendStep(const client::PathStep& step, double now);
     void beginDrain();
     void doClose();
-    void onClose(boost::beast::error_code ec);
+    void onClose(std::uint64_t connection, boost::beast::error_code ec);
     void arm();
     void onWatchdog(boost::beast::error_code ec);
+    // The connection failed: reconnect when the session may (established, reconnects left, not
+    // stopping, and not refused by the server), else fail.
+    void lost(const std::string& kind, const std::string& message, bool refused = false);
+    void retryConnect(const std::string& why);
     void fail(const std::string& kind, const std::string& message);
     void finish();
 
@@ -62,9 +78,11 @@ private:
     SessionResult& mResult;
     double mStartDelayMs;
     boost::asio::ip::tcp::resolver mResolver;
-    boost::beast::websocket::stream<boost::beast::tcp_stream> mWs;
+    std::unique_ptr<WebSocket> mWs;
+    std::vector<std::unique_ptr<WebSocket>> mGivenUp; // closed, kept until their handlers ran
+    std::uint64_t mConnection = 0;
     boost::beast::flat_buffer mBuffer;
-    boost::asio::steady_timer mStepTimer, mWatchdog;
+    boost::asio::steady_timer mStepTimer, mWatchdog, mRetryTimer;
     std::deque<std::string> mOutbox;
     bool mWriting = false;
     Phase mPhase = Phase::Connecting;
@@ -76,6 +94,11 @@ private:
     std::size_t mStep = 0;
     std::uint64_t mCycle = 0;
     double mDrainUntilMs = 0;
+    // The view as the server holds it: the hello's, with every view sent merged in.
+    nlohmann::json mView;
+    Phase mResumePhase = Phase::Replay; // where a reconnection goes back to
+    double mLostMs = 0;
+    int mConnectTries = 0;
     SessionRecorder mRecorder;
 };
 

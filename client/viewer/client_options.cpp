@@ -1,5 +1,8 @@
 #include "client/viewer/client_options.h"
 
+#include <cstdio>
+#include <random>
+
 #include "client/core/host_port.h"
 
 #include "core/args.h"
@@ -21,6 +24,13 @@ const char* const kClientUsage =
     "real time without a window, writes every frame to DIR/frame-NNNNNN.jpg|png and\n"
     "DIR/stats.json, and prints a summary. The token may come from SVR_TOKEN instead of --token.\n"
     "Exit codes: 0 ok, 1 runtime failure (server unreachable or gone, timeout), 2 bad options.\n";
+
+std::string newSessionId() {
+    std::random_device random;
+    char text[24];
+    std::snprintf(text, sizeof text, "c-%08x%08x", unsigned(random()), unsigned(random()));
+    return text;
+}
 
 ServerAddress parseServerUrl(const std::string& url) {
     const std::string scheme = "ws://";
@@ -82,6 +92,7 @@ ClientOptions parseClientOptions(int argc, const char* const* argv, const char* 
     if (args.positionals().size() > 1)
         throw Error("unexpected argument '" + args.positionals()[1] + "' (one server URL only)");
     o.server = parseServerUrl(args.positionals()[0]);
+    o.server.sessionId = newSessionId();
     if (!args.has("dataset"))
         throw Error("--dataset NAME is required (GET /api/v1/datasets lists the names)");
     o.dataset = args.required("dataset");

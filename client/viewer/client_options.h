@@ -12,9 +12,15 @@ struct ServerAddress {
     std::string host;
     unsigned short port = 80;
     std::string prefix; // "" or "/svr": before /api/v1 (a reverse proxy's)
-    std::string streamPath() const { return prefix + "/api/v1/stream"; }
+    std::string sessionId; // ?session= on the stream URL, what a proxy keeps the session on one server by
+    std::string streamPath() const {
+        return prefix + "/api/v1/stream" + (sessionId.empty() ? "" : "?session=" + sessionId);
+    }
     std::string hostHeader() const; // "host:port", IPv6 bracketed
 };
+
+// "c-" and 16 random hex digits: this client's stream session id.
+std::string newSessionId();
 
 // Throws svr::Error for anything but ws:// URLs (wss needs TLS, which svr-client does not do).
 ServerAddress parseServerUrl(const std::string& url);

@@ -356,7 +356,7 @@ describe('svr viewer in headless Chromium', () => {
         const sent = [];
         let held = [], toPage = null, readyHeld;
         const ready = new Promise((resolve) => { readyHeld = resolve; });
-        const setup = (page) => page.routeWebSocket(/\/api\/v1\/stream$/, (ws) => {
+        const setup = (page) => page.routeWebSocket(/\/api\/v1\/stream(\?|$)/, (ws) => {
             const toServer = ws.connectToServer();
             toPage = ws;
             ws.onMessage((m) => { sent.push(JSON.parse(m)); toServer.send(m); });

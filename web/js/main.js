@@ -41,6 +41,18 @@ async function mirroredPng(blob) {
     canvas.toBlob((b) => (b ? resolve(b) : reject(new Error("the PNG could not be flipped"))), "image/png"));
 }
 
+// This tab's stream session id (kept across reloads of the tab, new for every tab).
+function sessionId() {
+  const key = "svr.session";
+  let id = sessionStorage.getItem(key);
+  if (!id) {
+    const bytes = crypto.getRandomValues(new Uint8Array(8));
+    id = "v-" + Array.from(bytes, (b) => b.toString(16).padStart(2, "0")).join("");
+    sessionStorage.setItem(key, id);
+  }
+  return id;
+}
+
 class Viewer {
   constructor() {
     this.api = new Api();
@@ -67,7 +79,10 @@ class Viewer {
       onChange: (fields) => this.queueView(fields),
       onInteraction: (state) => this.interaction(state),
     });
-    const wsUrl = `${location.protocol === "https:" ? "wss" : "ws"}://${location.host}/api/v1/stream`;
+    // The session id keeps this tab's stream on one server behind a proxy (nginx hashes it),
+    // and on the same one after a reconnect while that server lives.
+    const wsUrl = `${location.protocol === "https:" ? "wss" : "ws"}://${location.host}/api/v1/stream` +
+      `?session=${encodeURIComponent(sessionId())}`;
     this.stream = new Stream(wsUrl, () => this.hello(), {
       onReady: (m) => this.onReady(m),
       onFrame: (header, blob, bytes) => {

@@ -154,6 +154,52 @@ TEST(Loadtest, CtrlCStopsEarlyAndStillReports) {
     EXPECT_GT(r["overall"]["frames"]["total"].get<double>(), 0);
 }
 
+// A session whose server is killed (kill -9) and started again on the same port: with
+// reconnects allowed (the default) it comes back, its hello carrying the view, and gets a final
+// frame; with --reconnect 0 the outage is an error.
+json runThroughAServerDeath(const std::vector<std::string>& extra, int& code) {
+    auto server = std::make_unique<ServerProcess>();
+    const std::string port = std::to_string(server->port());
+    TempDir dir("loadtest-death");
+    std::vector<std::string> args{kLoadtest, url(*server), "--dataset", "ct", "--sessions", "1",
+                                  "--duration", "4", "--size", "64x48", "--timeout", "5",
+                                  "--session-prefix", "death", "--out", dir.file("d.json")};
+    args.insert(args.end(), extra.begin(), extra.end());
+    Process p(args, {}, dir.file("stderr.txt"));
+    std::this_thread::sleep_for(1500ms);
+    EXPECT_EQ(server->stop(SIGKILL, 5s), -1); // killed by the signal
+    server = std::make_unique<ServerProcess>(std::vector<std::string>{"--listen", "127.0.0.1:" + port});
+    code = p.waitExit(30s);
+    EXPECT_NE(code, -1) << p.stderrText();
+    return readJson(dir.file("d.json"));
+}
+
+TEST(Loadtest, ASessionWhoseServerDiesReconnectsAndGetsItsPictureBack) {
+    int code = -1;
+    const json r = runThroughAServerDeath({}, code);
+    EXPECT_EQ(code, 0);
+    const json& s = r["sessions"][0];
+    EXPECT_EQ(s["sessionId"], "death-0");
+    EXPECT_EQ(s["errors"]["count"], 0) << s["errors"].dump();
+    EXPECT_TRUE(s["completed"].get<bool>());
+    ASSERT_EQ(s["reconnects"].size(), 1u) << s["reconnects"].dump();
+    const json& back = s["reconnects"][0];
+    EXPECT_FALSE(back["finalMs"].is_null()) << back.dump();
+    EXPECT_LE(back["readyMs"].get<double>(), back["firstFrameMs"].get<double>());
+    EXPECT_LE(back["firstFrameMs"].get<double>(), back["finalMs"].get<double>());
+    EXPECT_EQ(r["overall"]["reconnects"], 1);
+    EXPECT_EQ(r["overall"]["reconnectFinalMs"]["count"], 1);
+}
+
+TEST(Loadtest, WithoutReconnectsALostServerIsAnError) {
+    int code = -1;
+    const json r = runThroughAServerDeath({"--reconnect", "0"}, code);
+    const json& s = r["sessions"][0];
+    EXPECT_TRUE(s["reconnects"].empty());
+    EXPECT_GE(s["errors"]["count"].get<int>(), 1);
+    EXPECT_FALSE(s["completed"].get<bool>());
+}
+
 TEST(Loadtest, NoServerIsAnErrorInTheReport) {
     TempDir dir("loadtest-none");
     // A port nobody listens on: bind one, read its number, close it.

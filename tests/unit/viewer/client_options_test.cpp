@@ -44,6 +44,14 @@ TEST(ClientOptions, ServerUrls) {
         EXPECT_THROW(parseServerUrl(bad), std::exception) << bad;
 }
 
+TEST(ClientOptions, EachClientHasItsOwnSessionIdOnTheStreamUrl) {
+    ClientOptions a = parse({"ws://h:1/svr", "--dataset", "ct"});
+    ClientOptions b = parse({"ws://h:1/svr", "--dataset", "ct"});
+    EXPECT_NE(a.server.sessionId, b.server.sessionId);
+    EXPECT_EQ(a.server.sessionId.size(), 18u);
+    EXPECT_EQ(a.server.streamPath(), "/svr/api/v1/stream?session=" + a.server.sessionId);
+}
+
 TEST(ClientOptions, WindowAndHeadlessModes) {
     ClientOptions o = parse({"ws://h:1", "--dataset", "ct", "--size", "800x600", "--screenshot",
                              "s.png", "--exit-after-screenshot"});
