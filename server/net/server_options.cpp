@@ -179,10 +179,15 @@ std::vector<int> parseGpus(const std::string& text, int deviceCount) {
     };
     std::vector<int> devices;
     const bool check = deviceCount >= 0;
+    const std::string have = deviceCount == 0   ? "this machine has no GPU"
+                             : deviceCount == 1 ? "this machine has 1 GPU (device 0)"
+                                                : "this machine has " + std::to_string(deviceCount) +
+                                                      " GPUs (devices 0.." +
+                                                      std::to_string(deviceCount - 1) + ")";
     if (text == "all") {
         for (int d = 0; d < deviceCount; ++d)
             devices.push_back(d);
-        if (check && devices.empty()) throw fail("this machine has no GPU");
+        if (check && devices.empty()) throw fail(have);
         return devices;
     }
     if (text.find(',') == std::string::npos) { // a count
@@ -193,8 +198,7 @@ std::vector<int> parseGpus(const std::string& text, int deviceCount) {
             throw fail("not a count");
         }
         if (n < 1 || n > 256) throw fail("the count must be 1..256");
-        if (check && n > deviceCount)
-            throw fail("this machine has " + std::to_string(deviceCount) + " GPU(s)");
+        if (check && n > deviceCount) throw fail(have);
         for (int d = 0; d < int(n); ++d)
             devices.push_back(d);
         return devices;
@@ -211,10 +215,7 @@ std::vector<int> parseGpus(const std::string& text, int deviceCount) {
                 throw fail("'" + one + "' is not a device number");
             }
             if (d < 0) throw fail("a device number is 0 or more");
-            if (check && d >= deviceCount)
-                throw fail("device " + one + " does not exist (this machine has " +
-                           std::to_string(deviceCount) + " GPU(s), 0.." +
-                           std::to_string(deviceCount - 1) + ")");
+            if (check && d >= deviceCount) throw fail("device " + one + " does not exist: " + have);
             if (d > 255) throw fail("device " + one + " is out of range");
             devices.push_back(int(d));
         }
