@@ -4,6 +4,8 @@
 #include <filesystem>
 #include <future>
 
+#include <sys/stat.h>
+
 #include "store/dataset_dir.h"
 #include "store/store_format.h"
 
@@ -14,6 +16,20 @@ namespace fs = std::filesystem;
 namespace {
 
 constexpr std::size_t kMaxNameBytes = 255; // NAME_MAX of the filesystems a root lives on
+
+// Which file a dataset's bricks.db is: a rebuild renames a new one in (another inode), so an
+// open dataset whose file changed is stale. {0, 0} when there is none.
+struct FileId {
+    dev_t dev = 0;
+    ino_t ino = 0;
+    bool operator==(const FileId& o) const { return dev == o.dev && ino == o.ino; }
+};
+
+FileId fileIdOf(const std::string& dir) {
+    struct stat st {};
+    if (::stat((fs::path(dir) / store::kDatabaseFile).c_str(), &st) != 0) return {};
+    return {st.st_dev, st.st_ino};
+}
 
 // `<name>.tmp-<pid>` and `<name>.old-<pid>`: a build's folders, not datasets of their own.
 bool isSideFolder(const std::string& name) {
@@ -90,6 +106,7 @@ struct DatasetRegistry::Entry {
     std::shared_ptr<Dataset> open;                        // while the registry has it open
     std::weak_ptr<Dataset> alive;                         // while anyone holds it
     std::shared_future<std::shared_ptr<Dataset>> opening; // while its first open runs
+    FileId file;                                          // the bricks.db it was opened from
 };
 
 DatasetRegistry::DatasetRegistry(std::string rootDir, RegistryOptions options)
@@ -143,13 +160,22 @@ std::string DatasetRegistry::resolve(const std::string& name) const {
 
 std::shared_ptr<Dataset> DatasetRegistry::open(const std::string& name) {
     const std::string dir = resolve(name);
+    const FileId file = fileIdOf(dir);
     std::promise<std::shared_ptr<Dataset>> promise;
     Entry* entry = nullptr;
+    std::shared_ptr<Dataset> stale; // released after the lock: its hooks may call back in
     {
         std::unique_lock<std::mutex> lock(mMutex);
         std::unique_ptr<Entry>& slot = mEntries[name];
         if (!slot) slot = std::make_unique<Entry>();
         entry = slot.get(); // entries are never erased, so the pointer stays valid
+        // A dataset rebuilt (or replaced) since it was opened: the sessions on the old one keep
+        // it until they let go, and from now on the name is the new one.
+        const bool replaced = !entry->opening.valid() && !(entry->file == file);
+        if (replaced) {
+            stale = std::move(entry->open);
+            entry->alive.reset();
+        }
         if (entry->open) return entry->open;
         if (std::shared_ptr<Dataset> held = entry->alive.lock()) {
             entry->open = held; // closed but still held by a frame: the same object again
@@ -175,6 +201,7 @@ std::shared_ptr<Dataset> DatasetRegistry::open(const std::string& name) {
     std::lock_guard<std::mutex> lock(mMutex);
     entry->open = dataset;
     entry->alive = dataset;
+    entry->file = file;
     entry->opening = {};
     promise.set_value(dataset);
     return dataset;

@@ -313,6 +313,42 @@ TEST(Stream, ClientsThatStopReadingOrResetAreDroppedAndOthersServed) {
     EXPECT_EQ(metric(server.port(), "svr_stream_sessions"), 1);
 }
 
+// The dataset a session streams is rebuilt (renamed in, as svr-preprocess build --overwrite
+// does) and then removed: the session goes on drawing the one it opened, a new session gets the
+// rebuilt one, and once the folder is gone a new session is refused with a clear error.
+TEST(Stream, ADatasetRebuiltOrRemovedUnderASessionLeavesItDrawing) {
+    TempDir root("replaced-data");
+    std::filesystem::copy(testDataDir() + "/ct", root.file("ct"), std::filesystem::copy_options::recursive);
+    ServerProcess server({"--data", root.path()});
+    StreamClient a(server.port());
+    a.send(hello("ct", 96, 72));
+    EXPECT_EQ(expectReady(a, "ct").json["volume"]["dims"][0], 48);
+    a.readUntilFinal();
+    // The rebuild: another dataset (the labels phantom, 32 wide) renamed over the folder.
+    std::filesystem::copy(testDataDir() + "/labels", root.file("ct.new"), std::filesystem::copy_options::recursive);
+    std::filesystem::rename(root.file("ct"), root.file("ct.gone"));
+    std::filesystem::rename(root.file("ct.new"), root.file("ct"));
+    std::filesystem::remove_all(root.file("ct.gone"));
+    for (std::uint64_t seq = 1; seq <= 3; ++seq) a.send(camera(seq, double(seq)));
+    StreamMessage f = a.readUntilFinal();
+    EXPECT_EQ(f.json["input"], 3);
+    StreamClient b(server.port());
+    b.send(hello("ct", 96, 72));
+    EXPECT_EQ(expectReady(b, "ct").json["volume"]["dims"][0], 32);
+    b.readUntilFinal();
+    // Removed: sessions on it draw on, a new one is refused.
+    std::filesystem::remove_all(root.file("ct"));
+    a.send(camera(4, 4.0));
+    EXPECT_EQ(a.readUntilFinal().json["input"], 4);
+    StreamClient c(server.port());
+    c.send(hello("ct", 96, 72));
+    StreamMessage refused = c.read();
+    EXPECT_EQ(refused.json.value("type", ""), "error") << refused.json.dump();
+    EXPECT_NE(refused.json.value("message", "").find("no dataset 'ct'"), std::string::npos)
+        << refused.json.dump();
+    EXPECT_EQ(httpGet(server.port(), "/healthz").result_int(), 200u);
+}
+
 TEST(Stream, SigtermClosesEverySessionWithGoingAwayAndExitsZero) {
     ServerProcess server;
     std::vector<std::unique_ptr<StreamClient>> clients;

@@ -58,6 +58,35 @@ TEST(DatasetRegistry, OpenTwiceIsTheSameObject) {
     EXPECT_TRUE(sameBrick(r.a.bricks.begin()->second, *first->store->brick(k)));
 }
 
+TEST(DatasetRegistry, ARebuiltDatasetIsOpenedAgainWhileTheOldOneServesItsHolders) {
+    Root r;
+    DatasetRegistry registry(r.root.string());
+    auto old = registry.open("alpha");
+    EXPECT_EQ(old->store->volume().dims[0], 20);
+    // A rebuild renames a new folder in (svr-preprocess build --overwrite).
+    const TestDataset rebuilt = writeDataset((r.root / "alpha").string(), {28, 12, 9}, 8, 8, 73, true);
+    auto fresh = registry.open("alpha");
+    EXPECT_NE(fresh.get(), old.get());
+    EXPECT_EQ(fresh->store->volume().dims[0], 28);
+    EXPECT_EQ(registry.open("alpha").get(), fresh.get()); // and then the same object again
+    // The old one still reads its bricks (its file is open) for whoever holds it.
+    const Brick& before = r.a.bricks.begin()->second;
+    EXPECT_TRUE(sameBrick(before, *old->store->brick(before.key)));
+    const Brick& after = rebuilt.bricks.begin()->second;
+    EXPECT_TRUE(sameBrick(after, *fresh->store->brick(after.key)));
+}
+
+TEST(DatasetRegistry, ARemovedDatasetIsRefusedWhileItsHoldersReadOn) {
+    Root r;
+    DatasetRegistry registry(r.root.string());
+    auto held = registry.open("beta");
+    fs::remove_all(r.root / "beta");
+    EXPECT_NE(openError(registry, "beta").find("no dataset 'beta'"), std::string::npos);
+    EXPECT_EQ(registry.names(), (std::vector<std::string>{"alpha"}));
+    const Brick& b = r.b.bricks.rbegin()->second;
+    EXPECT_TRUE(sameBrick(b, *held->store->brick(b.key)));
+}
+
 TEST(DatasetRegistry, ConcurrentOpensOpenOnce) {
     Root r;
     DatasetRegistry registry(r.root.string());
