@@ -1,5 +1,7 @@
 #include "store/bdb_database.h"
 
+#include <cerrno>
+
 #include <cstdio>
 #include <cstdlib>
 #include <cstring>
@@ -181,8 +183,15 @@ int BdbDatabase::verifyFile(const std::filesystem::path& dir, std::string& messa
     return rc;
 }
 
-std::string BdbDatabase::describe(int code) const {
+std::string BdbDatabase::errorText(int code) {
     std::string text = db_strerror(code);
+    if (code == ENOSPC || code == EFBIG || code == EDQUOT)
+        text += ": the disk is full or a file size limit was reached; free space and run it again";
+    return text;
+}
+
+std::string BdbDatabase::describe(int code) const {
+    std::string text = errorText(code);
     std::lock_guard<std::mutex> lock(mMessageMutex);
     if (!mLastMessage.empty()) text += " (" + mLastMessage + ")";
     return text;

@@ -51,6 +51,8 @@ public:
 
     // The code's text and the last message Berkeley DB reported, for error messages.
     std::string describe(int code) const;
+    // db_strerror(code), with what to do when the disk is full or a file size limit was hit.
+    static std::string errorText(int code);
 
     // Db::verify over the closed file (structure, page checksums, key order).
     static int verifyFile(const std::filesystem::path& dir, std::string& message);

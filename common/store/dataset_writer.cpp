@@ -320,7 +320,7 @@ struct DatasetWriter::Impl {
         rc = db->close();
         db.reset();
         closeWriteBack();
-        if (rc != 0) fail("cannot close bricks.db: " + std::string(db_strerror(rc)));
+        if (rc != 0) fail("cannot close bricks.db: " + BdbDatabase::errorText(rc));
         try {
             if (options.verify) verify(m, index);
         } catch (const BdbError& e) {
