@@ -27,6 +27,23 @@ option(SVR_ENABLE_CUDA "Build the CUDA backend" ${svr_cuda_default})
 option(SVR_STATIC_DEPS "Link LZO, Berkeley DB, libjpeg-turbo, zlib, libpng and the C++ runtime statically (for the GPU machine)" OFF)
 option(SVR_BUILD_TESTS "Build the unit tests" ON)
 option(SVR_BUILD_BENCH "Build the benchmarks in tests/bench" ON)
+# The libFuzzer targets of tests/fuzz (tests/fuzz/run.sh configures build-fuzz with it): clang,
+# every object under ASan and UBSan (float-cast-overflow included). Only the fuzz targets and
+# what they link are meant to be built there: the builder's split fit uses GCC vector
+# extensions and is not part of any target.
+option(SVR_FUZZ "Build the libFuzzer targets (clang-14, ASan + UBSan)" OFF)
+if(SVR_FUZZ)
+    if(NOT CMAKE_CXX_COMPILER_ID STREQUAL "Clang")
+        message(FATAL_ERROR "SVR_FUZZ needs clang (libFuzzer): configure with "
+                            "-DCMAKE_CXX_COMPILER=clang++-14 -DCMAKE_C_COMPILER=clang-14, as tests/fuzz/run.sh does")
+    endif()
+    set(svr_fuzz_sanitizers "-fsanitize=address,undefined,float-cast-overflow")
+    add_compile_options(${svr_fuzz_sanitizers} -fno-sanitize-recover=undefined,float-cast-overflow
+                        -fsanitize=fuzzer-no-link -fno-omit-frame-pointer -g)
+    add_link_options(${svr_fuzz_sanitizers})
+    set(SVR_ENABLE_CUDA OFF CACHE BOOL "" FORCE)
+    set(SVR_BUILD_TESTS OFF CACHE BOOL "" FORCE)
+endif()
 
 if(SVR_ENABLE_CUDA)
     if(NOT DEFINED CMAKE_CUDA_ARCHITECTURES)
@@ -50,4 +67,7 @@ add_subdirectory(client)
 if(SVR_BUILD_TESTS)
     enable_testing()
     add_subdirectory(tests)
+endif()
+if(SVR_FUZZ)
+    add_subdirectory(tests/fuzz)
 endif()
