@@ -68,27 +68,20 @@ free_port() {
 }
 
 "$here/make-cert.sh" "$work/tls"
+# shellcheck source=../scripts/lib/server.sh
+source "$root/scripts/lib/server.sh"
 
 names=() ports=()
 for i in $(seq 0 $((servers - 1))); do
     name="svr-$((i + 1))"
     listen=0
     [ "$server_port" -ne 0 ] && listen=$((server_port + i))
-    log="$work/server-$((i + 1)).log"
-    out="$work/server-$((i + 1)).out"
-    "$bin/svr-server" --data "$data" --web "$web" --listen "127.0.0.1:$listen" --name "$name" \
-        --trusted-proxy 127.0.0.1 ${extra[@]+"${extra[@]}"} >"$out" 2>"$log" &
-    pids+=($!)
+    start_server "$bin" "$work/server-$((i + 1)).out" "$work/server-$((i + 1)).log" \
+        --data "$data" --web "$web" --listen "127.0.0.1:$listen" --name "$name" \
+        --trusted-proxy 127.0.0.1 ${extra[@]+"${extra[@]}"} || die "$name did not start"
+    pids+=("$server_pid")
     names+=("$name")
-    got=""
-    for _ in $(seq 1 300); do
-        got=$(sed -n 's|^svr-server listening on http://127.0.0.1:\([0-9]*\)/$|\1|p' "$out")
-        [ -n "$got" ] && break
-        kill -0 "${pids[-1]}" 2>/dev/null || die "$name did not start: $(tail -3 "$log")"
-        sleep 0.1
-    done
-    [ -n "$got" ] || die "$name did not say it was listening within 30 s ($log)"
-    ports+=("$got")
+    ports+=("$server_port")
 done
 
 # nginx.conf with this run's ports: the marked lines of docker/nginx.conf rewritten.

@@ -1,8 +1,9 @@
 #!/usr/bin/env bash
 # Installs the Debian 12 packages svr needs that are missing (nothing else is touched).
-# Usage: scripts/install-deps.sh [build|test|eval]   (test adds Xvfb for svr-client's window test
-# and Chromium, Node.js and npm for the browser viewer's tests; eval adds gnuplot for
-# scripts/eval.sh's charts)
+# Usage: scripts/install-deps.sh [build|test|eval]. test adds Xvfb for svr-client's window test,
+# Chromium, Node.js and npm for the browser viewer's tests, Docker, docker-compose, debootstrap,
+# kubectl, nginx and openssl for tests/deploy, clang-14 for tests/fuzz, slowhttptest and wrk for
+# tests/faults; eval adds gnuplot for scripts/eval.sh's charts.
 set -euo pipefail
 
 what=${1:-build}
@@ -16,6 +17,13 @@ packages=(
 if [ "$what" = test ]; then
     packages+=(xvfb xauth)   # svr-client's window test runs under a virtual X server
     packages+=(chromium nodejs npm) # tests/web: the viewer in headless Chromium (playwright-core)
+    packages+=(docker.io docker-compose debootstrap curl) # tests/deploy: the image, compose.yaml
+    packages+=(nginx-light openssl) # tests/deploy: three servers behind nginx, TLS (run-local.sh)
+    packages+=(clang-14 libclang-rt-14-dev) # tests/fuzz: libFuzzer with ASan and UBSan
+    packages+=(slowhttptest wrk) # tests/faults: slowloris, slow reads and floods on loopback
+    # tests/deploy: kubectl for docker/k8s/. Debian's kubernetes-client ships /usr/bin/kubectl, so
+    # it is left out where another kubectl (e.g. Google Cloud SDK's package) owns that path.
+    command -v kubectl >/dev/null || packages+=(kubernetes-client)
 fi
 if [ "$what" = eval ]; then
     packages+=(gnuplot-nox)
@@ -37,5 +45,12 @@ if [ "$(id -u)" -ne 0 ]; then
     sudo=sudo
 fi
 echo "install-deps: installing ${missing[*]}" >&2
+# The services these packages bring (nginx on port 80, dockerd with its bridge network) are not
+# started by the install: the tests start their own, on loopback (Debian's policy-rc.d hook).
+if [ ! -e /usr/sbin/policy-rc.d ]; then
+    printf '#!/bin/sh\nexit 101\n' | $sudo tee /usr/sbin/policy-rc.d >/dev/null
+    $sudo chmod 755 /usr/sbin/policy-rc.d
+    trap '$sudo rm -f /usr/sbin/policy-rc.d' EXIT
+fi
 $sudo apt-get update -qq
 DEBIAN_FRONTEND=noninteractive $sudo apt-get install -y -qq --no-install-recommends "${missing[@]}" >&2

@@ -18,6 +18,8 @@ endfunction()
 add_subdirectory(bench/eval)
 add_subdirectory(unit)
 add_subdirectory(web) # the browser viewer in headless Chromium (Node, playwright-core)
+add_subdirectory(deploy) # docker/: the image, compose.yaml, the Kubernetes manifest
+add_subdirectory(faults) # hostile clients: slowloris, slow reads, floods (slowhttptest, wrk)
 if(SVR_BUILD_BENCH)
     add_subdirectory(bench)
 endif()

@@ -65,17 +65,13 @@ stop_nginx() {
 echo "scaleout_bench: $sessions stream sessions at $size and $clients HTTP clients ($http_size JPEG)," \
      "${duration} s each, CPU backend, $(nproc) cores, phantom ct 128x128x96"
 # Direct: one server, no proxy.
+# shellcheck source=../../scripts/lib/server.sh
+source "$root/scripts/lib/server.sh"
 measure_direct() {
-    "$bin/svr-server" --data "$work/data" --listen 127.0.0.1:0 "${server_args[@]}" \
-        >"$work/$1.out" 2>"$work/$1.log" &
-    local direct=$! port=""
-    for _ in $(seq 1 300); do
-        port=$(sed -n 's|^svr-server listening on http://127.0.0.1:\([0-9]*\)/$|\1|p' "$work/$1.out")
-        [ -n "$port" ] && break
-        sleep 0.1
-    done
-    measure "$port" "$1"
-    kill -TERM "$direct"; wait "$direct" || true
+    start_server "$bin" "$work/$1.out" "$work/$1.log" --data "$work/data" --listen 127.0.0.1:0 \
+        "${server_args[@]}" || exit 1
+    measure "$server_port" "$1"
+    kill -TERM "$server_pid"; wait "$server_pid" || true
 }
 measure_direct direct
 for n in 1 2 3; do
