@@ -85,7 +85,7 @@ wait
 failed=0
 printf '\n| target | seconds | executions | exec/s | corpus | result |\n| --- | --- | --- | --- | --- | --- |\n'
 for t in "${run[@]}"; do
-    log="$work/$t.log" rc=$(cat "$work/$t.rc")
+    log="$work/$t.log" rc=$(cat "$work/$t.rc" 2>/dev/null || echo 1) # no rc: the run itself was killed
     execs=$(grep -o 'stat::number_of_executed_units: [0-9]*' "$log" | awk '{s += $2} END {print s + 0}')
     took=$(grep -o 'Done [0-9]* runs in [0-9]* second' "$log" | awk '{print $5}' | tail -1)
     [ -n "$took" ] && [ "$took" -gt 0 ] || took=$seconds

@@ -7,7 +7,6 @@
 #include <condition_variable>
 #include <future>
 #include <mutex>
-#include <regex>
 
 #include "core/error.h"
 #include "net/render_workers.h"
@@ -164,9 +163,9 @@ TEST(RenderWorkers, AnHttpRenderGoesToTheShortestQueue) {
 // svr_worker_<what>{worker="NAME"} from /metrics, or -1 when absent.
 double workerMetric(unsigned short port, const std::string& what, const std::string& worker) {
     const std::string text = httpGet(port, "/metrics").body();
-    std::smatch m;
-    const std::regex line("svr_worker_" + what + "\\{worker=\"" + worker + "\"\\} ([0-9.e+]+)");
-    return std::regex_search(text, m, line) ? std::stod(m[1]) : -1;
+    const std::string key = "\nsvr_worker_" + what + "{worker=\"" + worker + "\"} ";
+    const std::size_t at = text.find(key);
+    return at == std::string::npos ? -1 : std::stod(text.substr(at + key.size()));
 }
 
 json hello(int w = 96, int h = 72) {
