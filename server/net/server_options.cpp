@@ -38,25 +38,32 @@ std::int64_t boundedInteger(const Args& args, const std::string& name, std::int6
     return v;
 }
 
+// "a,b,,c" -> {"a", "b", "", "c"}: the items of an option's comma-separated list, empty ones
+// kept (each option says what an empty item means).
+std::vector<std::string> commaItems(const std::string& list) {
+    std::vector<std::string> items;
+    std::size_t start = 0;
+    for (;;) {
+        const std::size_t comma = list.find(',', start);
+        items.push_back(list.substr(start, comma == std::string::npos ? comma : comma - start));
+        if (comma == std::string::npos) return items;
+        start = comma + 1;
+    }
+}
+
 // Args keeps the last value of an option; --allow-origin may be repeated, so its values are
 // taken out of argv first (and a comma-separated list is accepted too).
 std::vector<std::string> takeOrigins(int argc, const char* const* argv,
                                      std::vector<const char*>& rest) {
     std::vector<std::string> origins;
-    auto add = [&origins](std::string list) {
-        std::size_t start = 0;
-        for (;;) {
-            std::size_t comma = list.find(',', start);
-            std::string one =
-                list.substr(start, comma == std::string::npos ? comma : comma - start);
+    auto add = [&origins](const std::string& list) {
+        for (std::string one : commaItems(list)) {
             if (one.empty()) throw Error("--allow-origin needs an origin such as http://host:port");
             if (one != "*" && one.find("://") == std::string::npos)
                 throw Error("--allow-origin '" + one + "' is not an origin (scheme://host[:port])");
             while (!one.empty() && one.back() == '/')
                 one.pop_back(); // browsers send no slash
             origins.push_back(one);
-            if (comma == std::string::npos) break;
-            start = comma + 1;
         }
     };
     rest.push_back(argv[0]);
@@ -138,22 +145,15 @@ ServerOptions parseServerOptions(int argc, const char* const* argv, const char* 
     if (o.backend == "cuda" && args.has("workers"))
         throw Error("--workers is for the CPU backend; on the GPU use --gpus all|N|D,D,...");
     o.name = args.str("name", "");
-    if (auto proxies = args.optionalStr("trusted-proxy")) {
-        std::size_t start = 0;
-        for (;;) {
-            const std::size_t comma = proxies->find(',', start);
-            const std::string one =
-                proxies->substr(start, comma == std::string::npos ? comma : comma - start);
+    if (auto proxies = args.optionalStr("trusted-proxy"))
+        for (const std::string& one : commaItems(*proxies)) {
             boost::system::error_code ec;
             const auto address = boost::asio::ip::make_address(one, ec);
             if (ec)
                 throw Error("--trusted-proxy '" + one + "' is not an IP address (give the proxy's "
                             "address as the server sees it, e.g. 127.0.0.1)");
             o.trustedProxies.push_back(address.to_string());
-            if (comma == std::string::npos) break;
-            start = comma + 1;
         }
-    }
     const std::int64_t maxMb = std::int64_t(1) << 30; // a petabyte: any real machine fits
     o.hostCacheBytes = std::uint64_t(boundedInteger(args, "host-cache",
                                                     std::int64_t(o.hostCacheBytes >> 20), 1, maxMb))
@@ -203,10 +203,7 @@ std::vector<int> parseGpus(const std::string& text, int deviceCount) {
             devices.push_back(d);
         return devices;
     }
-    std::size_t start = 0;
-    for (;;) {
-        const std::size_t comma = text.find(',', start);
-        const std::string one = text.substr(start, comma == std::string::npos ? comma : comma - start);
+    for (const std::string& one : commaItems(text)) {
         if (!one.empty()) { // "1," is the list of device 1 alone
             std::int64_t d = -1;
             try {
@@ -219,8 +216,6 @@ std::vector<int> parseGpus(const std::string& text, int deviceCount) {
             if (d > 255) throw fail("device " + one + " is out of range");
             devices.push_back(int(d));
         }
-        if (comma == std::string::npos) break;
-        start = comma + 1;
     }
     if (devices.empty()) throw fail("no device");
     if (devices.size() > 256) throw fail("at most 256 workers");
