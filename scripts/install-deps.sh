@@ -1,9 +1,10 @@
 #!/usr/bin/env bash
 # Installs the Debian 12 packages svr needs that are missing (nothing else is touched).
-# Usage: scripts/install-deps.sh [build|test|eval]. test adds Xvfb for svr-client's window test,
+# Usage: scripts/install-deps.sh [build|test|eval|peer]. test adds Xvfb for svr-client's window test,
 # Chromium, Node.js and npm for the browser viewer's tests, Docker, docker-compose, debootstrap,
 # kubectl, nginx and openssl for tests/deploy, clang-14 for tests/fuzz, slowhttptest and wrk for
-# tests/faults; eval adds gnuplot for scripts/eval.sh's charts.
+# tests/faults; eval adds gnuplot for scripts/eval.sh's charts; peer adds VTK's Python bindings
+# and Xvfb for tests/bench/cpu_peer_bench.sh.
 set -euo pipefail
 
 what=${1:-build}
@@ -27,6 +28,9 @@ if [ "$what" = test ]; then
 fi
 if [ "$what" = eval ]; then
     packages+=(gnuplot-nox)
+fi
+if [ "$what" = peer ]; then
+    packages+=(python3-vtk9 python3-numpy xvfb xauth)
 fi
 
 missing=()

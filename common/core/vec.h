@@ -38,13 +38,33 @@ SVR_HOSTDEV inline float length(Vec3 a) { return sqrtf(dot(a, a)); }
 // Normalises; a zero vector stays zero (callers treat it as degenerate).
 SVR_HOSTDEV inline Vec3 normalize(Vec3 a) {
     float l = length(a);
-    return l > 0.f ? a / l : Vec3();
+    return l > 0.f ? a * (1.f / l) : Vec3();
 }
 SVR_HOSTDEV inline Vec3 vmin(Vec3 a, Vec3 b) { return {fminf(a.x, b.x), fminf(a.y, b.y), fminf(a.z, b.z)}; }
 SVR_HOSTDEV inline Vec3 vmax(Vec3 a, Vec3 b) { return {fmaxf(a.x, b.x), fmaxf(a.y, b.y), fmaxf(a.z, b.z)}; }
 SVR_HOSTDEV inline Vec3 vabs(Vec3 a) { return {fabsf(a.x), fabsf(a.y), fabsf(a.z)}; }
 SVR_HOSTDEV inline float maxComponent(Vec3 a) { return fmaxf(a.x, fmaxf(a.y, a.z)); }
 SVR_HOSTDEV inline float minComponent(Vec3 a) { return fminf(a.x, fminf(a.y, a.z)); }
-SVR_HOSTDEV inline float clampf(float v, float lo, float hi) { return fminf(fmaxf(v, lo), hi); }
+// int(floorf(v)) and int(ceilf(v)) for |v| < 2^31: on the host a truncation and a compare
+// instead of the rounding sequence floorf needs without SSE4.1.
+SVR_HOSTDEV inline int floorToInt(float v) {
+#if SVR_ON_DEVICE
+    return int(floorf(v));
+#else
+    const int i = int(v);
+    return v < float(i) ? i - 1 : i;
+#endif
+}
+SVR_HOSTDEV inline int ceilToInt(float v) {
+#if SVR_ON_DEVICE
+    return int(ceilf(v));
+#else
+    const int i = int(v);
+    return v > float(i) ? i + 1 : i;
+#endif
+}
+
+// As fminf(fmaxf(v, lo), hi), NaN to lo included, in compares the host compiler inlines.
+SVR_HOSTDEV inline float clampf(float v, float lo, float hi) { return v > lo ? (v < hi ? v : hi) : lo; }
 
 } // namespace svr

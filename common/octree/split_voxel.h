@@ -45,8 +45,8 @@ SVR_HOSTDEV inline std::uint32_t quantizeSigned(float v, int bits) {
 }
 
 SVR_HOSTDEV inline float dequantizeSigned(std::uint32_t q, int bits) {
-    const float top = float((1u << bits) - 1);
-    return float(q) / top * 2.f - 1.f;
+    const float scale = 2.f / float((1u << bits) - 1); // a constant once inlined: no division
+    return float(q) * scale - 1.f;
 }
 
 // Packs a unit normal and an offset into the 32-bit plane word.

@@ -18,6 +18,7 @@ add_library(svr_render STATIC
     cpu_renderer.cpp
     cut.cpp
     frame_plan.cpp
+    macro_cells.cpp
     presets.cpp
     renderer.cpp
     transfer_function.cpp

@@ -1,11 +1,14 @@
 #include "render/cpu_renderer.h"
 
+#include <algorithm>
 #include <atomic>
 #include <chrono>
+#include <cmath>
 
 #include "core/error.h"
 #include "render/cut.h"
 #include "render/frame_plan.h"
+#include "render/macro_cells.h"
 #include "render/ray_caster.h"
 #include "render/yuv.h"
 
@@ -17,16 +20,99 @@ double msSince(std::chrono::steady_clock::time_point t) {
     return std::chrono::duration<double, std::milli>(std::chrono::steady_clock::now() - t).count();
 }
 
-constexpr int kTile = 8; // even, so a tile holds whole 2x2 chroma blocks
+constexpr int kTile = 16; // even, so a tile holds whole 2x2 chroma blocks
 
 struct CpuFrameContext : FrameContext {
     std::uint64_t datasetId = 0;
     std::unordered_map<std::uint64_t, BrickPtr> bricks; // the last frame's payload bricks
+    std::unordered_map<std::uint64_t, std::vector<std::uint32_t>> cellRanges; // theirs, by key
+    std::vector<std::uint8_t> occupancy;                // this frame's, per slot and cell
     std::vector<std::uint8_t> scratch;                  // RGBA behind a Yuv420 output
 };
 
+// The pixels whose rays can meet `box` (level-0 index space): the bounding rectangle of its
+// corners' projections, one pixel wider on each side; the whole image when a corner is not in
+// front of a perspective eye. A pixel outside gets no sample, as its ray would.
+struct PixelRect {
+    int x0, y0, x1, y1; // x1, y1 exclusive
+    bool contains(int x, int y) const { return x >= x0 && x < x1 && y >= y0 && y < y1; }
+};
+
+PixelRect pixelsMeeting(const Camera& camera, const Box& box, Vec3 spacing) {
+    const PixelRect all{0, 0, camera.width, camera.height};
+    const float rr = dot(camera.right, camera.right), uu = dot(camera.up, camera.up);
+    float xMin = kInfinity, xMax = -kInfinity, yMin = kInfinity, yMax = -kInfinity;
+    for (int corner = 0; corner < 8; ++corner) {
+        Vec3 p((corner & 1 ? box.hi.x : box.lo.x) * spacing.x,
+               (corner & 2 ? box.hi.y : box.lo.y) * spacing.y,
+               (corner & 4 ? box.hi.z : box.lo.z) * spacing.z);
+        Vec3 rel = p - camera.eye;
+        float depth = 1.f;
+        if (!camera.parallel) {
+            depth = dot(rel, camera.forward);
+            if (!(depth > 1e-3f)) return all;
+        }
+        float u = dot(rel, camera.right) / (rr * depth), v = dot(rel, camera.up) / (uu * depth);
+        float x = (u + 1.f) * 0.5f * float(camera.width) - 0.5f;
+        float y = (1.f - v) * 0.5f * float(camera.height) - 0.5f;
+        if (!std::isfinite(x) || !std::isfinite(y)) return all;
+        xMin = std::min(xMin, x);
+        xMax = std::max(xMax, x);
+        yMin = std::min(yMin, y);
+        yMax = std::max(yMax, y);
+    }
+    auto clampTo = [](float v, int hi) { return int(std::min(std::max(v, 0.f), float(hi))); };
+    return PixelRect{clampTo(std::floor(xMin) - 1.f, camera.width),
+                     clampTo(std::floor(yMin) - 1.f, camera.height),
+                     clampTo(std::ceil(xMax) + 2.f, camera.width),
+                     clampTo(std::ceil(yMax) + 2.f, camera.height)};
+}
+
+// One tile's pixels; those no ray of which meets the cut get the background.
+void traceTile(const RayCaster& caster, const PixelRect& meeting, int x0, int y0, int x1, int y1) {
+    const int width = caster.f.camera.width;
+    for (int y = y0; y < y1; ++y)
+        for (int x = x0; x < x1; ++x) {
+            if (meeting.contains(x, y))
+                caster(y * width + x);
+            else
+                caster.write(y * width + x, Rgba{});
+        }
+}
+
 bool isCancelled(const RenderOptions& options) {
     return options.cancel && options.cancel->cancelled();
+}
+
+// The cut's cell ranges (kept from earlier frames, computed for new bricks) and their
+// occupancy under this frame's transfer function.
+void markOccupiedCells(ThreadPool& pool, CpuFrameContext& context, const Cut& cut,
+                       const std::vector<BrickPtr>& bricks, const TransferFunction& tf,
+                       Method method, int brickEdge) {
+    const int margin = method == Method::Linear ? 1 : 0; // a sample reads its trilinear cell
+    std::unordered_map<std::uint64_t, std::vector<std::uint32_t>> ranges;
+    std::vector<std::vector<std::uint32_t>*> perSlot(cut.slots.size(), nullptr);
+    for (std::size_t i = 0; i < cut.slots.size(); ++i) {
+        const std::uint64_t key = cut.slots[i].pack();
+        auto found = context.cellRanges.find(key);
+        auto& r = ranges[key];
+        if (found != context.cellRanges.end()) r.swap(found->second);
+        perSlot[i] = &r;
+    }
+    pool.parallelFor(
+        std::int64_t(cut.slots.size()),
+        [&](std::int64_t i) {
+            auto& r = *perSlot[std::size_t(i)];
+            if (r.empty()) r = macroCellRanges(*bricks[std::size_t(i)], margin);
+        },
+        1);
+    context.cellRanges.swap(ranges);
+    const std::size_t cells = std::size_t(macroCellsPerEdge(brickEdge));
+    const std::size_t perBrick = cells * cells * cells;
+    context.occupancy.assign(cut.slots.size() * perBrick, 0);
+    for (std::size_t i = 0; i < cut.slots.size(); ++i)
+        if (perSlot[i]->size() == perBrick)
+            markOccupied(*perSlot[i], tf, context.occupancy.data() + i * perBrick);
 }
 
 } // namespace
@@ -115,6 +201,7 @@ RenderStats CpuRenderer::render(FrameContext& frameContext, BrickProvider& provi
     const std::uint64_t id = provider.datasetId();
     if (context.datasetId != id) {
         context.bricks.clear();
+        context.cellRanges.clear();
         context.datasetId = id;
     }
     FramePlan plan = planFrame(provider, view, options, cachedStoredRange(provider, view.method));
@@ -199,6 +286,9 @@ RenderStats CpuRenderer::render(FrameContext& frameContext, BrickProvider& provi
             n.slot = -1;
         }
     context.bricks.swap(kept);
+    if (options.skipEmpty) 
+        markOccupiedCells(mPool, context, cut, fetched.bricks, plan.tf, view.method,
+                          geometry.brickEdge);
 
     auto traceStart = std::chrono::steady_clock::now();
     const bool yuv = output.format == PixelFormat::Yuv420;
@@ -209,11 +299,18 @@ RenderStats CpuRenderer::render(FrameContext& frameContext, BrickProvider& provi
     frame.nodeCount = int(cut.nodes.size());
     frame.splitBricks = splitTable.data();
     frame.valueBricks = valueTable.data();
+    frame.occupancy = options.skipEmpty ? context.occupancy.data() : nullptr;
     frame.rgba8 = yuv ? context.scratch.data() : output.rgba;
     frame.rgbaF = output.rgbaF;
     const YuvPlanes planes{output.planes[0], output.planes[1], output.planes[2], view.width,
                            view.height};
     RayCaster caster{frame};
+    PixelRect meeting{0, 0, view.width, view.height};
+    if (options.skipEmpty)
+        meeting = cut.nodes.empty() ? PixelRect{0, 0, 0, 0}
+                                    : pixelsMeeting(frame.camera,
+                                                    Box{cut.nodes[0].lo, cut.nodes[0].hi},
+                                                    plan.spacing);
     const int tilesX = (view.width + kTile - 1) / kTile, tilesY = (view.height + kTile - 1) / kTile;
     std::atomic<bool> stopped{false};
     mPool.parallelFor(
@@ -227,9 +324,7 @@ RenderStats CpuRenderer::render(FrameContext& frameContext, BrickProvider& provi
             const int tx = int(tile % tilesX) * kTile, ty = int(tile / tilesX) * kTile;
             const int xEnd = std::min(tx + kTile, view.width),
                       yEnd = std::min(ty + kTile, view.height);
-            for (int y = ty; y < yEnd; ++y)
-                for (int x = tx; x < xEnd; ++x)
-                    caster(y * view.width + x);
+            traceTile(caster, meeting, tx, ty, xEnd, yEnd);
             if (yuv)
                 for (int by = ty / 2; by < (yEnd + 1) / 2; ++by)
                     for (int bx = tx / 2; bx < (xEnd + 1) / 2; ++bx)

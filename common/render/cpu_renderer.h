@@ -3,7 +3,10 @@
 // fairly. Each session's context keeps the previous frame's bricks referenced, so a frame that
 // needs the same bricks (a transfer-function change, a small camera move) does not ask the
 // provider again. A brick that fails to load is remembered and drawn as missing: its nearest
-// ancestor stands in and the frame is not final.
+// ancestor stands in and the frame is not final. Empty space (RenderOptions::skipEmpty) is
+// skipped three ways: the cut leaves out transparent bricks, the core jumps over transparent
+// macro cells inside bricks (macro_cells.h; contexts keep each brick's cell ranges with the
+// brick), and pixels whose rays cannot meet the cut get the background without a ray.
 #pragma once
 
 #include <cstdint>

@@ -84,8 +84,8 @@ SVR_HOSTDEV inline bool clipToBox(const IndexRay& r, const Box& b, float& t0, fl
             ta = tb;
             tb = s;
         }
-        t0 = fmaxf(t0, ta);
-        t1 = fminf(t1, tb);
+        t0 = ta > t0 ? ta : t0; // fmaxf / fminf without the libm call on the host
+        t1 = tb < t1 ? tb : t1;
     }
     return t0 < t1;
 }

@@ -11,6 +11,10 @@
 //   linear   trilinear samples at half-voxel steps of the data level, each integrated over its
 //            exact share of the segment (opacity correction), gradient of the trilinear cell.
 // Constant segments are integrated exactly (shading.h); rays stop at alpha >= 0.99.
+// Empty space inside a brick: with an occupancy table (macro_cells.h) a leaf is first walked in
+// macro cells of kMacroCell voxels, and only the stretches through occupied cells are drawn,
+// consecutive ones as one stretch. Linear keeps the leaf's own sample grid, so a stretch takes
+// exactly the samples that fall in it; the picture is the one without the table.
 //
 // Output: rgba8 gets the colour composited over the background with straight alpha; rgbaF
 // (optional) gets the premultiplied accumulation before the background, for evaluation.
@@ -25,6 +29,7 @@
 #include "render/camera.h"
 #include "render/cut_node.h"
 #include "render/geometry.h"
+#include "render/macro_cells.h"
 #include "render/shading.h"
 #include "render/transfer_function.h"
 
@@ -46,6 +51,9 @@ struct RenderFrame {
     const std::uint16_t* const* valueBricks = nullptr;
     int brickEdge = 32;
     int apron = 0;
+    // Per slot, macroCellsPerEdge(brickEdge)^3 bytes (x fastest): 0 where every value the cell
+    // can produce is transparent. Null: no skipping inside bricks.
+    const std::uint8_t* occupancy = nullptr;
     Vec3 invSpacing{1.f, 1.f, 1.f};
     float minSpacing = 1.f;
     Rgba background;
@@ -54,7 +62,8 @@ struct RenderFrame {
     float* rgbaF = nullptr;        // width * height * 4, may be null
 };
 
-// A voxel walk over one leaf: yields (cell, t_in, t_out) in order, forward only.
+// A voxel walk over one leaf: yields (cell, t_in, t_out) in order, forward only. With
+// `scale` > 1 the cells are cubes of that many data voxels (macro cells, edge = cells per side).
 struct VoxelDda {
     int cell[3];
     int step[3];
@@ -66,21 +75,22 @@ struct VoxelDda {
     float size;       // data voxel side, level-0 voxels
     bool done;
 
-    SVR_HOSTDEV void init(const IndexRay& ray, const CutNode& n, int edge, float t0, float t1) {
+    SVR_HOSTDEV void init(const IndexRay& ray, const CutNode& n, int edge, float t0, float t1,
+                          int scale = 1) {
         origin = n.gridOrigin;
-        size = n.cellSize;
+        size = n.cellSize * float(scale);
         t = t0;
         tEnd = t1;
         done = false;
         float inv = 1.f / size;
         Vec3 p = ray.at(t0);
         for (int a = 0; a < 3; ++a) {
-            int l = int(floorf((n.lo[a] - origin[a]) * inv));
-            int h = int(ceilf((n.hi[a] - origin[a]) * inv));
+            int l = floorToInt((n.lo[a] - origin[a]) * inv);
+            int h = ceilToInt((n.hi[a] - origin[a]) * inv);
             lo[a] = l < 0 ? 0 : l;
             hi[a] = h > edge ? edge : h;
             float pa = ray.zeroAxis(a) ? ray.o[a] : p[a];
-            int c = int(floorf((pa - origin[a]) * inv));
+            int c = floorToInt((pa - origin[a]) * inv);
             cell[a] = c < lo[a] ? lo[a] : (c >= hi[a] ? hi[a] - 1 : c);
             step[a] = ray.zeroAxis(a) ? 0 : ((ray.signMask >> a) & 1 ? -1 : 1);
             if (step[a] == 0) {
@@ -203,12 +213,41 @@ struct RayCaster {
             acc.add(ambientOnly(e, f.lighting), e.sigma, t1 - t0);
             return;
         }
+        if (!f.occupancy) {
+            span(n, ray, dir, t0, t1, t0, t1, acc);
+            return;
+        }
+        const int cells = macroCellsPerEdge(f.brickEdge);
+        const std::uint8_t* occupied =
+            f.occupancy + std::int64_t(n.slot) * std::int64_t(cells * cells * cells);
+        VoxelDda walk;
+        walk.init(ray, n, cells, t0, t1, kMacroCell);
+        int c[3];
+        float ta, tb, runStart = 0.f, runEnd = 0.f;
+        bool run = false;
+        while (walk.next(ray, c, ta, tb)) {
+            if (occupied[(c[2] * cells + c[1]) * cells + c[0]]) {
+                if (!run) runStart = ta;
+                runEnd = tb;
+                run = true;
+            } else if (run) {
+                span(n, ray, dir, t0, t1, runStart, runEnd, acc);
+                if (acc.c.a >= f.terminateAlpha) return;
+                run = false;
+            }
+        }
+        if (run) span(n, ray, dir, t0, t1, runStart, runEnd, acc);
+    }
+
+    // The leaf's data over [ta, tb], a stretch of its segment [t0, t1].
+    SVR_HOSTDEV void span(const CutNode& n, const IndexRay& ray, Vec3 dir, float t0, float t1,
+                          float ta, float tb, Accumulator& acc) const {
         if (f.method == Method::Split)
-            splitLeaf(n, ray, dir, t0, t1, acc);
+            splitSpan(n, ray, dir, ta, tb, acc);
         else if (f.method == Method::Nearest)
-            nearestLeaf(n, ray, dir, t0, t1, acc);
+            nearestSpan(n, ray, dir, ta, tb, acc);
         else
-            linearLeaf(n, ray, dir, t0, t1, acc);
+            linearSpan(n, ray, dir, t0, t1, ta, tb, acc);
     }
 
     SVR_HOSTDEV int voxelIndex(int i, int j, int k) const {
@@ -216,7 +255,7 @@ struct RayCaster {
         return ((k + f.apron) * s + (j + f.apron)) * s + (i + f.apron);
     }
 
-    SVR_HOSTDEV void splitLeaf(const CutNode& n, const IndexRay& ray, Vec3 dir, float t0,
+    SVR_HOSTDEV void splitSpan(const CutNode& n, const IndexRay& ray, Vec3 dir, float t0,
                                float t1, Accumulator& acc) const {
         const SplitVoxel* voxels = f.splitBricks[n.slot];
         VoxelDda dda;
@@ -240,6 +279,9 @@ struct RayCaster {
     SVR_HOSTDEV void splitVoxel(const SplitVoxel& v, const CutNode& n, const int* cell,
                                 const IndexRay& ray, Vec3 dir, float ta, float tb,
                                 Accumulator& acc) const {
+        const TfEntry& ef = f.tf.lookup(float(v.front));
+        const TfEntry& eb = f.tf.lookup(float(v.back));
+        if (!(ef.sigma > 0.f) && !(eb.sigma > 0.f)) return; // both sides transparent
         Vec3 nv = decodePlaneNormal(v.plane);
         float offset = decodePlaneOffset(v.plane);
         float inv = 1.f / n.cellSize;
@@ -248,10 +290,9 @@ struct RayCaster {
                           n.cellSize;
         float nd = dot(nv, ray.d) * inv;                       // per mm
         float side0 = dot(nv, ray.at(ta) - centre) * inv - offset; // > 0: on the F side
-        Vec3 normal = faceViewer(normalize(nv * f.invSpacing), dir);
-        const TfEntry& ef = f.tf.lookup(float(v.front));
-        const TfEntry& eb = f.tf.lookup(float(v.back));
-        Vec3 cf = shade(ef, normal, dir, f.lighting), cb = shade(eb, normal, dir, f.lighting);
+        const LightTerms light = lightTerms(faceViewer(normalize(nv * f.invSpacing), dir), dir,
+                                            f.lighting);
+        Vec3 cf = shade(ef, light), cb = shade(eb, light);
         if (fabsf(nd) < 1e-12f) { // parallel to the plane: the side of the segment's middle
             float mid = dot(nv, ray.at(0.5f * (ta + tb)) - centre) * inv - offset;
             if (mid >= 0.f)
@@ -291,7 +332,7 @@ struct RayCaster {
         return true;
     }
 
-    SVR_HOSTDEV void nearestLeaf(const CutNode& n, const IndexRay& ray, Vec3 dir, float t0,
+    SVR_HOSTDEV void nearestSpan(const CutNode& n, const IndexRay& ray, Vec3 dir, float t0,
                                  float t1, Accumulator& acc) const {
         const std::uint16_t* voxels = f.valueBricks[n.slot];
         VoxelDda dda;
@@ -313,24 +354,48 @@ struct RayCaster {
         }
     }
 
-    SVR_HOSTDEV void linearLeaf(const CutNode& n, const IndexRay& ray, Vec3 dir, float t0,
-                                float t1, Accumulator& acc) const {
+    // Samples at half-voxel steps over the leaf's [t0, t1]; those whose t lies in [ta, tb).
+    SVR_HOSTDEV void linearSpan(const CutNode& n, const IndexRay& ray, Vec3 dir, float t0,
+                                float t1, float ta, float tb, Accumulator& acc) const {
         const std::uint16_t* voxels = f.valueBricks[n.slot];
         float step = 0.5f * n.cellSize * f.minSpacing; // half a data voxel, in mm
         int count = int(ceilf((t1 - t0) / step));
         if (count < 1) count = 1;
         float dt = (t1 - t0) / float(count);
         float inv = 1.f / n.cellSize;
-        for (int s = 0; s < count; ++s) {
+        int first = ta > t0 ? int(ceilf((ta - t0) / dt - 0.5f)) : 0;
+        int last = tb < t1 ? int(ceilf((tb - t0) / dt - 0.5f)) : count;
+        first = first < 0 ? 0 : first;
+        last = last > count ? count : last;
+        const int cornerLo = -f.apron, cornerHi = f.brickEdge - 1 + f.apron; // i0 and i0 + 1 in
+        const int sy = f.brickEdge + 2 * f.apron, sz = sy * sy;
+        for (int s = first; s < last; ++s) {
             float t = t0 + (float(s) + 0.5f) * dt;
             Vec3 q = (ray.at(t) - n.gridOrigin) * inv - Vec3(0.5f); // voxel centres at integers
-            int i0 = int(floorf(q.x)), j0 = int(floorf(q.y)), k0 = int(floorf(q.z));
+            int i0 = floorToInt(q.x), j0 = floorToInt(q.y), k0 = floorToInt(q.z);
             float fx = q.x - float(i0), fy = q.y - float(j0), fz = q.z - float(k0);
-            float c000 = value(voxels, i0, j0, k0), c100 = value(voxels, i0 + 1, j0, k0);
-            float c010 = value(voxels, i0, j0 + 1, k0), c110 = value(voxels, i0 + 1, j0 + 1, k0);
-            float c001 = value(voxels, i0, j0, k0 + 1), c101 = value(voxels, i0 + 1, j0, k0 + 1);
-            float c011 = value(voxels, i0, j0 + 1, k0 + 1);
-            float c111 = value(voxels, i0 + 1, j0 + 1, k0 + 1);
+            float c000, c100, c010, c110, c001, c101, c011, c111;
+            if (i0 >= cornerLo && i0 < cornerHi && j0 >= cornerLo && j0 < cornerHi &&
+                k0 >= cornerLo && k0 < cornerHi) { // the whole cell inside the array: no clamps
+                const std::uint16_t* p = voxels + voxelIndex(i0, j0, k0);
+                c000 = float(p[0]);
+                c100 = float(p[1]);
+                c010 = float(p[sy]);
+                c110 = float(p[sy + 1]);
+                c001 = float(p[sz]);
+                c101 = float(p[sz + 1]);
+                c011 = float(p[sz + sy]);
+                c111 = float(p[sz + sy + 1]);
+            } else {
+                c000 = value(voxels, i0, j0, k0);
+                c100 = value(voxels, i0 + 1, j0, k0);
+                c010 = value(voxels, i0, j0 + 1, k0);
+                c110 = value(voxels, i0 + 1, j0 + 1, k0);
+                c001 = value(voxels, i0, j0, k0 + 1);
+                c101 = value(voxels, i0 + 1, j0, k0 + 1);
+                c011 = value(voxels, i0, j0 + 1, k0 + 1);
+                c111 = value(voxels, i0 + 1, j0 + 1, k0 + 1);
+            }
             float x00 = c000 + (c100 - c000) * fx, x10 = c010 + (c110 - c010) * fx;
             float x01 = c001 + (c101 - c001) * fx, x11 = c011 + (c111 - c011) * fx;
             float y0 = x00 + (x10 - x00) * fy, y1 = x01 + (x11 - x01) * fy;

@@ -60,7 +60,8 @@ private:
 // Options that are not part of what the user sees.
 struct RenderOptions {
     bool floatImage = false; // also return the premultiplied float accumulation (evaluation)
-    bool skipEmpty = true;   // empty-space skipping; off only to test that it changes nothing
+    bool skipEmpty = true;   // empty-space skipping (bricks, and on the CPU macro cells and
+                             // pixels); off only to test that it changes nothing
     // GPU: wait until every brick the cut needs is resident (as far as the pool holds them),
     // so the frame is final. Off for interactive frames: draw missing bricks from resident
     // ancestors now, keep loading in the background, and say the frame is not final.

@@ -18,9 +18,18 @@ struct Lighting {
     float shininess = 32.f;
 };
 
-// nl^shininess. On the GPU the hardware approximation (__powf, ~2 ulp) when the build asks for
-// it (SVR_CUDA_FAST_POW): the colour differs from the CPU's by far less than 1/255.
+// nl^shininess. An integer exponent (the usual case) by repeated squaring, identical on both
+// backends and far cheaper than powf on the host; otherwise powf, or on the GPU the hardware
+// approximation (__powf, ~2 ulp) when the build asks for it (SVR_CUDA_FAST_POW).
 SVR_HOSTDEV inline float specularPower(float nl, float shininess) {
+    if (shininess >= 0.f && shininess <= 1024.f && float(int(shininess)) == shininess) {
+        float result = 1.f, base = nl;
+        for (int n = int(shininess); n > 0; n >>= 1) {
+            if (n & 1) result *= base;
+            base *= base;
+        }
+        return result;
+    }
 #if SVR_ON_DEVICE && defined(SVR_CUDA_FAST_POW)
     return __powf(nl, shininess);
 #else
@@ -28,13 +37,27 @@ SVR_HOSTDEV inline float specularPower(float nl, float shininess) {
 #endif
 }
 
-// Headlight: the light sits at the eye, so L = V = -dir and the half vector is L itself.
+// Headlight: the light sits at the eye, so L = V = -dir and the half vector is L itself. The
+// terms depend on the normal only, so the two materials of a split voxel share them.
 // `normal` must already face the viewer (dot(normal, dir) <= 0).
-SVR_HOSTDEV inline Vec3 shade(const TfEntry& e, Vec3 normal, Vec3 dir, const Lighting& l) {
-    float nl = fmaxf(0.f, -dot(normal, dir));
+struct LightTerms {
+    float k;    // ambient + diffuse * n.l, scales the material colour
+    float spec; // specular, added to every channel
+};
+
+SVR_HOSTDEV inline LightTerms lightTerms(Vec3 normal, Vec3 dir, const Lighting& l) {
+    float nl = -dot(normal, dir);
+    nl = nl > 0.f ? nl : 0.f; // fmaxf(0, nl), NaN to 0 included
     float spec = nl > 0.f ? l.specular * specularPower(nl, l.shininess) : 0.f;
-    float k = l.ambient + l.diffuse * nl;
-    return Vec3(e.r * k + spec, e.g * k + spec, e.b * k + spec);
+    return LightTerms{l.ambient + l.diffuse * nl, spec};
+}
+
+SVR_HOSTDEV inline Vec3 shade(const TfEntry& e, LightTerms t) {
+    return Vec3(e.r * t.k + t.spec, e.g * t.k + t.spec, e.b * t.k + t.spec);
+}
+
+SVR_HOSTDEV inline Vec3 shade(const TfEntry& e, Vec3 normal, Vec3 dir, const Lighting& l) {
+    return shade(e, lightTerms(normal, dir, l));
 }
 
 // Unshaded (uniform voxels, degenerate gradients): the colour weighted with the ambient term.
@@ -45,12 +68,21 @@ SVR_HOSTDEV inline Vec3 ambientOnly(const TfEntry& e, const Lighting& l) {
 // The normal turned towards the viewer.
 SVR_HOSTDEV inline Vec3 faceViewer(Vec3 n, Vec3 dir) { return dot(n, dir) > 0.f ? -n : n; }
 
+// 1 - exp(-x) for x >= 0, accurate for small x as expm1f is (a series below 1/4, relative
+// error under 1e-7) and cheaper: expf is far quicker than expm1f on the host.
+SVR_HOSTDEV inline float absorbed(float x) {
+    if (x < 0.25f)
+        return x * (1.f - x * (0.5f - x * (1.f / 6.f - x * (1.f / 24.f - x * (1.f / 120.f -
+                                                                            x * (1.f / 720.f))))));
+    return 1.f - expf(-x);
+}
+
 // Front-to-back accumulation of premultiplied colour.
 struct Accumulator {
     Rgba c;
     SVR_HOSTDEV void add(Vec3 color, float sigma, float dt) {
         if (!(sigma > 0.f) || !(dt > 0.f)) return;
-        float alpha = -expm1f(-sigma * dt); // 1 - exp(-sigma dt), accurate for small products
+        float alpha = absorbed(sigma * dt);
         float w = (1.f - c.a) * alpha;
         c.r += w * color.x;
         c.g += w * color.y;

@@ -40,10 +40,11 @@ struct TransferFunctionView {
     float scale = 0.f;
 
     SVR_HOSTDEV int index(float value) const {
-        float f = floorf((value - lo) * scale + 0.5f);
-        if (!(f > 0.f)) return 0; // also NaN
-        if (f >= float(count - 1)) return count - 1;
-        return int(f);
+        // floor(x) clamped to [0, count - 1], the floor a truncation once x >= 1.
+        const float x = (value - lo) * scale + 0.5f;
+        if (!(x >= 1.f)) return 0; // also NaN
+        if (x >= float(count - 1)) return count - 1;
+        return int(x);
     }
     SVR_HOSTDEV const TfEntry& lookup(float value) const { return entries[index(value)]; }
 };

@@ -1,14 +1,19 @@
 // render_bench: CPU backend frame time at 800x600 for split, nearest and linear at
 // tau = 1, 2, 4, 8, 16, median over orbit views after a warm-up. Builds an in-memory CT-like
 // volume (air, soft tissue, a bone shell, noise), or opens a dataset given as the argument.
+// With --view the one view of that file (its size unless --width/--height) replaces the orbit;
+// --cases picks the method:tau pairs (default every method at every tau).
 //
 //   render_bench [DATASET_DIR] [--size N] [--repeats R] [--threads T] [--width W] [--height H]
+//                [--view VIEW.json] [--cases split:1,linear:1,...]
 #include <algorithm>
 #include <chrono>
 #include <cmath>
 #include <cstdio>
+#include <fstream>
 #include <iostream>
 #include <memory>
+#include <sstream>
 
 #include "bench_stats.h"
 #include "core/tool_main.h"
@@ -17,6 +22,7 @@
 #include "memory_provider.h"
 #include "render/cpu_renderer.h"
 #include "render/presets.h"
+#include "render/view_json.h"
 #if defined(SVR_BENCH_WITH_STORE)
 #include "store/brick_store.h"
 #endif
@@ -62,7 +68,7 @@ View orbit(const VolumeInfo& info, int index, int count, int w, int h) {
 
 int run(int argc, char** argv) {
     Args args(argc, argv);
-    args.allowOnly({"size", "repeats", "threads", "width", "height"});
+    args.allowOnly({"size", "repeats", "threads", "width", "height", "view", "cases"});
     int n = int(args.integer("size", 256));
     int repeats = int(args.integer("repeats", 3));
     int w = int(args.integer("width", 800)), h = int(args.integer("height", 600));
@@ -83,35 +89,58 @@ int run(int argc, char** argv) {
         std::printf("# built %s in %.1f s\n", name.c_str(),
                     std::chrono::duration<double>(std::chrono::steady_clock::now() - start).count());
     }
+    std::vector<View> views;
+    if (args.has("view")) {
+        std::ifstream in(args.required("view"));
+        if (!in) throw Error("cannot read " + args.required("view"));
+        std::stringstream text;
+        text << in.rdbuf();
+        View v = parseViewText(text.str(), defaultView(provider->volume()), args.required("view"));
+        if (args.has("width")) v.width = w;
+        if (args.has("height")) v.height = h;
+        w = v.width;
+        h = v.height;
+        views.push_back(v);
+    } else {
+        for (int vi = 0; vi < 4; ++vi) views.push_back(orbit(provider->volume(), vi, 4, w, h));
+    }
+    std::vector<std::pair<Method, float>> cases;
+    if (args.has("cases")) {
+        std::stringstream list(args.required("cases"));
+        for (std::string item; std::getline(list, item, ',');) {
+            auto colon = item.find(':');
+            if (colon == std::string::npos) throw Error("--cases wants method:tau items, got '" + item + "'");
+            cases.emplace_back(parseMethod(item.substr(0, colon).c_str()), std::stof(item.substr(colon + 1)));
+        }
+    } else {
+        for (Method m : {Method::Split, Method::Nearest, Method::Linear})
+            for (float tau : {1.f, 2.f, 4.f, 8.f, 16.f}) cases.emplace_back(m, tau);
+    }
     CpuRenderer renderer(unsigned(args.integer("threads", 0)));
-    const int views = 4;
-    std::printf("# %s, %dx%d, CPU backend, %d orbit views x %d repeats, median\n", name.c_str(), w,
-                h, views, repeats);
+    std::printf("# %s, %dx%d, CPU backend, %d %s x %d repeats, median\n", name.c_str(), w, h,
+                int(views.size()), args.has("view") ? "view" : "orbit views", repeats);
     std::printf("%-8s %5s %9s %9s %8s %9s %9s\n", "method", "tau", "ms", "trace_ms", "bricks",
                 "cut_nodes", "cut_MB");
-    for (Method m : {Method::Split, Method::Nearest, Method::Linear}) {
-        for (float tau : {1.f, 2.f, 4.f, 8.f, 16.f}) {
-            std::vector<double> times, traces;
-            double bricks = 0, nodes = 0, bytes = 0;
-            for (int vi = 0; vi < views; ++vi) {
-                View v = orbit(provider->volume(), vi, views, w, h);
-                v.method = m;
-                v.tolerance = tau;
-                renderer.render(*provider, v); // warm-up: bricks fetched, caches warm
-                for (int r = 0; r < repeats; ++r) {
-                    RenderResult res = renderer.render(*provider, v);
-                    times.push_back(res.stats.timeMs);
-                    traces.push_back(res.stats.traceMs);
-                    bricks += double(res.stats.bricksUsed);
-                    nodes += double(res.stats.cutNodes);
-                    bytes += double(res.stats.cutBytes);
-                }
+    for (auto [m, tau] : cases) {
+        std::vector<double> times, traces;
+        double bricks = 0, nodes = 0, bytes = 0;
+        for (View v : views) {
+            v.method = m;
+            v.tolerance = tau;
+            renderer.render(*provider, v); // warm-up: bricks fetched, caches warm
+            for (int r = 0; r < repeats; ++r) {
+                RenderResult res = renderer.render(*provider, v);
+                times.push_back(res.stats.timeMs);
+                traces.push_back(res.stats.traceMs);
+                bricks += double(res.stats.bricksUsed);
+                nodes += double(res.stats.cutNodes);
+                bytes += double(res.stats.cutBytes);
             }
-            double k = double(times.size());
-            std::printf("%-8s %5.0f %9.1f %9.1f %8.0f %9.0f %9.2f\n", toString(m), double(tau),
-                        median(times), median(traces), bricks / k, nodes / k, bytes / k / 1e6);
-            std::fflush(stdout);
         }
+        double k = double(times.size());
+        std::printf("%-8s %5g %9.1f %9.1f %8.0f %9.0f %9.2f\n", toString(m), double(tau),
+                    median(times), median(traces), bricks / k, nodes / k, bytes / k / 1e6);
+        std::fflush(stdout);
     }
     return 0;
 }

@@ -86,15 +86,18 @@ failed=0
 printf '\n| target | seconds | executions | exec/s | corpus | result |\n| --- | --- | --- | --- | --- | --- |\n'
 for t in "${run[@]}"; do
     log="$work/$t.log" rc=$(cat "$work/$t.rc" 2>/dev/null || echo 1) # no rc: the run itself was killed
-    execs=$(grep -o 'stat::number_of_executed_units: [0-9]*' "$log" | awk '{s += $2} END {print s + 0}')
-    took=$(grep -o 'Done [0-9]* runs in [0-9]* second' "$log" | awk '{print $5}' | tail -1)
+    # A run that printed no stats (killed, or dead before its first input) counts as failed.
+    execs=$( (grep -o 'stat::number_of_executed_units: [0-9]*' "$log" || true) | awk '{s += $2} END {print s + 0}')
+    took=$( (grep -o 'Done [0-9]* runs in [0-9]* second' "$log" || true) | awk '{print $5}' | tail -1)
+    [ "$execs" -gt 0 ] || rc=${rc/#0/1}
     [ -n "$took" ] && [ "$took" -gt 0 ] || took=$seconds
     rate=$((execs / took))
     size=$(find "$work/corpus/$t" -type f | wc -l)
     result="ok"
     if [ "$rc" -ne 0 ]; then
         failed=1
-        result="FOUND: $(grep -m1 -E 'ERROR: |runtime error|SUMMARY' "$log" | cut -c1-120) (artifact in build-fuzz/artifacts/)"
+        why=$( (grep -m1 -E 'ERROR: |runtime error|SUMMARY' "$log" || tail -n 1 "$log") | cut -c1-120)
+        result="FOUND: $why (log and any input in build-fuzz/artifacts/)"
         cp "$log" "$build/artifacts/$t.log"
     fi
     printf '| %s | %s | %s | %s | %s | %s |\n' "$t" "$took" "$execs" "$rate" "$size" "$result"

@@ -1,5 +1,5 @@
 // The render API on the CPU backend: backend choice, transfer-function changes without the
-// database, empty-space skipping changing nothing, labels, anisotropic spacing, stats.
+// database, empty-space skipping (bricks, macro cells, pixels) changing nothing, labels, anisotropic spacing, stats.
 #include <gtest/gtest.h>
 
 #include "core/error.h"
@@ -66,6 +66,12 @@ TEST(Renderer, TransferFunctionChangeDoesNotTouchTheDatabase) {
     EXPECT_EQ(p.brickCalls(), calls);
 }
 
+// Skipping changes float rounding only: a walk that resumes after skipped cells computes its
+// next voxel faces afresh, where the unskipped walk has summed them up voxel by voxel (a drift
+// of up to ~1e-3 mm hundreds of mm from the eye). 1e-3 is a quarter of one 8-bit step; a cell
+// wrongly skipped costs a whole voxel's colour, tenths here.
+constexpr float kSkipTolerance = 1e-3f;
+
 TEST(Renderer, EmptySpaceSkippingChangesNothing) {
     MemoryProvider p(sphere(48)); // its corner bricks hold only the transparent value
     CpuRenderer r(2);
@@ -79,8 +85,73 @@ TEST(Renderer, EmptySpaceSkippingChangesNothing) {
         RenderResult a = r.render(p, v, skip), b = r.render(p, v, noSkip);
         EXPECT_LT(a.stats.cutNodes, b.stats.cutNodes);
         for (std::size_t i = 0; i < a.image.rgbaF.size(); ++i)
-            ASSERT_NEAR(a.image.rgbaF[i], b.image.rgbaF[i], 1e-6f) << toString(m);
+            ASSERT_NEAR(a.image.rgbaF[i], b.image.rgbaF[i], kSkipTolerance) << toString(m);
     }
+}
+
+// Sparse features in bricks that are mostly transparent: a shell thick enough to survive the
+// coarse levels, single bright voxels on macro-cell borders (every 4th index, and one before),
+// split voxels with planes on level 1.
+MemoryVolume sparse(int n) {
+    MemoryVolume v;
+    v.info = test::scalarInfo(n, n, n, Vec3(0.8f, 1.f, 1.3f));
+    v.brickEdge = 16;
+    v.value = [n](int i, int j, int k) {
+        float c = float(n) * 0.5f;
+        float r = length(Vec3(float(i) + 0.5f - c, float(j) + 0.5f - c, float(k) + 0.5f - c));
+        if (std::fabs(r - float(n) * 0.3f) < 3.f) return std::uint16_t(150);
+        std::uint32_t h = std::uint32_t(i * 73856093) ^ std::uint32_t(j * 19349663) ^
+                          std::uint32_t(k * 83492791);
+        bool border = i % 4 == 0 || i % 4 == 3 || j % 4 == 0 || k % 4 == 3;
+        return std::uint16_t(border && h % 97 == 0 ? 240 : 10);
+    };
+    v.splitOverride = [n](int level, int i, int j, int k, SplitVoxel& out) {
+        if (level != 1 || (i + j + k) % 5 != 0) return false;
+        Vec3 p = Vec3(float(i) + 0.5f, float(j) + 0.5f, float(k) + 0.5f) - Vec3(float(n) * 0.25f);
+        out = makeSplitVoxel(200, 10, normalize(p + Vec3(0.1f, 0.2f, 0.3f)), 0.2f);
+        return true;
+    };
+    return v;
+}
+
+TEST(Renderer, EmptyCellsAndPixelsChangeNothing) {
+    const int n = 64;
+    MemoryProvider p(sparse(n));
+    CpuRenderer r(2);
+    const Vec3 centre(float(n) * 0.4f, float(n) * 0.5f, float(n) * 0.65f);
+    struct Case {
+        Vec3 position;
+        bool parallel, inside;
+    };
+    // Outside on two sides, far off to one side (the volume in a corner of the image), inside.
+    const Case cases[] = {{Vec3(-60.f, -90.f, 40.f), false, false},
+                          {Vec3(120.f, 20.f, -70.f), true, false},
+                          {Vec3(-150.f, 200.f, 300.f), false, false},
+                          {centre, false, true}};
+    for (Method m : {Method::Split, Method::Nearest, Method::Linear})
+        for (float tau : {0.f, 3.f})
+            for (const Case& c : cases) {
+                View v = sphereView(n);
+                v.method = m;
+                v.tolerance = tau;
+                v.camera.position = c.position;
+                v.camera.focalPoint = c.inside ? centre + Vec3(5.f, 1.f, 0.5f) : centre;
+                v.camera.parallelProjection = c.parallel;
+                v.camera.parallelScale = 40.f;
+                v.transferFunction.opacities = {OpacityPoint{0, 0}, OpacityPoint{120, 0},
+                                                OpacityPoint{150, 0.4f}, OpacityPoint{255, 0.9f}};
+                RenderOptions skip, noSkip;
+                skip.floatImage = noSkip.floatImage = true;
+                noSkip.skipEmpty = false;
+                RenderResult a = r.render(p, v, skip), b = r.render(p, v, noSkip);
+                float alpha = 0.f;
+                for (std::size_t i = 0; i < a.image.rgbaF.size(); ++i) {
+                    ASSERT_NEAR(a.image.rgbaF[i], b.image.rgbaF[i], kSkipTolerance)
+                        << toString(m) << " tau " << tau << " pixel " << i / 4;
+                    alpha += a.image.rgbaF[i] * (i % 4 == 3 ? 1.f : 0.f);
+                }
+                EXPECT_GT(alpha, 1.f) << toString(m) << " case " << (&c - cases) << ": the view must see something";
+            }
 }
 
 TEST(Renderer, StatsDescribeTheFrame) {
