@@ -17,7 +17,14 @@ namespace {
 
 
 nlohmann::json accuracyJson(BrickStore& store, const std::string& sourcePath, const Args& args) {
-    VolumeSourcePtr source = openInput(sourcePath, args);
+    // The source read as the dataset was built from it: a build told --kind label reads an
+    // int16 file as labels, which the file alone would read as scalars (offset by 32768).
+    VolumeSourcePtr source = openInput(sourcePath, args, store.volume().kind);
+    if (source->info().kind != store.volume().kind)
+        throw Error(sourcePath + " is a " + toString(source->info().kind) +
+                    " volume but the dataset holds a " + toString(store.volume().kind) +
+                    " volume: give --kind " + toString(store.volume().kind) +
+                    " or the source it was built from");
     const int stride = int(args.integer("accuracy-stride", 1));
     auto rows = measureAccuracy(store, *source, stride, 0, !args.flag("quiet"));
     const bool label = store.volume().kind == VolumeKind::Label;

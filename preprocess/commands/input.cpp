@@ -5,9 +5,12 @@
 
 namespace svr::preprocess {
 
-VolumeSourcePtr openInput(const std::string& input, const Args& args) {
+VolumeSourcePtr openInput(const std::string& input, const Args& args,
+                          std::optional<VolumeKind> kindIfUnsaid) {
     if (isPhantomSpec(input)) return makePhantomFromSpec(input);
-    return openVolume(input, openOptionsFromArgs(args));
+    OpenOptions options = openOptionsFromArgs(args);
+    if (!options.kind) options.kind = kindIfUnsaid;
+    return openVolume(input, options);
 }
 
 const std::set<std::string>& inputOptionNames() { return openOptionNames(); }

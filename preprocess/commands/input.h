@@ -2,6 +2,7 @@
 // or a phantom spec "phantom:NAME:WxHxD[:SEED]", so data can be made where it is used.
 #pragma once
 
+#include <optional>
 #include <set>
 #include <string>
 
@@ -10,7 +11,9 @@
 
 namespace svr::preprocess {
 
-VolumeSourcePtr openInput(const std::string& input, const Args& args);
+// kindIfUnsaid: the kind to read a file as when --kind is not given (instead of its header's).
+VolumeSourcePtr openInput(const std::string& input, const Args& args,
+                          std::optional<VolumeKind> kindIfUnsaid = std::nullopt);
 const std::set<std::string>& inputOptionNames();
 
 } // namespace svr::preprocess
