@@ -26,6 +26,9 @@ add_library(svr_render STATIC
     json_checks.cpp)
 add_library(svr::render ALIAS svr_render)
 target_include_directories(svr_render PRIVATE ${CMAKE_CURRENT_BINARY_DIR}/generated)
+# The core never reads errno: sqrtf and friends compile to one instruction, without the libm call
+# for a negative argument that errno would need (the results are the same).
+target_compile_options(svr_render PRIVATE $<$<COMPILE_LANGUAGE:CXX>:-fno-math-errno>)
 target_link_libraries(svr_render
     PUBLIC svr::octree svr::volume svr::core nlohmann_json::nlohmann_json
     PRIVATE svr::warnings)
