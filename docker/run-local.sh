@@ -16,7 +16,7 @@
 set -euo pipefail
 here=$(cd "$(dirname "$0")" && pwd)
 root=$(cd "$here/.." && pwd)
-servers=3 port=8080 tls_port=8443 server_port=8081 work="" data="" bin="$root/build/bin"
+servers=3 port=8080 tls_port=8443 first_server_port=8081 work="" data="" bin="$root/build/bin"
 web="$root/web"
 extra=()
 while [ $# -gt 0 ]; do
@@ -24,7 +24,7 @@ while [ $# -gt 0 ]; do
     --servers) servers=$2; shift 2 ;;
     --port) port=$2; shift 2 ;;
     --tls-port) tls_port=$2; shift 2 ;;
-    --server-port) server_port=$2; shift 2 ;;
+    --server-port) first_server_port=$2; shift 2 ;;
     --work) work=$2; shift 2 ;;
     --data) data=$2; shift 2 ;;
     --bin) bin=$2; shift 2 ;;
@@ -38,7 +38,7 @@ die() { echo "run-local: $*" >&2; exit 1; }
 [ -n "$data" ] || die "--data DIR is required (a folder of datasets, as svr-server --data takes)"
 [ -d "$data" ] || die "--data '$data' is not a folder"
 [[ "$servers" =~ ^[1-9][0-9]?$ ]] || die "--servers must be 1..99"
-for p in "$port" "$tls_port" "$server_port"; do
+for p in "$port" "$tls_port" "$first_server_port"; do
     [[ "$p" =~ ^[0-9]+$ ]] && [ "$p" -le 65535 ] || die "a port must be 0..65535 (got '$p')"
 done
 [ -x "$bin/svr-server" ] || die "no $bin/svr-server: build first (scripts/build.sh) or give --bin DIR"
@@ -75,13 +75,13 @@ names=() ports=()
 for i in $(seq 0 $((servers - 1))); do
     name="svr-$((i + 1))"
     listen=0
-    [ "$server_port" -ne 0 ] && listen=$((server_port + i))
+    [ "$first_server_port" -ne 0 ] && listen=$((first_server_port + i))
     start_server "$bin" "$work/server-$((i + 1)).out" "$work/server-$((i + 1)).log" \
         --data "$data" --web "$web" --listen "127.0.0.1:$listen" --name "$name" \
         --trusted-proxy 127.0.0.1 ${extra[@]+"${extra[@]}"} || die "$name did not start"
     pids+=("$server_pid")
     names+=("$name")
-    ports+=("$server_port")
+    ports+=("$server_port") # the port it bound (set by start_server)
 done
 
 # nginx.conf with this run's ports: the marked lines of docker/nginx.conf rewritten.
