@@ -29,6 +29,7 @@ RenderFrame frameTemplate(const FramePlan& plan, const View& view, int brickEdge
     frame.tf = plan.tf.view();
     frame.lighting = view.lighting;
     frame.method = view.method;
+    frame.blend = view.blend;
     frame.brickEdge = brickEdge;
     frame.apron = apron;
     frame.invSpacing = plan.invSpacing;

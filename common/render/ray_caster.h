@@ -11,6 +11,10 @@
 //   linear   trilinear samples at half-voxel steps of the data level, each integrated over its
 //            exact share of the segment (opacity correction), gradient of the trilinear cell.
 // Constant segments are integrated exactly (shading.h); rays stop at alpha >= 0.99.
+// Maximum intensity projection (BlendMode::Maximum): every place that would composite a segment
+// takes its value instead (split: the sides of the plane the segment crosses; linear: each
+// sample), values the transfer function makes transparent not counted; the pixel is the largest
+// value's colour with the opacity the transfer function gives it per unit length, unshaded.
 // Empty space inside a brick: with an occupancy table (macro_cells.h) a leaf is first walked in
 // macro cells of kMacroCell voxels, and only the stretches through occupied cells are drawn,
 // consecutive ones as one stretch. Linear keeps the leaf's own sample grid, so a stretch takes
@@ -43,6 +47,7 @@ struct RenderFrame {
     TransferFunctionView tf;
     Lighting lighting;
     Method method = Method::Split;
+    BlendMode blend = BlendMode::Composite;
     const CutNode* nodes = nullptr;
     int nodeCount = 0;
     // Brick slot -> payload (cut.h slots). Split bricks for Method::Split, value bricks
@@ -203,14 +208,30 @@ struct RayCaster {
                 if (c >= 0 && sp < kTraversalStack) stack[sp++] = c;
             }
         }
+        if (f.blend == BlendMode::Maximum) return maximumColour(acc);
         return acc.c;
+    }
+
+    SVR_HOSTDEV Rgba maximumColour(const Accumulator& acc) const {
+        if (acc.maxValue < 0.f) return Rgba{};
+        const TfEntry& e = f.tf.lookup(acc.maxValue);
+        const float a = absorbed(e.sigma * f.minSpacing); // the TF's opacity (per smallest side)
+        return Rgba{e.r * a, e.g * a, e.b * a, a};
+    }
+
+    // One constant segment: composited, or its value taken for the maximum.
+    SVR_HOSTDEV void put(Accumulator& acc, Vec3 color, float sigma, float dt, float value) const {
+        if (f.blend == BlendMode::Maximum)
+            acc.take(value, sigma, dt);
+        else
+            acc.add(color, sigma, dt);
     }
 
     SVR_HOSTDEV void leaf(const CutNode& n, const IndexRay& ray, Vec3 dir, float t0, float t1,
                           Accumulator& acc) const {
         if (n.slot < 0) {
             const TfEntry& e = f.tf.lookup(float(n.uniformValue));
-            acc.add(ambientOnly(e, f.lighting), e.sigma, t1 - t0);
+            put(acc, ambientOnly(e, f.lighting), e.sigma, t1 - t0, float(n.uniformValue));
             return;
         }
         if (!f.occupancy) {
@@ -266,7 +287,7 @@ struct RayCaster {
             const SplitVoxel v = voxels[voxelIndex(cell[0], cell[1], cell[2])];
             if (v.uniform()) {
                 const TfEntry& e = f.tf.lookup(float(v.front));
-                acc.add(ambientOnly(e, f.lighting), e.sigma, tb - ta);
+                put(acc, ambientOnly(e, f.lighting), e.sigma, tb - ta, float(v.front));
             } else {
                 splitVoxel(v, n, cell, ray, dir, ta, tb, acc);
             }
@@ -290,28 +311,34 @@ struct RayCaster {
                           n.cellSize;
         float nd = dot(nv, ray.d) * inv;                       // per mm
         float side0 = dot(nv, ray.at(ta) - centre) * inv - offset; // > 0: on the F side
-        const LightTerms light = lightTerms(faceViewer(normalize(nv * f.invSpacing), dir), dir,
-                                            f.lighting);
-        Vec3 cf = shade(ef, light), cb = shade(eb, light);
+        Vec3 cf, cb; // unlit for the maximum, which draws no light
+        if (f.blend == BlendMode::Composite) {
+            const LightTerms light = lightTerms(faceViewer(normalize(nv * f.invSpacing), dir),
+                                                dir, f.lighting);
+            cf = shade(ef, light);
+            cb = shade(eb, light);
+        }
+        const float vf = float(v.front), vb = float(v.back);
         if (fabsf(nd) < 1e-12f) { // parallel to the plane: the side of the segment's middle
             float mid = dot(nv, ray.at(0.5f * (ta + tb)) - centre) * inv - offset;
             if (mid >= 0.f)
-                acc.add(cf, ef.sigma, tb - ta);
+                put(acc, cf, ef.sigma, tb - ta, vf);
             else
-                acc.add(cb, eb.sigma, tb - ta);
+                put(acc, cb, eb.sigma, tb - ta, vb);
             return;
         }
         bool frontFirst = nd <= 0.f;
         float tPlane = ta - side0 / nd;
         Vec3 c1 = frontFirst ? cf : cb, c2 = frontFirst ? cb : cf;
         float s1 = frontFirst ? ef.sigma : eb.sigma, s2 = frontFirst ? eb.sigma : ef.sigma;
+        float v1 = frontFirst ? vf : vb, v2 = frontFirst ? vb : vf;
         if (!(tPlane > ta)) {
-            acc.add(c2, s2, tb - ta);
+            put(acc, c2, s2, tb - ta, v2);
         } else if (!(tPlane < tb)) {
-            acc.add(c1, s1, tb - ta);
+            put(acc, c1, s1, tb - ta, v1);
         } else {
-            acc.add(c1, s1, tPlane - ta);
-            acc.add(c2, s2, tb - tPlane);
+            put(acc, c1, s1, tPlane - ta, v1);
+            put(acc, c2, s2, tb - tPlane, v2);
         }
     }
 
@@ -343,6 +370,10 @@ struct RayCaster {
             float v = float(voxels[voxelIndex(c[0], c[1], c[2])]);
             const TfEntry& e = f.tf.lookup(v);
             if (!(e.sigma > 0.f)) continue;
+            if (f.blend == BlendMode::Maximum) {
+                acc.take(v, e.sigma, tb - ta);
+                continue;
+            }
             Vec3 g(value(voxels, c[0] + 1, c[1], c[2]) - value(voxels, c[0] - 1, c[1], c[2]),
                    value(voxels, c[0], c[1] + 1, c[2]) - value(voxels, c[0], c[1] - 1, c[2]),
                    value(voxels, c[0], c[1], c[2] + 1) - value(voxels, c[0], c[1], c[2] - 1));
@@ -402,6 +433,10 @@ struct RayCaster {
             float v = y0 + (y1 - y0) * fz;
             const TfEntry& e = f.tf.lookup(v);
             if (!(e.sigma > 0.f)) continue;
+            if (f.blend == BlendMode::Maximum) {
+                acc.take(v, e.sigma, dt);
+                continue;
+            }
             // Gradient of the trilinear cell itself: no extra fetches.
             float dx0 = (c100 - c000) + ((c110 - c010) - (c100 - c000)) * fy;
             float dx1 = (c101 - c001) + ((c111 - c011) - (c101 - c001)) * fy;

@@ -30,6 +30,7 @@ struct View {
     CameraParams camera;
     TransferFunctionSpec transferFunction;
     Method method = Method::Split;
+    BlendMode blend = BlendMode::Composite; // compositing or maximum intensity projection
     float tolerance = 8.f;        // pixels a voxel may project to
     int width = 800, height = 600;
     Rgba background{0.f, 0.f, 0.f, 1.f}; // straight (not premultiplied) RGBA, 0..1

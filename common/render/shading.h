@@ -3,6 +3,7 @@
 #pragma once
 
 #include <cmath>
+#include <cstdint>
 
 #include "core/hostdev.h"
 #include "core/vec.h"
@@ -77,9 +78,18 @@ SVR_HOSTDEV inline float absorbed(float x) {
     return 1.f - expf(-x);
 }
 
-// Front-to-back accumulation of premultiplied colour.
+// How the samples along a ray make a pixel: composited front to back, or the largest visible
+// value (maximum intensity projection) drawn with its transfer-function colour and opacity.
+enum class BlendMode : std::uint8_t { Composite, Maximum };
+
+// Front-to-back accumulation of premultiplied colour; for BlendMode::Maximum the largest value
+// whose extinction is not zero instead.
 struct Accumulator {
     Rgba c;
+    float maxValue = -1.f; // stored values are >= 0: below, none seen yet
+    SVR_HOSTDEV void take(float value, float sigma, float dt) {
+        if (sigma > 0.f && dt > 0.f && value > maxValue) maxValue = value;
+    }
     SVR_HOSTDEV void add(Vec3 color, float sigma, float dt) {
         if (!(sigma > 0.f) || !(dt > 0.f)) return;
         float alpha = absorbed(sigma * dt);

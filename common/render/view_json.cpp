@@ -151,7 +151,8 @@ View parseView(const json& j, const View& defaults, const std::string& what,
                const std::set<std::string>& extraKeys) {
     try {
         std::set<std::string> known = {"camera", "clip", "transferFunction", "labels", "method",
-                                       "tolerance", "size", "background", "lighting"};
+                                       "blendMode", "tolerance", "size", "background",
+                                       "lighting"};
         known.insert(extraKeys.begin(), extraKeys.end());
         onlyKeys(j, what, "the view", known);
         View v = defaults;
@@ -177,6 +178,12 @@ View parseView(const json& j, const View& defaults, const std::string& what,
             } catch (const Error& e) {
                 fail(what, e.what());
             }
+        }
+        if (j.contains("blendMode")) {
+            const json& b = j["blendMode"];
+            if (!b.is_string() || (b != "composite" && b != "maximum"))
+                fail(what, "blendMode must be composite or maximum");
+            v.blend = b == "maximum" ? BlendMode::Maximum : BlendMode::Composite;
         }
         if (j.contains("tolerance")) v.tolerance = number(j["tolerance"], what, "tolerance", 0.0, 1e6);
         if (j.contains("size")) {
@@ -252,6 +259,7 @@ json viewToJson(const View& v) {
         j["clip"] = nullptr;
     j["transferFunction"] = transferFunctionToJson(v.transferFunction);
     j["method"] = toString(v.method);
+    j["blendMode"] = v.blend == BlendMode::Maximum ? "maximum" : "composite";
     j["tolerance"] = v.tolerance;
     j["size"] = {v.width, v.height};
     j["background"] = {v.background.r, v.background.g, v.background.b, v.background.a};

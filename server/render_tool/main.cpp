@@ -22,7 +22,8 @@ namespace {
 
 const char* kUsage =
     "usage: svr-render DATASET_DIR [--view VIEW.json] -o OUT.png [--method split|nearest|linear]\n"
-    "                  [--tolerance T] [--size WxH] [--backend cpu|cuda] [--threads N]\n";
+    "                  [--blend composite|maximum] [--tolerance T] [--size WxH]\n"
+    "                  [--backend cpu|cuda] [--threads N]\n";
 
 std::string readFile(const std::string& path) {
     std::ifstream f(path, std::ios::binary);
@@ -38,7 +39,8 @@ int run(int argc, char** argv) {
         std::cout << kUsage;
         return 0;
     }
-    args.allowOnly({"help", "view", "o", "output", "method", "tolerance", "size", "backend", "threads"});
+    args.allowOnly({"help", "view", "o", "output", "method", "blend", "tolerance", "size", "backend",
+                    "threads"});
     if (args.positionals().size() != 1) throw svr::Error(std::string("expected one DATASET_DIR\n") + kUsage);
     std::string output = args.has("o") ? args.required("o") : args.required("output");
 
@@ -46,6 +48,11 @@ int run(int argc, char** argv) {
     svr::View view = svr::defaultView(store->volume());
     if (auto path = args.optionalStr("view")) view = svr::parseViewText(readFile(*path), view, *path);
     if (auto m = args.optionalStr("method")) view.method = svr::parseMethod(m->c_str());
+    if (auto b = args.optionalStr("blend")) {
+        if (*b != "composite" && *b != "maximum")
+            throw svr::Error("--blend must be composite or maximum, not '" + *b + "'");
+        view.blend = *b == "maximum" ? svr::BlendMode::Maximum : svr::BlendMode::Composite;
+    }
     if (args.has("tolerance")) view.tolerance = float(args.number("tolerance", 8.0));
     if (auto size = args.optionalStr("size")) {
         auto wh = svr::parseIntList(*size, 2, "--size");

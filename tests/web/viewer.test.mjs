@@ -152,6 +152,22 @@ describe('svr viewer in headless Chromium', () => {
         });
     });
 
+    test('the #blend selector switches to maximum intensity projection and back, and the link keeps it', T, async () => {
+        await withViewer('ct', async (page) => {
+            await h.need(page, '#blend');
+            assert.equal(await page.inputValue('#blend'), 'composite', 'the blend mode a viewer opens with');
+            const composite = await h.viewSignature(page);
+            await h.selectAndSettle(page, '#blend', 'maximum');
+            const maximum = await h.viewSignature(page);
+            const d = h.difference(composite, maximum);
+            assert.ok(h.differs(d), `maximum intensity: the picture did not change (${h.fmtDiff(d)})`);
+            await page.waitForFunction(() => location.hash.includes('blend=maximum'), null, { timeout: 5000 });
+            await h.selectAndSettle(page, '#blend', 'composite');
+            const back = h.difference(maximum, await h.viewSignature(page));
+            assert.ok(h.differs(back), `back to composite: the picture did not change (${h.fmtDiff(back)})`);
+        });
+    });
+
     for (const [name, volume] of [['oriented', ORIENTED], ['mirrored', MIRRORED]])
     test(`the anatomical view buttons A P L R S I put the ${name} phantom's blobs on the expected sides`, T, async () => {
         const desc = await server.api(`/api/v1/datasets/${name}`);

@@ -25,6 +25,7 @@ const SETTINGS = {
   resolutionScale: { id: "resolution-scale", parse: Number },
 };
 const METHODS = ["split", "nearest", "linear"];
+const BLENDS = ["composite", "maximum"];
 const UNLIT = { ambient: 1, diffuse: 0, specular: 0, shininess: 1 };
 
 // A PNG flipped left-right, still lossless (the picture of a left-handed scanner frame as shown).
@@ -62,6 +63,7 @@ class Viewer {
     this.dataset = "";
     this.camera = null;
     this.method = "split";
+    this.blend = "composite";
     this.lighting = true;
     this.settings = this.readSettingsControls();
     this.pendingView = null; // view fields waiting for the next animation frame
@@ -189,6 +191,8 @@ class Viewer {
     this.camera = validCamera(state.camera) ?? copyCamera(description.defaultView.camera);
     if (METHODS.includes(state.method)) this.method = state.method;
     $("method").value = this.method;
+    if (BLENDS.includes(state.blend)) this.blend = state.blend;
+    $("blend").value = this.blend;
     if (state.settings && typeof state.settings === "object") this.writeSettingsControls(state.settings);
     if (typeof state.lighting === "boolean") this.lighting = state.lighting;
     $("lighting").checked = this.lighting;
@@ -202,6 +206,7 @@ class Viewer {
     return {
       camera: this.camera,
       method: this.method,
+      blendMode: this.blend,
       lighting: this.lighting ? this.description.defaultView.lighting : UNLIT,
       ...this.panel.viewFields(),
     };
@@ -220,7 +225,7 @@ class Viewer {
   urlState() {
     return {
       dataset: this.dataset, camera: this.camera, tf: this.panel.getState(), method: this.method,
-      settings: this.settings, lighting: this.lighting,
+      blend: this.blend, settings: this.settings, lighting: this.lighting,
     };
   }
 
@@ -286,6 +291,10 @@ class Viewer {
     $("method").onchange = () => {
       this.method = $("method").value;
       this.discreteChange({ method: this.method });
+    };
+    $("blend").onchange = () => {
+      this.blend = $("blend").value;
+      this.discreteChange({ blendMode: this.blend });
     };
     $("lighting").onchange = () => {
       this.lighting = $("lighting").checked;

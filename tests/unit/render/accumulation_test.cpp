@@ -1,6 +1,7 @@
 // Analytic images: a uniform block gives alpha = 1 - exp(-sigma L) to float precision; split
 // voxels give the exact colour split, the right material for rays parallel to the plane, and
-// one material when t_plane lies outside the voxel.
+// one material when t_plane lies outside the voxel; maximum intensity projection takes the
+// largest visible value, of a split voxel the sides the ray crosses.
 #include <gtest/gtest.h>
 
 #include <cmath>
@@ -167,6 +168,51 @@ TEST(Accumulation, PlaneOutsideTheSegmentGivesOneMaterial) {
         v.tolerance = 0.f;
         RenderResult r = renderFloat(p, v);
         expectPixel(r, 0, compose({{red, 8.f}}), 1e-4f);
+    }
+}
+
+// Maximum intensity projection: the largest value the transfer function shows, in its colour
+// and opacity, for every method; a brighter value made transparent does not count.
+TEST(Accumulation, MaximumIsTheLargestVisibleValue) {
+    MemoryVolume mv;
+    mv.info = test::scalarInfo(16, 4, 4);
+    mv.brickEdge = 4;
+    mv.value = [](int i, int, int) {
+        return std::uint16_t(i >= 5 && i <= 8 ? 200 : (i == 12 ? 250 : 100));
+    };
+    MemoryProvider p(mv);
+    TransferFunctionSpec tf;
+    tf.colors = {ColorPoint{0, 0, 1, 0}, ColorPoint{100, 1, 0, 0}, ColorPoint{200, 0, 0, 1},
+                 ColorPoint{255, 0, 1, 0}};
+    // Nothing above 200 is visible, so neither the 250 voxel nor linear's samples between it
+    // and its neighbours count.
+    tf.opacities = {OpacityPoint{0, 0}, OpacityPoint{99, 0}, OpacityPoint{100, 0.1f},
+                    OpacityPoint{200, 0.5f}, OpacityPoint{200.5, 0}, OpacityPoint{255, 0}};
+    for (Method m : {Method::Split, Method::Nearest, Method::Linear})
+        for (bool forward : {true, false}) {
+            View v = forward ? test::orthographicView(Vec3(-5, 2, 2), Vec3(0, 2, 2), Vec3(0, 0, 1), 0.5f, 2, 2)
+                             : test::orthographicView(Vec3(25, 2, 2), Vec3(0, 2, 2), Vec3(0, 0, 1), 0.5f, 2, 2);
+            v.transferFunction = tf;
+            v.method = m;
+            v.tolerance = 0.f;
+            v.blend = BlendMode::Maximum;
+            RenderResult r = renderFloat(p, v);
+            for (int px = 0; px < 4; ++px) expectPixel(r, px, Rgba{0.f, 0.f, 0.5f, 0.5f}, 2e-6f);
+        }
+}
+
+TEST(Accumulation, MaximumOfASplitVoxelIsTheSidesTheRayCrosses) {
+    // The plane cuts only the (+x, +y) corner of each voxel (F = 200 there, B = 50 elsewhere).
+    MemoryProvider p = splitRow(normalize(Vec3(1, 1, 0)), 0.6f);
+    for (float y : {1.25f, 1.95f}) { // misses the corner: B only; crosses it: F and B
+        View v = test::orthographicView(Vec3(-5, y, 2), Vec3(4, y, 2), Vec3(0, 0, 1), 0.1f, 1, 1);
+        v.transferFunction = twoMaterials();
+        v.tolerance = 0.f;
+        v.blend = BlendMode::Maximum;
+        RenderResult r = renderFloat(p, v);
+        const bool front = y > 1.5f;
+        const float a = front ? 0.1f : 0.05f;
+        expectPixel(r, 0, front ? Rgba{0.f, 0.f, a, a} : Rgba{a, 0.f, 0.f, a}, 2e-6f);
     }
 }
 

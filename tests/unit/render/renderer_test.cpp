@@ -130,28 +130,31 @@ TEST(Renderer, EmptyCellsAndPixelsChangeNothing) {
                           {centre, false, true}};
     for (Method m : {Method::Split, Method::Nearest, Method::Linear})
         for (float tau : {0.f, 3.f})
-            for (const Case& c : cases) {
-                View v = sphereView(n);
-                v.method = m;
-                v.tolerance = tau;
-                v.camera.position = c.position;
-                v.camera.focalPoint = c.inside ? centre + Vec3(5.f, 1.f, 0.5f) : centre;
-                v.camera.parallelProjection = c.parallel;
-                v.camera.parallelScale = 40.f;
-                v.transferFunction.opacities = {OpacityPoint{0, 0}, OpacityPoint{120, 0},
-                                                OpacityPoint{150, 0.4f}, OpacityPoint{255, 0.9f}};
-                RenderOptions skip, noSkip;
-                skip.floatImage = noSkip.floatImage = true;
-                noSkip.skipEmpty = false;
-                RenderResult a = r.render(p, v, skip), b = r.render(p, v, noSkip);
-                float alpha = 0.f;
-                for (std::size_t i = 0; i < a.image.rgbaF.size(); ++i) {
-                    ASSERT_NEAR(a.image.rgbaF[i], b.image.rgbaF[i], kSkipTolerance)
-                        << toString(m) << " tau " << tau << " pixel " << i / 4;
-                    alpha += a.image.rgbaF[i] * (i % 4 == 3 ? 1.f : 0.f);
+            for (const Case& c : cases)
+                for (BlendMode blend : {BlendMode::Composite, BlendMode::Maximum}) {
+                    View v = sphereView(n);
+                    v.method = m;
+                    v.blend = blend;
+                    v.tolerance = tau;
+                    v.camera.position = c.position;
+                    v.camera.focalPoint = c.inside ? centre + Vec3(5.f, 1.f, 0.5f) : centre;
+                    v.camera.parallelProjection = c.parallel;
+                    v.camera.parallelScale = 40.f;
+                    v.transferFunction.opacities = {OpacityPoint{0, 0}, OpacityPoint{120, 0},
+                                                    OpacityPoint{150, 0.4f}, OpacityPoint{255, 0.9f}};
+                    RenderOptions skip, noSkip;
+                    skip.floatImage = noSkip.floatImage = true;
+                    noSkip.skipEmpty = false;
+                    RenderResult a = r.render(p, v, skip), b = r.render(p, v, noSkip);
+                    float alpha = 0.f;
+                    for (std::size_t i = 0; i < a.image.rgbaF.size(); ++i) {
+                        ASSERT_NEAR(a.image.rgbaF[i], b.image.rgbaF[i], kSkipTolerance)
+                            << toString(m) << " tau " << tau << " pixel " << i / 4;
+                        alpha += a.image.rgbaF[i] * (i % 4 == 3 ? 1.f : 0.f);
+                    }
+                    EXPECT_GT(alpha, 1.f) << toString(m) << " case " << (&c - cases)
+                                          << ": the view must see something";
                 }
-                EXPECT_GT(alpha, 1.f) << toString(m) << " case " << (&c - cases) << ": the view must see something";
-            }
 }
 
 TEST(Renderer, StatsDescribeTheFrame) {

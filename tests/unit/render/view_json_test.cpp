@@ -16,6 +16,7 @@ const char* kExample = R"({
   "transferFunction": {"points": [[-1000, 0, 0, 0, 0], [300, 1, 0.9, 0.8, 0.4]]},
   "labels": [{"value": 3, "rgba": [1, 0, 0, 1]}],
   "method": "linear",
+  "blendMode": "maximum",
   "tolerance": 4,
   "size": [640, 480],
   "background": [0.1, 0.1, 0.2],
@@ -25,6 +26,7 @@ const char* kExample = R"({
 TEST(ViewJson, FullExampleParsesAndRoundTrips) {
     View v = parseViewText(kExample, View{}, "example");
     EXPECT_EQ(v.method, Method::Linear);
+    EXPECT_EQ(v.blend, BlendMode::Maximum);
     EXPECT_EQ(v.width, 640);
     EXPECT_EQ(v.height, 480);
     EXPECT_FLOAT_EQ(v.tolerance, 4.f);
@@ -46,6 +48,7 @@ TEST(ViewJson, AbsentFieldsKeepTheDefaults) {
     defaults.width = 123;
     defaults.tolerance = 3.f;
     View v = parseViewText(R"({"method": "nearest"})", defaults, "partial");
+    EXPECT_EQ(v.blend, BlendMode::Composite);
     EXPECT_EQ(v.width, 123);
     EXPECT_FLOAT_EQ(v.tolerance, 3.f);
     EXPECT_EQ(v.method, Method::Nearest);

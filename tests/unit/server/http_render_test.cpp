@@ -95,6 +95,7 @@ TEST(HttpRender, PngMatchesSvrRender) {
          {"method", "nearest"},
          {"tolerance", 0},
          {"clip", {{"min", {0, 0, 0}}, {"max", {30, 40, 20}}}}},
+        {{"size", {36, 28}}, {"method", "split"}, {"tolerance", 2}, {"blendMode", "maximum"}},
     };
     int i = 0;
     for (const char* dataset : {"ct", "labels"}) {
@@ -158,6 +159,8 @@ TEST(HttpRender, BadInputTable) {
         {"negative tolerance", R"({"dataset": "ct", "tolerance": -1})", 400},
         {"unknown key", R"({"dataset": "ct", "colour": "red"})", 400},
         {"unknown method", R"({"dataset": "ct", "method": "cubic"})", 400},
+        {"unknown blend mode", R"({"dataset": "ct", "blendMode": "max"})", 400},
+        {"blend mode not a string", R"({"dataset": "ct", "blendMode": 1})", 400},
         {"unknown preset", R"({"dataset": "ct", "transferFunction": "rainbow"})", 400},
         {"inverted clip", R"({"dataset": "ct", "clip": {"min": [10, 0, 0], "max": [0, 10, 10]}})",
          400},
