@@ -99,20 +99,19 @@ void markOccupiedCells(ThreadPool& pool, CpuFrameContext& context, const Cut& cu
         if (found != context.cellRanges.end()) r.swap(found->second);
         perSlot[i] = &r;
     }
+    const std::size_t cells = std::size_t(macroCellsPerEdge(brickEdge));
+    const std::size_t perBrick = cells * cells * cells;
+    context.occupancy.assign(cut.slots.size() * perBrick, 0);
     pool.parallelFor(
         std::int64_t(cut.slots.size()),
         [&](std::int64_t i) {
             auto& r = *perSlot[std::size_t(i)];
             if (r.empty()) r = macroCellRanges(*bricks[std::size_t(i)], margin);
+            if (r.size() == perBrick) // not a uniform brick (the cut draws those as constants)
+                markOccupied(r, tf, context.occupancy.data() + std::size_t(i) * perBrick);
         },
-        1);
+        4);
     context.cellRanges.swap(ranges);
-    const std::size_t cells = std::size_t(macroCellsPerEdge(brickEdge));
-    const std::size_t perBrick = cells * cells * cells;
-    context.occupancy.assign(cut.slots.size() * perBrick, 0);
-    for (std::size_t i = 0; i < cut.slots.size(); ++i)
-        if (perSlot[i]->size() == perBrick)
-            markOccupied(*perSlot[i], tf, context.occupancy.data() + i * perBrick);
 }
 
 } // namespace

@@ -5,7 +5,7 @@
 // are computed once per decoded brick; per frame the transfer function turns them into one
 // occupancy byte per cell, and the core (ray_caster.h) walks the cells and skips those whose
 // every value is transparent. A skipped cell contributes nothing: the picture is the one
-// without skipping.
+// without skipping, up to float rounding (ray_caster.h).
 #pragma once
 
 #include <cstdint>

@@ -10,7 +10,7 @@
 //   nearest  piecewise constant voxels, gradient shading from central differences.
 //   linear   trilinear samples at half-voxel steps of the data level, each integrated over its
 //            exact share of the segment (opacity correction), gradient of the trilinear cell.
-// Constant segments are integrated exactly (shading.h); rays stop at alpha >= 0.99.
+// Constant segments are integrated exactly (shading.h); composited rays stop at alpha >= 0.99.
 // Maximum intensity projection (BlendMode::Maximum): every place that would composite a segment
 // takes its value instead (split: the sides of the plane the segment crosses; linear: each
 // sample), values the transfer function makes transparent not counted; the pixel is the largest
@@ -18,7 +18,9 @@
 // Empty space inside a brick: with an occupancy table (macro_cells.h) a leaf is first walked in
 // macro cells of kMacroCell voxels, and only the stretches through occupied cells are drawn,
 // consecutive ones as one stretch. Linear keeps the leaf's own sample grid, so a stretch takes
-// exactly the samples that fall in it; the picture is the one without the table.
+// exactly the samples that fall in it; the picture is the one without the table up to the float
+// rounding of where a resumed voxel walk puts its faces (under 1e-3, a quarter of 1/255). Host
+// only: the CUDA backend passes no table.
 //
 // Output: rgba8 gets the colour composited over the background with straight alpha; rgbaF
 // (optional) gets the premultiplied accumulation before the background, for evaluation.
@@ -234,6 +236,11 @@ struct RayCaster {
             put(acc, ambientOnly(e, f.lighting), e.sigma, t1 - t0, float(n.uniformValue));
             return;
         }
+        // The CUDA backend builds no occupancy table: the walk in macro cells is host code only,
+        // so the kernel does not carry a second walk's registers it would never use.
+#if SVR_ON_DEVICE
+        span(n, ray, dir, t0, t1, t0, t1, acc);
+#else
         if (!f.occupancy) {
             span(n, ray, dir, t0, t1, t0, t1, acc);
             return;
@@ -258,6 +265,7 @@ struct RayCaster {
             }
         }
         if (run) span(n, ray, dir, t0, t1, runStart, runEnd, acc);
+#endif
     }
 
     // The leaf's data over [ta, tb], a stretch of its segment [t0, t1].

@@ -19,10 +19,12 @@ struct Lighting {
     float shininess = 32.f;
 };
 
-// nl^shininess. An integer exponent (the usual case) by repeated squaring, identical on both
-// backends and far cheaper than powf on the host; otherwise powf, or on the GPU the hardware
-// approximation (__powf, ~2 ulp) when the build asks for it (SVR_CUDA_FAST_POW).
+// nl^shininess. On the host an integer exponent (the usual case) by repeated squaring, far
+// cheaper than powf and within 1e-6 of it; otherwise powf. On the GPU powf, or the hardware
+// approximation (__powf, ~2 ulp) when the build asks for it (SVR_CUDA_FAST_POW): the loop would
+// cost the kernel registers, and the results differ by far less than 1/255.
 SVR_HOSTDEV inline float specularPower(float nl, float shininess) {
+#if !SVR_ON_DEVICE
     if (shininess >= 0.f && shininess <= 1024.f && float(int(shininess)) == shininess) {
         float result = 1.f, base = nl;
         for (int n = int(shininess); n > 0; n >>= 1) {
@@ -31,6 +33,7 @@ SVR_HOSTDEV inline float specularPower(float nl, float shininess) {
         }
         return result;
     }
+#endif
 #if SVR_ON_DEVICE && defined(SVR_CUDA_FAST_POW)
     return __powf(nl, shininess);
 #else

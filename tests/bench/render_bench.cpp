@@ -10,6 +10,7 @@
 #include <chrono>
 #include <cmath>
 #include <cstdio>
+#include <cstdlib>
 #include <fstream>
 #include <iostream>
 #include <memory>
@@ -110,7 +111,12 @@ int run(int argc, char** argv) {
         for (std::string item; std::getline(list, item, ',');) {
             auto colon = item.find(':');
             if (colon == std::string::npos) throw Error("--cases wants method:tau items, got '" + item + "'");
-            cases.emplace_back(parseMethod(item.substr(0, colon).c_str()), std::stof(item.substr(colon + 1)));
+            char* end = nullptr;
+            const std::string tauText = item.substr(colon + 1);
+            const float tau = std::strtof(tauText.c_str(), &end);
+            if (tauText.empty() || *end != '\0' || !(tau >= 0.f))
+                throw Error("--cases: '" + item + "' needs a tolerance >= 0 after the colon");
+            cases.emplace_back(parseMethod(item.substr(0, colon).c_str()), tau);
         }
     } else {
         for (Method m : {Method::Split, Method::Nearest, Method::Linear})

@@ -152,7 +152,7 @@ describe('svr viewer in headless Chromium', () => {
         });
     });
 
-    test('the #blend selector switches to maximum intensity projection and back, and the link keeps it', T, async () => {
+    test('the #blend selector switches to maximum intensity projection and back, and the link records it', T, async () => {
         await withViewer('ct', async (page) => {
             await h.need(page, '#blend');
             assert.equal(await page.inputValue('#blend'), 'composite', 'the blend mode a viewer opens with');
