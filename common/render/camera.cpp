@@ -46,6 +46,20 @@ Camera Camera::make(const CameraParams& p, int width, int height) {
     return c;
 }
 
+bool Camera::project(Vec3 world, float& x, float& y) const {
+    const Vec3 rel = world - eye;
+    float depth = 1.f;
+    if (!parallel) {
+        depth = dot(rel, forward);
+        if (!(depth > 1e-3f)) return false;
+    }
+    const float u = dot(rel, right) / (dot(right, right) * depth);
+    const float v = dot(rel, up) / (dot(up, up) * depth);
+    x = (u + 1.f) * 0.5f * float(width) - 0.5f;
+    y = (1.f - v) * 0.5f * float(height) - 0.5f;
+    return std::isfinite(x) && std::isfinite(y);
+}
+
 float Camera::pixelsPerMm(float distance) const {
     float halfHeight = length(up);
     if (parallel) return float(height) / (2.f * halfHeight);

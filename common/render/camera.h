@@ -45,6 +45,10 @@ struct Camera {
         }
     }
 
+    // The inverse of ray(): the continuous pixel position (x right, y down; pixel centres at
+    // integers) that `world` projects to. False when it is not in front of a perspective eye.
+    bool project(Vec3 world, float& x, float& y) const;
+
     // Pixels per millimetre at distance `distance` from the eye (the LOD test).
     float pixelsPerMm(float distance) const;
 };

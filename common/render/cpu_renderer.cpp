@@ -40,22 +40,13 @@ struct PixelRect {
 
 PixelRect pixelsMeeting(const Camera& camera, const Box& box, Vec3 spacing) {
     const PixelRect all{0, 0, camera.width, camera.height};
-    const float rr = dot(camera.right, camera.right), uu = dot(camera.up, camera.up);
     float xMin = kInfinity, xMax = -kInfinity, yMin = kInfinity, yMax = -kInfinity;
     for (int corner = 0; corner < 8; ++corner) {
         Vec3 p((corner & 1 ? box.hi.x : box.lo.x) * spacing.x,
                (corner & 2 ? box.hi.y : box.lo.y) * spacing.y,
                (corner & 4 ? box.hi.z : box.lo.z) * spacing.z);
-        Vec3 rel = p - camera.eye;
-        float depth = 1.f;
-        if (!camera.parallel) {
-            depth = dot(rel, camera.forward);
-            if (!(depth > 1e-3f)) return all;
-        }
-        float u = dot(rel, camera.right) / (rr * depth), v = dot(rel, camera.up) / (uu * depth);
-        float x = (u + 1.f) * 0.5f * float(camera.width) - 0.5f;
-        float y = (1.f - v) * 0.5f * float(camera.height) - 0.5f;
-        if (!std::isfinite(x) || !std::isfinite(y)) return all;
+        float x, y;
+        if (!camera.project(p, x, y)) return all;
         xMin = std::min(xMin, x);
         xMax = std::max(xMax, x);
         yMin = std::min(yMin, y);
@@ -285,7 +276,7 @@ RenderStats CpuRenderer::render(FrameContext& frameContext, BrickProvider& provi
             n.slot = -1;
         }
     context.bricks.swap(kept);
-    if (options.skipEmpty) 
+    if (options.skipEmpty)
         markOccupiedCells(mPool, context, cut, fetched.bricks, plan.tf, view.method,
                           geometry.brickEdge);
 

@@ -13,12 +13,8 @@ namespace svr {
 
 namespace {
 
-const char* methodName(Method m) {
-    return m == Method::Split ? "split" : m == Method::Nearest ? "nearest" : "linear";
-}
-
 std::string describe(const BrickKey& k) {
-    return std::string(methodName(k.method)) + " L" + std::to_string(int(k.level)) + " (" +
+    return std::string(toString(k.method)) + " L" + std::to_string(int(k.level)) + " (" +
            std::to_string(k.x) + "," + std::to_string(k.y) + "," + std::to_string(k.z) + ")";
 }
 
