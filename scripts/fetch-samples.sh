@@ -69,7 +69,19 @@ cranium() {
     if [ -f "$dir/cranium.nhdr" ] && [ -f "$dir/cranium.raw" ] &&
         [ "$(bytes "$dir/cranium.raw")" = "$expected" ]; then
         echo "kept  $dir/cranium.raw ($expected bytes, already there)"
-        echo "kept  $dir/cranium.nhdr (already there)"
+        # The header rewritten from its own fields (an older one lacked the orientation).
+        local old
+        old=$(awk -F': ' '$1 == "type" { t = $2 } $1 == "endian" { e = $2 } $1 == "sizes" { s = $2 }
+                          $1 == "spacings" || $1 == "# svr_spacings" { p = $2 }
+                          END { if (s != "" && p != "") print s, t, (e == "" ? "little" : e), p }' \
+              "$dir/cranium.nhdr")
+        if [ -n "$old" ]; then
+            read -r sx sy sz type endian spx spy spz <<<"$old"
+            cranium_header "$sx" "$sy" "$sz" "$type" "$endian" "$bpv" "$spx" "$spy" "$spz" \
+                "$(sed -n 's/^# Cranium head CT, from Debian.s invesalius-examples (\(.*\))$/\1/p' "$dir/cranium.nhdr")"
+        else
+            echo "kept  $dir/cranium.nhdr (already there)"
+        fi
         return
     fi
     local deb inv3
@@ -115,22 +127,39 @@ EOF
     chmod 644 "$dir/cranium.raw.tmp.$$" # the tar member is world-writable
     mv -f "$dir/cranium.raw.tmp.$$" "$dir/cranium.raw"
     echo "wrote $dir/cranium.raw ($got bytes, ${sx}x${sy}x${sz} $type $endian)"
+    cranium_header "$sx" "$sy" "$sz" "$type" "$endian" "$bpv" "$spx" "$spy" "$spz" "$(basename "$deb")"
+}
+
+# The detached NRRD header of the Cranium matrix, written only when it differs from the one in
+# DIR (a dataset built from it stays current). Orientation: InVesalius keeps each axial slice
+# with its rows bottom-up (VTK's image order), so the matrix's y runs from the back of the head to
+# the face; x runs to the patient's left and z upwards, as in the DICOM series. In LPS that is
+# x = L, y = A, z = S: a left-handed frame, which the viewers show mirrored, as they must.
+cranium_header() {
+    local sx=$1 sy=$2 sz=$3 type=$4 endian=$5 bpv=$6 spx=$7 spy=$8 spz=$9 source=${10}
     {
         echo "NRRD0004"
-        echo "# Cranium head CT, from Debian's invesalius-examples ($(basename "$deb"))"
+        echo "# Cranium head CT, from Debian's invesalius-examples (${source:-invesalius-examples})"
         echo "type: $type"
         echo "dimension: 3"
         echo "sizes: $sx $sy $sz"
-        echo "spacings: $spx $spy $spz"
+        echo "space: left-posterior-superior"
+        echo "space directions: ($spx,0,0) (0,-$spy,0) (0,0,$spz)"
         echo "kinds: domain domain domain"
         [ "$bpv" -gt 1 ] && echo "endian: $endian"
         echo "encoding: raw"
         echo "data file: cranium.raw"
         echo "svr_unit:=HU"
         echo "svr_name:=Cranium"
+        echo "# svr_spacings: $spx $spy $spz"
     } >"$dir/cranium.nhdr.tmp.$$"
+    if [ -f "$dir/cranium.nhdr" ] && cmp -s "$dir/cranium.nhdr.tmp.$$" "$dir/cranium.nhdr"; then
+        rm -f "$dir/cranium.nhdr.tmp.$$"
+        echo "kept  $dir/cranium.nhdr (already there)"
+        return
+    fi
     mv -f "$dir/cranium.nhdr.tmp.$$" "$dir/cranium.nhdr"
-    echo "wrote $dir/cranium.nhdr (spacing $spx x $spy x $spz mm)"
+    echo "wrote $dir/cranium.nhdr (spacing $spx x $spy x $spz mm, orientation LAS)"
 }
 
 # --- Colin27 T1 and the AAL atlas (+ names and colours, read as X.nii.txt / X.nii.lut siblings).

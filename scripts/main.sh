@@ -12,10 +12,11 @@ for f in data/samples/cranium.nhdr data/samples/ch2.nii.gz data/samples/aal.nii.
     echo "== $f"
     $bin/svr-preprocess info "$f" --summary
 done
-# The three samples as split-voxel datasets (each built once; delete its folder to rebuild).
+# The three samples as split-voxel datasets (each built once, again when its sample file is
+# newer than the dataset; delete its folder to rebuild).
 for sample in cranium:data/samples/cranium.nhdr ch2:data/samples/ch2.nii.gz aal:data/samples/aal.nii.gz; do
     name=${sample%%:*}
-    if [ -f "data/datasets/$name/bricks.db" ]; then
+    if [ -f "data/datasets/$name/bricks.db" ] && ! [ "${sample#*:}" -nt "data/datasets/$name/bricks.db" ]; then
         echo "== data/datasets/$name is built (delete it to rebuild)"
     else
         echo "== building data/datasets/$name"
@@ -24,7 +25,7 @@ for sample in cranium:data/samples/cranium.nhdr ch2:data/samples/ch2.nii.gz aal:
 done
 $bin/svr-preprocess info data/datasets/cranium --summary
 $bin/svr-render data/datasets/cranium -o data/cranium.png --backend cpu --size 800x600 >/dev/null
-echo "rendered data/cranium.png (split voxels, default view, CPU backend)"
+echo "rendered data/cranium.png (split voxels, anterior view, CPU backend)"
 
 echo "== viewer: open http://127.0.0.1:8080/ in a browser (API: docs/PROTOCOL.md); Ctrl-C stops the server"
 exec $bin/svr-server --data data/datasets --listen 127.0.0.1:8080 --web web

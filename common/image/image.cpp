@@ -1,5 +1,7 @@
 #include "image/image.h"
 
+#include <algorithm>
+
 #include <png.h>
 #include <turbojpeg.h>
 
@@ -238,6 +240,14 @@ Image8 decodeJpeg(const std::uint8_t* data, std::size_t size, const std::string&
                       TJPF_RGBA, TJFLAG_FASTDCT) != 0)
         throw fileError(what, std::string("damaged JPEG: ") + tjGetErrorStr2(handle));
     return image;
+}
+
+void flipLeftRight(std::uint8_t* rgba, int width, int height) {
+    for (int y = 0; y < height; ++y) {
+        std::uint8_t* row = rgba + std::size_t(y) * std::size_t(width) * 4;
+        for (int a = 0, b = width - 1; a < b; ++a, --b)
+            std::swap_ranges(row + 4 * a, row + 4 * a + 4, row + 4 * b);
+    }
 }
 
 } // namespace svr

@@ -13,6 +13,10 @@ struct Image8 {
     std::vector<std::uint8_t> rgba; // width * height * 4
 };
 
+// Mirrors RGBA pixels left-right in place (the picture of a left-handed scanner frame as the
+// patient is seen, render/patient_view.h).
+void flipLeftRight(std::uint8_t* rgba, int width, int height);
+
 // Encodes to PNG (RGBA, 8 bits per channel). Throws svr::Error on bad dimensions.
 std::vector<std::uint8_t> encodePng(const std::uint8_t* rgba, int width, int height);
 // Writes a PNG file atomically (temporary file renamed); svr::Error names the file on failure.

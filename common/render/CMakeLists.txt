@@ -1,7 +1,7 @@
 # The ray-casting core (header-only, host-device: geometry.h camera.h transfer_function.h
 # shading.h cut_node.h ray_caster.h), the cut builder, the CPU backend, the render API and the
 # view JSON. Transfer-function presets are JSON files embedded at configure time.
-set(svr_render_presets ct-bone ct-soft-tissue ct-spike mri labels)
+set(svr_render_presets ct-bone ct-soft-tissue ct-lung ct-spike auto mri labels)
 set(svr_presets_header ${CMAKE_CURRENT_BINARY_DIR}/generated/render/presets_data.h)
 set(svr_presets_text "// Generated from common/render/presets/*.json by common/render/CMakeLists.txt.\n#pragma once\n\nnamespace svr {\n\nstruct EmbeddedPreset {\n    const char* name;\n    const char* text;\n};\n\ninline constexpr EmbeddedPreset kEmbeddedPresets[] = {\n")
 foreach(preset ${svr_render_presets})
@@ -19,6 +19,7 @@ add_library(svr_render STATIC
     cut.cpp
     frame_plan.cpp
     macro_cells.cpp
+    patient_view.cpp
     presets.cpp
     renderer.cpp
     transfer_function.cpp

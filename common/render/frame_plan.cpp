@@ -1,5 +1,7 @@
 #include "render/frame_plan.h"
 
+#include "core/error.h"
+
 namespace svr {
 
 FramePlan planFrame(const BrickProvider& provider, const View& view, const RenderOptions& options,
@@ -20,6 +22,10 @@ FramePlan planFrame(const BrickProvider& provider, const View& view, const Rende
     params.clip = view.clip ? Box{view.clipBox.lo * plan.invSpacing, view.clipBox.hi * plan.invSpacing}
                             : Box{Vec3(-kInfinity), Vec3(kInfinity)};
     params.skipEmpty = options.skipEmpty;
+    if (!(options.linearStepScale > 0.f && options.linearStepScale <= 1.f))
+        throw Error("linearStepScale must be in (0, 1]");
+    plan.linearStep = 0.5f * options.linearStepScale;
+    plan.jitter = options.linearJitter;
     return plan;
 }
 
@@ -35,6 +41,8 @@ RenderFrame frameTemplate(const FramePlan& plan, const View& view, int brickEdge
     frame.invSpacing = plan.invSpacing;
     frame.minSpacing = minComponent(plan.spacing);
     frame.background = view.background;
+    frame.linearStep = plan.linearStep;
+    frame.jitter = plan.jitter;
     return frame;
 }
 

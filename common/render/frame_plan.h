@@ -17,6 +17,8 @@ struct FramePlan {
     Vec3 spacing{1.f, 1.f, 1.f};
     Vec3 invSpacing{1.f, 1.f, 1.f};
     bool hasData = false; // the dataset has a root brick for the view's method
+    float linearStep = 0.5f; // data voxels between linear samples (options.linearStepScale / 2)
+    bool jitter = true;      // options.linearJitter
 };
 
 // `range` is the dataset's stored value range (storedValueRange, cached per dataset).

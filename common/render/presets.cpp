@@ -33,4 +33,10 @@ TransferFunctionSpec presetTransferFunction(const std::string& name) {
     throw Error("unknown transfer function preset '" + name + "' (known: " + known + ")");
 }
 
+std::vector<std::string> fittingPresets(const VolumeInfo& volume) {
+    if (volume.kind == VolumeKind::Label) return {"labels"};
+    if (volume.mapping.unit == "HU") return {"ct-bone", "ct-soft-tissue", "ct-lung", "ct-spike"};
+    return {"auto", "mri"};
+}
+
 } // namespace svr

@@ -4,12 +4,16 @@
 // Traversal: the flat cut (cut.h) front to back with a fixed-size stack (children pushed in the
 // order of the ray direction's sign octant); in each leaf an Amanatides-Woo DDA over the voxels
 // of the leaf's data grid (its own brick or an ancestor's), clipped to the leaf box. Methods:
-//   split    uniform voxel: ambient colour over [t_in, t_out]; split voxel: the plane cuts the
-//            segment at t_plane, the material the ray starts in comes first (n.d <= 0: F first),
-//            both shaded with the plane normal turned to the viewer; t_plane outside -> one.
+//   split    uniform voxel: one colour over [t_in, t_out], shaded with the gradient normal its
+//            plane word carries (store/uniform_normals.h), ambient only without one; split
+//            voxel: the plane cuts the segment at t_plane, the material the ray starts in comes
+//            first (n.d <= 0: F first), both shaded with the plane normal turned to the viewer;
+//            t_plane outside -> one.
 //   nearest  piecewise constant voxels, gradient shading from central differences.
-//   linear   trilinear samples at half-voxel steps of the data level, each integrated over its
-//            exact share of the segment (opacity correction), gradient of the trilinear cell.
+//   linear   trilinear samples at half-voxel steps of the data level (a quarter for the
+//            evaluation's reference), each integrated over its exact share of the segment
+//            (opacity correction), gradient of the trilinear cell; with `jitter` each pixel's
+//            samples sit at its own depth within their steps (pixelJitter), else mid-step.
 // Constant segments are integrated exactly (shading.h); composited rays stop at alpha >= 0.99.
 // Maximum intensity projection (BlendMode::Maximum): every place that would composite a segment
 // takes its value instead (split: the sides of the plane the segment crosses; linear: each
@@ -65,6 +69,11 @@ struct RenderFrame {
     float minSpacing = 1.f;
     Rgba background;
     float terminateAlpha = kTerminateAlpha;
+    // Linear: samples this many data voxels apart (0.5; the evaluation's reference 0.25), and
+    // whether each pixel's samples sit at its own offset within their steps (pixelJitter)
+    // instead of at the steps' middles.
+    float linearStep = 0.5f;
+    bool jitter = false;
     std::uint8_t* rgba8 = nullptr; // width * height * 4, may be null
     float* rgbaF = nullptr;        // width * height * 4, may be null
 };
@@ -158,8 +167,22 @@ struct RayCaster {
         int x = pixel % f.camera.width, y = pixel / f.camera.width;
         Vec3 o, d;
         f.camera.ray(x, y, o, d);
-        Rgba c = trace(o, d);
+        Rgba c = trace(o, d, f.jitter ? pixelJitter(x, y) : 0.5f);
         write(pixel, c);
+    }
+
+    // A fraction in [0, 1) per pixel, the same on every backend (integer hashing, and a 24-bit
+    // integer converts to float exactly): where the pixel's linear samples sit within their
+    // steps. Neighbouring pixels sample at unrelated depths, so the bands that equal depths
+    // draw across a surface (wood grain) become fine noise.
+    SVR_HOSTDEV static float pixelJitter(int x, int y) {
+        std::uint32_t h = std::uint32_t(x) * 0x8da6b343u ^ std::uint32_t(y) * 0xd8163841u;
+        h ^= h >> 16;
+        h *= 0x7feb352du;
+        h ^= h >> 15;
+        h *= 0x846ca68bu;
+        h ^= h >> 16;
+        return float(h >> 8) * (1.f / 16777216.f);
     }
 
     SVR_HOSTDEV void write(int pixel, Rgba c) const {
@@ -188,8 +211,9 @@ struct RayCaster {
         return std::uint8_t(clampf(v, 0.f, 1.f) * 255.f + 0.5f);
     }
 
-    // The premultiplied colour along one world ray (unit dir), before the background.
-    SVR_HOSTDEV Rgba trace(Vec3 worldOrigin, Vec3 worldDir) const {
+    // The premultiplied colour along one world ray (unit dir), before the background; linear
+    // samples at `sampleOffset` (0..1) of their steps.
+    SVR_HOSTDEV Rgba trace(Vec3 worldOrigin, Vec3 worldDir, float sampleOffset = 0.5f) const {
         Accumulator acc;
         if (f.nodeCount <= 0) return acc.c;
         IndexRay ray = IndexRay::make(worldOrigin, worldDir, f.invSpacing);
@@ -201,7 +225,7 @@ struct RayCaster {
             float t0 = 0.f, t1 = kInfinity;
             if (!clipToBox(ray, Box{n.lo, n.hi}, t0, t1)) continue;
             if (n.leaf) {
-                leaf(n, ray, worldDir, t0, t1, acc);
+                leaf(n, ray, worldDir, t0, t1, sampleOffset, acc);
                 if (acc.c.a >= f.terminateAlpha) break;
                 continue;
             }
@@ -230,7 +254,7 @@ struct RayCaster {
     }
 
     SVR_HOSTDEV void leaf(const CutNode& n, const IndexRay& ray, Vec3 dir, float t0, float t1,
-                          Accumulator& acc) const {
+                          float sampleOffset, Accumulator& acc) const {
         if (n.slot < 0) {
             const TfEntry& e = f.tf.lookup(float(n.uniformValue));
             put(acc, ambientOnly(e, f.lighting), e.sigma, t1 - t0, float(n.uniformValue));
@@ -239,10 +263,10 @@ struct RayCaster {
         // The CUDA backend builds no occupancy table: the walk in macro cells is host code only,
         // so the kernel does not carry a second walk's registers it would never use.
 #if SVR_ON_DEVICE
-        span(n, ray, dir, t0, t1, t0, t1, acc);
+        span(n, ray, dir, t0, t1, t0, t1, sampleOffset, acc);
 #else
         if (!f.occupancy) {
-            span(n, ray, dir, t0, t1, t0, t1, acc);
+            span(n, ray, dir, t0, t1, t0, t1, sampleOffset, acc);
             return;
         }
         const int cells = macroCellsPerEdge(f.brickEdge);
@@ -259,24 +283,24 @@ struct RayCaster {
                 runEnd = tb;
                 run = true;
             } else if (run) {
-                span(n, ray, dir, t0, t1, runStart, runEnd, acc);
+                span(n, ray, dir, t0, t1, runStart, runEnd, sampleOffset, acc);
                 if (acc.c.a >= f.terminateAlpha) return;
                 run = false;
             }
         }
-        if (run) span(n, ray, dir, t0, t1, runStart, runEnd, acc);
+        if (run) span(n, ray, dir, t0, t1, runStart, runEnd, sampleOffset, acc);
 #endif
     }
 
     // The leaf's data over [ta, tb], a stretch of its segment [t0, t1].
     SVR_HOSTDEV void span(const CutNode& n, const IndexRay& ray, Vec3 dir, float t0, float t1,
-                          float ta, float tb, Accumulator& acc) const {
+                          float ta, float tb, float sampleOffset, Accumulator& acc) const {
         if (f.method == Method::Split)
             splitSpan(n, ray, dir, ta, tb, acc);
         else if (f.method == Method::Nearest)
             nearestSpan(n, ray, dir, ta, tb, acc);
         else
-            linearSpan(n, ray, dir, t0, t1, ta, tb, acc);
+            linearSpan(n, ray, dir, t0, t1, ta, tb, sampleOffset, acc);
     }
 
     SVR_HOSTDEV int voxelIndex(int i, int j, int k) const {
@@ -295,12 +319,22 @@ struct RayCaster {
             const SplitVoxel v = voxels[voxelIndex(cell[0], cell[1], cell[2])];
             if (v.uniform()) {
                 const TfEntry& e = f.tf.lookup(float(v.front));
-                put(acc, ambientOnly(e, f.lighting), e.sigma, tb - ta, float(v.front));
+                put(acc, uniformColour(e, v.plane, dir), e.sigma, tb - ta, float(v.front));
             } else {
                 splitVoxel(v, n, cell, ray, dir, ta, tb, acc);
             }
             if (acc.c.a >= f.terminateAlpha) return;
         }
+    }
+
+    // A uniform voxel's colour: shaded with the gradient normal the store put in its plane word
+    // (store/uniform_normals.h); ambient only where there is none (plane 0), where the voxel is
+    // transparent, and for the maximum, which draws no light.
+    SVR_HOSTDEV Vec3 uniformColour(const TfEntry& e, std::uint32_t plane, Vec3 dir) const {
+        if (plane == 0u || !(e.sigma > 0.f) || f.blend == BlendMode::Maximum)
+            return ambientOnly(e, f.lighting);
+        const Vec3 normal = faceViewer(normalize(decodePlaneNormal(plane) * f.invSpacing), dir);
+        return shade(e, lightTerms(normal, dir, f.lighting));
     }
 
     // One split voxel over [ta, tb]. The plane { p : dot(nv, p - c) = d } lives in the voxel's
@@ -393,23 +427,25 @@ struct RayCaster {
         }
     }
 
-    // Samples at half-voxel steps over the leaf's [t0, t1]; those whose t lies in [ta, tb).
+    // Samples at steps of linearStep data voxels over the leaf's [t0, t1], each at
+    // `sampleOffset` of its step; those whose t lies in [ta, tb).
     SVR_HOSTDEV void linearSpan(const CutNode& n, const IndexRay& ray, Vec3 dir, float t0,
-                                float t1, float ta, float tb, Accumulator& acc) const {
+                                float t1, float ta, float tb, float sampleOffset,
+                                Accumulator& acc) const {
         const std::uint16_t* voxels = f.valueBricks[n.slot];
-        float step = 0.5f * n.cellSize * f.minSpacing; // half a data voxel, in mm
+        float step = f.linearStep * n.cellSize * f.minSpacing; // in mm
         int count = int(ceilf((t1 - t0) / step));
         if (count < 1) count = 1;
         float dt = (t1 - t0) / float(count);
         float inv = 1.f / n.cellSize;
-        int first = ta > t0 ? int(ceilf((ta - t0) / dt - 0.5f)) : 0;
-        int last = tb < t1 ? int(ceilf((tb - t0) / dt - 0.5f)) : count;
+        int first = ta > t0 ? int(ceilf((ta - t0) / dt - sampleOffset)) : 0;
+        int last = tb < t1 ? int(ceilf((tb - t0) / dt - sampleOffset)) : count;
         first = first < 0 ? 0 : first;
         last = last > count ? count : last;
         const int cornerLo = -f.apron, cornerHi = f.brickEdge - 1 + f.apron; // i0 and i0 + 1 in
         const int sy = f.brickEdge + 2 * f.apron, sz = sy * sy;
         for (int s = first; s < last; ++s) {
-            float t = t0 + (float(s) + 0.5f) * dt;
+            float t = t0 + (float(s) + sampleOffset) * dt;
             Vec3 q = (ray.at(t) - n.gridOrigin) * inv - Vec3(0.5f); // voxel centres at integers
             int i0 = floorToInt(q.x), j0 = floorToInt(q.y), k0 = floorToInt(q.z);
             float fx = q.x - float(i0), fy = q.y - float(j0), fz = q.z - float(k0);

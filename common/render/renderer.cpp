@@ -9,6 +9,7 @@
 
 #include "core/error.h"
 #include "render/cpu_renderer.h"
+#include "render/patient_view.h"
 #include "render/presets.h"
 
 #if defined(SVR_WITH_CUDA_RENDERER)
@@ -127,17 +128,11 @@ View orbitView(const VolumeInfo& volume, float azimuthDeg, float elevationDeg, f
     view.camera.position = centre + dir * distance;
     view.camera.viewUp = std::fabs(std::sin(el)) > 0.99f ? Vec3(0.f, 1.f, 0.f) : Vec3(0.f, 0.f, 1.f);
     view.camera.parallelScale = radius * distanceScale;
-    const char* preset = volume.kind == VolumeKind::Label ? "labels"
-                         : volume.mapping.unit == "HU"    ? "ct-bone"
-                                                          : "mri";
-    view.transferFunction = presetTransferFunction(preset);
+    view.transferFunction = presetTransferFunction(fittingPresets(volume).front());
     return view;
 }
 
-View defaultView(const VolumeInfo& volume) {
-    // A three-quarter view from the front, slightly above.
-    return orbitView(volume, 24.23f, 17.7f, 1.f);
-}
+View defaultView(const VolumeInfo& volume) { return patientView(volume, PatientView::Anterior); }
 
 std::string statsToJson(const RenderStats& s) {
     nlohmann::json j;

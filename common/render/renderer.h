@@ -68,6 +68,12 @@ struct RenderOptions {
     // ancestors now, keep loading in the background, and say the frame is not final.
     bool waitForBricks = true;
     const CancelToken* cancel = nullptr; // null: the frame runs to its end
+    // Linear: the sampling step as a multiple of half a data voxel (1; 0.5 is the quarter-voxel
+    // step of the evaluation's reference), in (0, 1].
+    float linearStepScale = 1.f;
+    // Linear: each pixel's samples at its own depth within their steps (ray_caster.h
+    // pixelJitter), which turns the bands of equal sampling depth into fine noise.
+    bool linearJitter = true;
 };
 
 // Where a frame's pixels go: memory the caller owns. Rgba8 is straight alpha composited over
@@ -197,13 +203,14 @@ std::unique_ptr<Renderer> makeRenderer(const std::string& backend, unsigned thre
 // finite and >= 0, lighting and background finite, clip box finite with lo < hi.
 void validate(const View& view, const char* what);
 
-// A view that frames the whole volume from a three-quarter angle, with the preset suited to
-// its kind: "labels" for label volumes, "ct-bone" for Hounsfield data, "mri" otherwise.
+// The anterior view of the whole volume with superior up, as 3D Slicer's first 3-D view
+// (patient_view.h: from the dataset's directions), with the first preset that suits it
+// (presets.h fittingPresets: "labels", "ct-bone" for Hounsfield units, "auto" otherwise).
 View defaultView(const VolumeInfo& volume);
 
-// A view of the whole volume from azimuth/elevation (degrees; azimuth 0 looks along +y, from
-// the front of the patient in RAS-like data), at `distanceScale` times the distance at which
-// the bounding sphere fills the view; the same preset choice as defaultView.
+// A view of the whole volume from azimuth/elevation in the volume's own frame (degrees;
+// azimuth 0 looks along +y from -y, elevation towards +z), at `distanceScale` times the
+// distance at which the bounding sphere fills the view; the same preset choice as defaultView.
 View orbitView(const VolumeInfo& volume, float azimuthDeg, float elevationDeg, float distanceScale);
 
 // The stored value range of a provider for a method, computed once per dataset (by its id).

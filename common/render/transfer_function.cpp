@@ -39,6 +39,24 @@ Rgb paletteColor(std::uint32_t label) {
 
 } // namespace
 
+RealSpan relativeSpan(const VolumeInfo& volume, std::uint16_t minStored, std::uint16_t maxStored) {
+    if (volume.window.known()) return RealSpan{volume.window.lo, volume.window.hi};
+    double lo = volume.mapping.toReal(minStored), hi = volume.mapping.toReal(maxStored);
+    if (lo > hi) std::swap(lo, hi); // a negative slope
+    return RealSpan{lo, hi};
+}
+
+TransferFunctionSpec absoluteSpec(const TransferFunctionSpec& spec, const VolumeInfo& volume,
+                                  std::uint16_t minStored, std::uint16_t maxStored) {
+    if (!spec.relative || volume.kind == VolumeKind::Label) return spec;
+    const RealSpan span = relativeSpan(volume, minStored, maxStored);
+    TransferFunctionSpec out = spec;
+    out.relative = false;
+    for (ColorPoint& p : out.colors) p.x = span.lo + p.x * (span.hi - span.lo);
+    for (OpacityPoint& p : out.opacities) p.x = span.lo + p.x * (span.hi - span.lo);
+    return out;
+}
+
 TransferFunction::TransferFunction(const TransferFunctionSpec& spec, const VolumeInfo& volume,
                                    std::uint16_t minStored, std::uint16_t maxStored) {
     double minSpacing = std::min({volume.spacing[0], volume.spacing[1], volume.spacing[2]});
@@ -66,7 +84,7 @@ TransferFunction::TransferFunction(const TransferFunctionSpec& spec, const Volum
         std::size_t n = std::min<std::size_t>(maxEntries, std::size_t(maxStored - minStored) + 1);
         mLo = float(minStored);
         mScale = n > 1 ? float(double(n - 1) / double(maxStored - minStored)) : 0.f;
-        double realLo = volume.mapping.toReal(minStored), realHi = volume.mapping.toReal(maxStored);
+        const RealSpan span = relativeSpan(volume, minStored, maxStored);
         std::vector<ColorPoint> colors = spec.colors;
         std::vector<OpacityPoint> opacities = spec.opacities;
         auto byX = [](const auto& a, const auto& b) { return a.x < b.x; };
@@ -82,9 +100,7 @@ TransferFunction::TransferFunction(const TransferFunctionSpec& spec, const Volum
             double stored = n > 1 ? double(minStored) + double(i) / double(mScale) : minStored;
             double real = volume.mapping.toReal(stored);
             double x = real;
-            if (spec.relative)
-                x = realHi != realLo ? (real - std::min(realLo, realHi)) / std::fabs(realHi - realLo)
-                                     : 0.0;
+            if (spec.relative) x = span.hi != span.lo ? (real - span.lo) / (span.hi - span.lo) : 0.0;
             Rgb c = evalCurve(colors, x, [](const ColorPoint& p) { return Rgb{p.r, p.g, p.b}; });
             float a = evalCurve(opacities, x, [](const OpacityPoint& p) { return p.a; });
             mEntries[i] = TfEntry{c.r, c.g, c.b, sigmaFromOpacity(a, unit)};

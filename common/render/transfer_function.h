@@ -66,7 +66,8 @@ constexpr std::size_t kMaxTfPoints = 4096;
 constexpr std::size_t kMaxLabelColors = 65536;
 
 // The user's transfer function. x is in real units (HU for CT; volume_info.h ValueMapping) or,
-// with `relative`, a fraction 0..1 of the dataset's real value range. Curves are piecewise
+// with `relative`, a fraction 0..1 of the dataset's display window (relativeSpan: the
+// foreground's values, volume/value_window.h; the whole value range when unknown). Curves are piecewise
 // linear, clamped at their ends. Empty opacity curve: a ramp from 0 to 1 across the colour
 // points. Label volumes use `labels`, then the volume's own label colours, then a fixed
 // palette with `labelOpacity`; label 0 is transparent unless listed.
@@ -98,6 +99,18 @@ private:
     std::vector<std::uint32_t> mOpaquePrefix; // [i] = entries with sigma > 0 among [0, i)
     float mLo = 0.f, mScale = 0.f;
 };
+
+// What x in [0, 1] of a relative transfer function spans, in real units: the volume's display
+// window (value_window.h) when known, else its whole value range (the stored range given).
+struct RealSpan {
+    double lo = 0.0, hi = 0.0;
+};
+RealSpan relativeSpan(const VolumeInfo& volume, std::uint16_t minStored, std::uint16_t maxStored);
+
+// The same curves in real units (relative off), for a viewer that draws them over the data's
+// values; specs that are not relative, and label volumes, come back as they are.
+TransferFunctionSpec absoluteSpec(const TransferFunctionSpec& spec, const VolumeInfo& volume,
+                                  std::uint16_t minStored, std::uint16_t maxStored);
 
 // sigma per mm for an opacity per unit length (see the header comment).
 float sigmaFromOpacity(float opacity, float unitLengthMm);

@@ -10,6 +10,7 @@ add_library(svr_store STATIC
     dataset_metadata.cpp
     dataset_writer.cpp
     linear_apron.cpp
+    uniform_normals.cpp
     page_guard.cpp
     db_reader.cpp
     store_format.cpp)

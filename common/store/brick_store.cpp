@@ -12,6 +12,8 @@
 #include "store/linear_apron.h"
 #include "store/db_reader.h"
 #include "store/store_format.h"
+#include "store/uniform_normals.h"
+#include "volume/value_window.h"
 
 namespace svr {
 
@@ -80,6 +82,9 @@ struct BrickStore::Impl {
             fail(e.what());
         }
         const LevelGeometry& g = metadata.geometry;
+        if (metadata.volume.kind == VolumeKind::Scalar)
+            metadata.volume.window = foregroundWindow(metadata.histogram, metadata.minStored,
+                                                      metadata.maxStored, metadata.volume.mapping);
         try {
             validate(metadata.volume, dir);
         } catch (const Error& e) {
@@ -132,6 +137,28 @@ struct BrickStore::Impl {
         return std::make_shared<const Brick>(std::move(brick));
     }
 
+    // Uniform voxels get the level's gradient (uniform_normals.h) from nearest's bricks of the
+    // same level, read through brick() so that neighbours share them in the cache. A neighbour
+    // that is absent or damaged lends no apron; without the brick's own nearest values its
+    // uniform voxels stay unlit. Neither fails the brick, whose own data is intact; a read that
+    // only waited too long in the queue does, so that no unlit copy is cached for good.
+    void addShadingNormals(Brick& split) {
+        BrickKey own = split.key;
+        own.method = Method::Nearest;
+        auto nearestAt = [this](const BrickKey& k) -> BrickPtr {
+            if (!node(k).exists()) return nullptr;
+            try {
+                return this->brick(k);
+            } catch (const QueueWaitError&) {
+                throw;
+            } catch (const StoreError&) {
+                return nullptr;
+            }
+        };
+        if (!nearestAt(own)) return;
+        addUniformNormals(split, nearestWithApron(metadata.geometry, own, nearestAt));
+    }
+
     BrickPtr load(const BrickKey& key, const NodeInfo& expected) {
         if (key.method == Method::Linear && key.level == 0) return loadLinearLevelZero(key, expected);
         BrickKey readKey = key;
@@ -154,6 +181,8 @@ struct BrickStore::Impl {
         if (got.flags != expected.flags || got.minValue != expected.minValue ||
             got.maxValue != expected.maxValue || got.splitPercent != expected.splitPercent)
             failBrick(key, "brick disagrees with the node index (damaged database)");
+        if (key.method == Method::Split && !brick.uniform && options.shadingNormals)
+            addShadingNormals(brick);
         return std::make_shared<const Brick>(std::move(brick));
     }
 

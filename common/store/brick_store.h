@@ -87,6 +87,10 @@ struct StoreOptions {
     // refuse the dataset there, rather than at the first read, if one is zeroed or misplaced.
     // Off: the page guard checks the pages each read touches (docs/FORMAT.md, "Zero pages").
     bool scanPages = false;
+    // Serve split bricks with their uniform voxels' shading normals (store/uniform_normals.h),
+    // read from nearest's bricks of the same level. Off: split bricks exactly as stored, for
+    // checks of the database itself (verify, the storage layer's tests).
+    bool shadingNormals = true;
     // Fault injection for tests: called on the reader thread before each database read.
     std::function<void(std::uint64_t packedKey)> beforeRead;
 };

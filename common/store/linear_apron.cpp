@@ -4,6 +4,9 @@
 #include <array>
 #include <vector>
 
+#include "core/error.h"
+#include "store/store_format.h"
+
 namespace svr::store {
 
 namespace {
@@ -16,9 +19,11 @@ struct AxisSource {
     int voxel;
 };
 
-AxisSource axisSource(int t, int edge, std::int64_t brick, std::int64_t voxels) {
+// alone: the brick's own voxels only, clamped to it as well (a neighbour lent nothing).
+AxisSource axisSource(int t, int edge, std::int64_t brick, std::int64_t voxels, bool alone) {
     std::int64_t g = brick * edge + t - 1;
     g = g < 0 ? 0 : (g >= voxels ? voxels - 1 : g);
+    if (alone) g = std::clamp<std::int64_t>(g, brick * edge, brick * edge + edge - 1);
     return {int(g / edge - brick), int(g % edge)};
 }
 
@@ -26,14 +31,16 @@ int slot(int ox, int oy, int oz) { return ((oz + 1) * 3 + (oy + 1)) * 3 + (ox + 
 
 } // namespace
 
-Brick linearFromNearest(const LevelGeometry& geometry, const BrickKey& key,
-                        const std::function<BrickPtr(const BrickKey&)>& nearestAt) {
+Brick nearestWithApron(const LevelGeometry& geometry, const BrickKey& key,
+                       const std::function<BrickPtr(const BrickKey&)>& nearestAt) {
     const int edge = geometry.brickEdge;
-    const auto& counts = geometry.bricks[0];
+    const int level = key.level;
+    const auto& counts = geometry.bricks[std::size_t(level)];
     const std::array<std::int64_t, 3> at = {key.x, key.y, key.z};
 
     // The 3x3x3 neighbourhood, each brick asked for once; absent slots are never read.
     std::array<BrickPtr, 27> sources;
+    bool alone = false; // a neighbour lent nothing: the brick's own border all round
     bool allUniform = true;
     std::uint16_t value = 0;
     bool first = true;
@@ -45,9 +52,13 @@ Brick linearFromNearest(const LevelGeometry& geometry, const BrickKey& key,
                 for (int a = 0; a < 3; ++a)
                     inside = inside && at[a] + o[a] >= 0 && at[a] + o[a] < counts[a];
                 if (!inside) continue;
-                BrickKey k{Method::Nearest, 0, std::uint32_t(at[0] + ox), std::uint32_t(at[1] + oy),
+                BrickKey k{Method::Nearest, std::uint8_t(level), std::uint32_t(at[0] + ox), std::uint32_t(at[1] + oy),
                            std::uint32_t(at[2] + oz)};
                 BrickPtr p = nearestAt(k);
+                if (!p) {
+                    alone = true;
+                    continue;
+                }
                 const std::uint16_t v = p->uniform ? p->uniformValue : 0;
                 allUniform = allUniform && p->uniform && (first || v == value);
                 value = first ? v : value;
@@ -57,10 +68,16 @@ Brick linearFromNearest(const LevelGeometry& geometry, const BrickKey& key,
 
     Brick b;
     b.key = key;
-    b.key.method = Method::Linear;
-    b.key.level = 0;
+    b.key.method = Method::Nearest;
     b.edge = edge;
     b.apron = 1;
+    if (!sources[std::size_t(slot(0, 0, 0))])
+        throw Error("brick " + brickName(key) + " itself is not available for its apron");
+    if (alone) { // only the brick itself counts
+        const Brick& self = *sources[std::size_t(slot(0, 0, 0))];
+        allUniform = self.uniform;
+        value = self.uniformValue;
+    }
     if (allUniform) {
         b.uniform = true;
         b.uniformValue = b.minValue = b.maxValue = value;
@@ -70,7 +87,7 @@ Brick linearFromNearest(const LevelGeometry& geometry, const BrickKey& key,
     std::array<std::vector<AxisSource>, 3> axes;
     for (int a = 0; a < 3; ++a)
         for (int t = 0; t < stride; ++t)
-            axes[std::size_t(a)].push_back(axisSource(t, edge, at[std::size_t(a)], geometry.voxels[0][std::size_t(a)]));
+            axes[std::size_t(a)].push_back(axisSource(t, edge, at[std::size_t(a)], geometry.voxels[std::size_t(level)][std::size_t(a)], alone));
     b.values.resize(b.voxelCount());
     std::uint16_t* out = b.values.data();
     for (const AxisSource& sz : axes[2])
@@ -92,6 +109,16 @@ Brick linearFromNearest(const LevelGeometry& geometry, const BrickKey& key,
         b.values.clear();
         b.values.shrink_to_fit();
     }
+    return b;
+}
+
+Brick linearFromNearest(const LevelGeometry& geometry, const BrickKey& key,
+                        const std::function<BrickPtr(const BrickKey&)>& nearestAt) {
+    BrickKey nearest = key;
+    nearest.method = Method::Nearest;
+    nearest.level = 0;
+    Brick b = nearestWithApron(geometry, nearest, nearestAt);
+    b.key.method = Method::Linear;
     return b;
 }
 

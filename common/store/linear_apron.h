@@ -12,11 +12,17 @@
 
 namespace svr::store {
 
-// Linear level-0 brick `key` assembled from nearest level-0 bricks; `nearestAt` returns the
-// nearest brick at level-0 brick coordinates. The brick and its existing neighbours are read
-// (the apron touches every one of them); at the volume's border the apron repeats the border
-// voxels, as Brick's clamp convention says. Uniform exactly when all its voxels, apron
-// included, are equal.
+// Nearest brick `key` (any level) with a one-voxel apron taken from its neighbours on the same
+// level; `nearestAt` returns the nearest brick of a key. The brick and its existing neighbours
+// are read (the apron touches every one of them); at the volume's border the apron repeats the
+// border voxels, as Brick's clamp convention says. A neighbour `nearestAt` returns null for
+// (absent or unreadable) lends nothing: then the whole apron repeats the brick's own border, as
+// at the volume's. Uniform exactly when all its voxels, apron included, are equal. The result
+// keeps the key's method and level (Nearest).
+Brick nearestWithApron(const LevelGeometry& geometry, const BrickKey& key,
+                       const std::function<BrickPtr(const BrickKey&)>& nearestAt);
+
+// Linear level-0 brick `key`: nearestWithApron of nearest level 0, as method Linear.
 Brick linearFromNearest(const LevelGeometry& geometry, const BrickKey& key,
                         const std::function<BrickPtr(const BrickKey&)>& nearestAt);
 

@@ -1,4 +1,5 @@
 add_library(svr_volume STATIC
+    value_window.cpp
     volume_info.cpp
     volume_stats.cpp)
 add_library(svr::volume ALIAS svr_volume)

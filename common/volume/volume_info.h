@@ -41,6 +41,12 @@ struct ValueMapping {
     double toStored(double real) const { return (real - intercept) / slope; }
 };
 
+// A range of real values; lo >= hi: unknown.
+struct ValueWindow {
+    double lo = 0.0, hi = 0.0;
+    bool known() const { return hi > lo; }
+};
+
 struct LabelInfo {
     std::uint16_t value = 0;
     std::string name;
@@ -63,6 +69,9 @@ struct VolumeInfo {
     ValueMapping mapping;
     std::vector<LabelInfo> labels; // label volumes: names and colours when known
     std::string name;              // a short name for listings ("Cranium")
+    // Scalar data: the foreground's display window in real units (value_window.h), derived from
+    // the dataset's histogram when it is opened (not stored); unknown for a bare source.
+    ValueWindow window;
 
     std::int64_t voxelCount() const { return dims[0] * dims[1] * dims[2]; }
     std::int64_t sliceVoxels() const { return dims[0] * dims[1]; }

@@ -51,7 +51,9 @@ nlohmann::json accuracyJson(BrickStore& store, const std::string& sourcePath, co
 } // namespace
 
 int datasetInfo(const std::string& dir, const Args& args) {
-    auto store = BrickStore::open(dir);
+    StoreOptions options;
+    options.shadingNormals = false; // the data as stored: no neighbours read for the normals
+    auto store = BrickStore::open(dir, options);
     const DatasetMetadata& meta = store->metadata();
     nlohmann::json j = meta.toJson();
     j["path"] = dir;

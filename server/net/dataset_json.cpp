@@ -1,5 +1,6 @@
 #include "net/dataset_json.h"
 
+#include "render/patient_view.h"
 #include "render/presets.h"
 #include "render/renderer.h"
 #include "render/view_json.h"
@@ -9,12 +10,6 @@ namespace svr::net {
 using nlohmann::json;
 
 namespace {
-
-std::vector<std::string> fittingPresets(const VolumeInfo& v) {
-    if (v.kind == VolumeKind::Label) return {"labels"};
-    if (v.mapping.unit == "HU") return {"ct-bone", "ct-soft-tissue", "ct-spike"};
-    return {"mri"};
-}
 
 json realRange(const DatasetMetadata& m) {
     const ValueMapping& map = m.volume.mapping;
@@ -43,6 +38,8 @@ json datasetDescription(const std::string& name, const BrickStore& store) {
     json j = datasetSummary(name, store);
     j["origin"] = v.origin;
     j["directions"] = v.directions; // rows: the scanner-frame direction of x, y, z (LPS)
+    j["orientation"] = orientationCode(v);
+    j["mirrored"] = isMirrored(v);
     j["extent"] = {double(v.dims[0]) * v.spacing[0], double(v.dims[1]) * v.spacing[1],
                    double(v.dims[2]) * v.spacing[2]};
     j["sourceType"] = toString(v.sourceType);
@@ -50,6 +47,7 @@ json datasetDescription(const std::string& name, const BrickStore& store) {
     j["mapping"] = {
         {"slope", v.mapping.slope}, {"intercept", v.mapping.intercept}, {"unit", v.mapping.unit}};
     j["storedRange"] = {m.minStored, m.maxStored};
+    if (v.window.known()) j["window"] = {{"min", v.window.lo}, {"max", v.window.hi}};
     // 256 bins over [minStored, maxStored], i.e. over valueRange in real units.
     j["histogram"] = {
         {"min", j["valueRange"]["min"]}, {"max", j["valueRange"]["max"]}, {"counts", m.histogram}};
@@ -74,7 +72,9 @@ json datasetDescription(const std::string& name, const BrickStore& store) {
     // The presets' curves, so a viewer can draw and edit them (the names alone say nothing).
     json curves = json::object();
     for (const std::string& preset : fittingPresets(v)) {
-        TransferFunctionSpec spec = presetTransferFunction(preset);
+        // In real units: relative presets span this dataset's display window.
+        TransferFunctionSpec spec = absoluteSpec(presetTransferFunction(preset), v,
+                                                 std::uint16_t(m.minStored), std::uint16_t(m.maxStored));
         spec.preset.clear(); // the curves themselves, not the name again
         curves[preset] = transferFunctionToJson(spec);
     }

@@ -1,10 +1,13 @@
 // svr-render: renders one frame of a dataset to a PNG and prints the frame's statistics as JSON.
 //
-//   svr-render DATASET_DIR [--view VIEW.json] -o OUT.png [--method split|nearest|linear]
-//              [--tolerance T] [--size WxH] [--backend cpu|cuda] [--threads N]
+//   svr-render DATASET_DIR [--view VIEW.json] [--view-preset NAME] -o OUT.png
+//              [--method split|nearest|linear] [--blend composite|maximum] [--tolerance T]
+//              [--size WxH] [--backend cpu|cuda] [--threads N] [--linear-jitter on|off]
 //
-// Without --view the default view frames the whole volume with a preset suited to its kind.
-// Options given on the command line override the view file.
+// Without --view the default view (the anterior view, superior up) frames the whole volume with
+// a preset suited to its kind; --view-preset names another patient view (patient_view.h).
+// Options given on the command line override the view file. The picture is the patient as the
+// viewers show them: a left-handed scanner frame is written flipped left-right.
 #include <cstdio>
 #include <fstream>
 #include <iostream>
@@ -14,6 +17,7 @@
 #include "core/args.h"
 #include "core/error.h"
 #include "image/image.h"
+#include "render/patient_view.h"
 #include "render/renderer.h"
 #include "render/view_json.h"
 #include "store/brick_store.h"
@@ -21,9 +25,12 @@
 namespace {
 
 const char* kUsage =
-    "usage: svr-render DATASET_DIR [--view VIEW.json] -o OUT.png [--method split|nearest|linear]\n"
-    "                  [--blend composite|maximum] [--tolerance T] [--size WxH]\n"
-    "                  [--backend cpu|cuda] [--threads N]\n";
+    "usage: svr-render DATASET_DIR [--view VIEW.json] [--view-preset NAME] -o OUT.png\n"
+    "                  [--method split|nearest|linear] [--blend composite|maximum]\n"
+    "                  [--tolerance T] [--size WxH] [--backend cpu|cuda] [--threads N]\n"
+    "                  [--linear-jitter on|off]\n"
+    "  --view-preset: anterior (the default), posterior, left, right, superior, inferior;\n"
+    "                 the camera of --view wins over it\n";
 
 std::string readFile(const std::string& path) {
     std::ifstream f(path, std::ios::binary);
@@ -39,13 +46,16 @@ int run(int argc, char** argv) {
         std::cout << kUsage;
         return 0;
     }
-    args.allowOnly({"help", "view", "o", "output", "method", "blend", "tolerance", "size", "backend",
-                    "threads"});
+    args.allowOnly({"help", "view", "view-preset", "o", "output", "method", "blend", "tolerance",
+                    "size", "backend", "threads", "linear-jitter"});
     if (args.positionals().size() != 1) throw svr::Error(std::string("expected one DATASET_DIR\n") + kUsage);
     std::string output = args.has("o") ? args.required("o") : args.required("output");
 
     auto store = svr::BrickStore::open(args.positionals()[0]);
-    svr::View view = svr::defaultView(store->volume());
+    const svr::VolumeInfo& volume = store->volume();
+    svr::View view = svr::defaultView(volume);
+    if (auto preset = args.optionalStr("view-preset"))
+        view = svr::patientView(volume, svr::parsePatientView(*preset));
     if (auto path = args.optionalStr("view")) view = svr::parseViewText(readFile(*path), view, *path);
     if (auto m = args.optionalStr("method")) view.method = svr::parseMethod(m->c_str());
     if (auto b = args.optionalStr("blend")) {
@@ -65,7 +75,12 @@ int run(int argc, char** argv) {
     std::int64_t threads = args.integer("threads", 0);
     if (threads < 0 || threads > 1024) throw svr::Error("--threads must be 0..1024");
     auto renderer = svr::makeRenderer(args.str("backend", "cpu"), unsigned(threads));
-    svr::RenderResult result = renderer->render(*store, view);
+    svr::RenderOptions options;
+    const std::string jitter = args.str("linear-jitter", options.linearJitter ? "on" : "off");
+    if (jitter != "on" && jitter != "off") throw svr::Error("--linear-jitter must be on or off");
+    options.linearJitter = jitter == "on";
+    svr::RenderResult result = renderer->render(*store, view, options);
+    if (svr::isMirrored(volume)) svr::flipLeftRight(result.image.rgba.data(), result.image.width, result.image.height);
     svr::writePng(output, result.image.rgba.data(), result.image.width, result.image.height);
     std::cout << svr::statsToJson(result.stats) << "\n";
     return 0;

@@ -2,10 +2,13 @@
 // tau = 1, 2, 4, 8, 16, median over orbit views after a warm-up. Builds an in-memory CT-like
 // volume (air, soft tissue, a bone shell, noise), or opens a dataset given as the argument.
 // With --view the one view of that file (its size unless --width/--height) replaces the orbit;
-// --cases picks the method:tau pairs (default every method at every tau).
+// --cases picks the method:tau pairs (default every method at every tau); --no-uniform-normals
+// (a dataset only) serves split bricks as stored, unlit uniform voxels; --linear-jitter off
+// samples linear at the middles of its steps.
 //
 //   render_bench [DATASET_DIR] [--size N] [--repeats R] [--threads T] [--width W] [--height H]
-//                [--view VIEW.json] [--cases split:1,linear:1,...]
+//                [--view VIEW.json] [--cases split:1,linear:1,...] [--no-uniform-normals]
+//                [--linear-jitter on|off]
 #include <algorithm>
 #include <chrono>
 #include <cmath>
@@ -68,8 +71,9 @@ View orbit(const VolumeInfo& info, int index, int count, int w, int h) {
 }
 
 int run(int argc, char** argv) {
-    Args args(argc, argv);
-    args.allowOnly({"size", "repeats", "threads", "width", "height", "view", "cases"});
+    Args args(argc, argv, {"no-uniform-normals"});
+    args.allowOnly({"size", "repeats", "threads", "width", "height", "view", "cases",
+                    "no-uniform-normals", "linear-jitter"});
     int n = int(args.integer("size", 256));
     int repeats = int(args.integer("repeats", 3));
     int w = int(args.integer("width", 800)), h = int(args.integer("height", 600));
@@ -77,7 +81,9 @@ int run(int argc, char** argv) {
     std::string name;
     if (!args.positionals().empty()) {
 #if defined(SVR_BENCH_WITH_STORE)
-        provider = BrickStore::open(args.positionals()[0]);
+        StoreOptions options;
+        options.shadingNormals = !args.flag("no-uniform-normals"); // the before of that change
+        provider = BrickStore::open(args.positionals()[0], options);
         name = args.positionals()[0];
 #else
         throw Error("this build has no store: run without a dataset");
@@ -123,6 +129,10 @@ int run(int argc, char** argv) {
             for (float tau : {1.f, 2.f, 4.f, 8.f, 16.f}) cases.emplace_back(m, tau);
     }
     CpuRenderer renderer(unsigned(args.integer("threads", 0)));
+    RenderOptions options;
+    const std::string jitter = args.str("linear-jitter", "on");
+    if (jitter != "on" && jitter != "off") throw Error("--linear-jitter must be on or off");
+    options.linearJitter = jitter == "on";
     std::printf("# %s, %dx%d, CPU backend, %d %s x %d repeats, median\n", name.c_str(), w, h,
                 int(views.size()), args.has("view") ? "view" : "orbit views", repeats);
     std::printf("%-8s %5s %9s %9s %8s %9s %9s\n", "method", "tau", "ms", "trace_ms", "bricks",
@@ -133,9 +143,9 @@ int run(int argc, char** argv) {
         for (View v : views) {
             v.method = m;
             v.tolerance = tau;
-            renderer.render(*provider, v); // warm-up: bricks fetched, caches warm
+            renderer.render(*provider, v, options); // warm-up: bricks fetched, caches warm
             for (int r = 0; r < repeats; ++r) {
-                RenderResult res = renderer.render(*provider, v);
+                RenderResult res = renderer.render(*provider, v, options);
                 times.push_back(res.stats.timeMs);
                 traces.push_back(res.stats.traceMs);
                 bricks += double(res.stats.bricksUsed);

@@ -1,8 +1,8 @@
 // svr-bench (SPEC §9): speed against accuracy of split, nearest and linear on one dataset.
 // For a fixed set of views (8 orbit views at two distances, 2 extreme close-ups), every method
 // and tau, it measures frame time (median of repeats after a warm-up), the cut's bricks and
-// bytes, and the error against a reference image rendered from level 0 (trilinear for scalars,
-// nearest for labels): PSNR, SSIM, mean CIEDE2000, silhouette error and false-colour fraction
+// bytes, and the error against a reference image rendered from level 0 (trilinear at
+// quarter-voxel steps without jitter for scalars, nearest for labels): PSNR, SSIM, mean CIEDE2000, silhouette error and false-colour fraction
 // (tests/bench/eval, docs/EVALUATION.md). Also the working set against the view distance and
 // against dataset size. Writes CSV; scripts/eval.sh turns it into charts.
 //
@@ -10,6 +10,7 @@
 //             [--preset P | --tf FILE.json] [--backend cpu|cuda] [--size 800x600]
 //             [--repeats 5] [--taus 1,2,4,8,16] [--methods split,nearest,linear]
 //             [--views N] [--threads T] [--save-images DIR] [--distance-sweep]
+//             [--linear-jitter on|off] [--no-uniform-normals]
 //   svr-bench --scaling 256,512,1024 --out DIR --work DIR [--backend ...] [--size ...]
 #include <algorithm>
 #include <chrono>
@@ -54,6 +55,7 @@ const char* const kUsage =
     "                 [--preset P | --tf FILE.json] [--backend cpu|cuda] [--size WxH]\n"
     "                 [--repeats N] [--taus 1,2,4,8,16] [--methods split,nearest,linear]\n"
     "                 [--views N] [--threads T] [--save-images DIR] [--distance-sweep]\n"
+    "                 [--linear-jitter on|off] [--no-uniform-normals]\n"
     "       svr-bench --scaling 256,512,1024 --out DIR --work DIR [--backend B] [--size WxH]\n";
 
 struct NamedView {
@@ -120,7 +122,10 @@ std::string fmt(double v, int digits = 4) {
 
 // Opens or builds the dataset. Building goes into WORK/NAME (kept for later runs).
 std::shared_ptr<BrickStore> openDataset(const Args& args, const std::string& name) {
-    if (args.has("dataset")) return BrickStore::open(args.required("dataset"));
+    StoreOptions storeOptions;
+    // --no-uniform-normals: uniform split voxels unlit, as before store/uniform_normals.h.
+    storeOptions.shadingNormals = !args.flag("no-uniform-normals");
+    if (args.has("dataset")) return BrickStore::open(args.required("dataset"), storeOptions);
     const std::string input = args.required("input");
     const std::string dir = args.str("work", "/tmp/svr-bench") + "/" + name;
     if (!fs::exists(dir)) {
@@ -134,7 +139,7 @@ std::shared_ptr<BrickStore> openDataset(const Args& args, const std::string& nam
         std::fprintf(stderr, "svr-bench: built %s from %s in %.1f s\n", dir.c_str(), input.c_str(),
                      r.seconds);
     }
-    return BrickStore::open(dir);
+    return BrickStore::open(dir, storeOptions);
 }
 
 TransferFunctionSpec chooseTransferFunction(const Args& args, const VolumeInfo& volume) {
@@ -163,12 +168,20 @@ struct Measured {
 };
 
 // One warm-up render (kept for its image), then `repeats` timed renders.
+// The options every frame of the run takes (--linear-jitter); the reference adds its own.
+RenderOptions gRunOptions;
+
 Measured measure(Renderer& renderer, BrickProvider& provider, const View& view, int repeats,
-                 bool skipEmpty = true) {
+                 bool reference = false) {
     Measured m;
-    RenderOptions withFloat, plain;
+    RenderOptions plain = gRunOptions;
+    if (reference) {
+        plain.skipEmpty = false;       // it must not depend on node ranges
+        plain.linearStepScale = 0.5f;  // a quarter voxel: finer than linear's own half voxel
+        plain.linearJitter = false;
+    }
+    RenderOptions withFloat = plain;
     withFloat.floatImage = true;
-    withFloat.skipEmpty = plain.skipEmpty = skipEmpty;
     m.image = renderer.render(provider, view, withFloat);
     std::vector<double> kernel, frame;
     for (int r = 0; r < repeats; ++r) {
@@ -268,9 +281,12 @@ int runEvaluation(const Args& args) {
     const Method refMethod = labels ? Method::Nearest : Method::Linear;
     const std::string sizeText = std::to_string(width) + "x" + std::to_string(height);
     const std::string totalBricks = std::to_string(datasetBricks(dataset));
-    std::fprintf(stderr, "svr-bench: %s (%s, %s), %zu views, %s, backend %s, reference %s at level 0\n",
+    std::fprintf(stderr, "svr-bench: %s (%s, %s), %zu views, %s, backend %s, reference %s at level 0%s,"
+                         " linear jitter %s, uniform normals %s\n",
                  name.c_str(), labels ? "labels" : "scalar", presetName.c_str(), views.size(),
-                 sizeText.c_str(), renderer->name(), toString(refMethod));
+                 sizeText.c_str(), renderer->name(), toString(refMethod),
+                 labels ? "" : " (quarter-voxel steps)", gRunOptions.linearJitter ? "on" : "off",
+                 args.flag("no-uniform-normals") ? "off" : "on");
 
     CsvFile csv(out + "/" + name + ".csv", kColumns);
     // Summary rows keyed by (method, tau): the per-view values, medians taken at the end.
@@ -285,8 +301,7 @@ int runEvaluation(const Args& args) {
         View refView = nv.view;
         refView.method = refMethod;
         refView.tolerance = 0.f;
-        // No empty-space skipping for the reference: it must not depend on node ranges.
-        Measured ref = measure(*renderer, *store, refView, std::min(repeats, 1), false);
+        Measured ref = measure(*renderer, *store, refView, std::min(repeats, 1), true);
         const RenderImage& R = ref.image.image;
         eval::RayCensus census = eval::RayCensus::take(*store, nv.view);
         std::map<int, eval::CensusCones> conesByRadius;
@@ -449,7 +464,7 @@ int runScaling(const Args& args) {
 }
 
 int run(int argc, char** argv) {
-    Args args(argc, argv, {"help", "distance-sweep"});
+    Args args(argc, argv, {"help", "distance-sweep", "no-uniform-normals"});
     if (args.flag("help")) {
         std::cout << kUsage;
         return 0;
@@ -457,9 +472,12 @@ int run(int argc, char** argv) {
     std::set<std::string> known = {"help", "name", "out", "dataset", "input", "work", "preset",
                                    "tf", "backend", "size", "repeats", "taus", "methods",
                                    "views", "threads", "save-images", "distance-sweep",
-                                   "scaling"};
+                                   "scaling", "no-uniform-normals", "linear-jitter"};
     for (const std::string& o : openOptionNames()) known.insert(o);
     args.allowOnly(known);
+    const std::string jitter = args.str("linear-jitter", "on");
+    if (jitter != "on" && jitter != "off") throw Error("--linear-jitter must be on or off");
+    gRunOptions.linearJitter = jitter == "on";
     if (args.has("scaling")) return runScaling(args);
     if (!args.has("dataset") && !args.has("input"))
         throw Error("give --dataset DIR or --input FILE|phantom:SPEC\n" + std::string(kUsage));

@@ -138,16 +138,23 @@ describe('svr viewer in headless Chromium', () => {
             const first = await page.inputValue('#method');
             assert.equal((await h.viewAttrs(page)).method, first, 'data-method of the first frame vs #method');
             let prev = await h.viewSignature(page);
-            // Every step to or from split (nearest and linear differ little at level 0).
-            const steps = { split: ['linear', 'split', 'nearest'], nearest: ['split', 'linear'], linear: ['split', 'nearest'] }[first];
+            // Every method once. The picture must change on each step between split and linear;
+            // nearest and linear differ little at level 0, and at the final frame's level 0 split
+            // is nearest's voxels lit by the same gradients (store/uniform_normals.h), so those two
+            // differ only at brick borders.
+            const steps = { split: ['linear', 'split', 'nearest'], nearest: ['split', 'linear', 'split'],
+                            linear: ['split', 'nearest'] }[first];
             assert.ok(steps, `#method shows "${first}"`);
+            let previous = first;
             for (const method of steps) {
                 const a = await h.selectAndSettle(page, '#method', method);
                 assert.equal(a.method, method, `data-method of the final frame after choosing ${method}`);
                 const sig = await h.viewSignature(page);
                 const d = h.difference(prev, sig);
-                assert.ok(h.differs(d), `method ${method}: the picture did not change (${h.fmtDiff(d)})`);
+                if ((method === 'linear' && previous === 'split') || (method === 'split' && previous === 'linear'))
+                    assert.ok(h.differs(d), `method ${method}: the picture did not change (${h.fmtDiff(d)})`);
                 prev = sig;
+                previous = method;
             }
         });
     });

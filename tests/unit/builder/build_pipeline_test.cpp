@@ -85,7 +85,9 @@ Reference buildReference(const VolumeInfo& info, const test::FunctionSource::Fun
 }
 
 void expectDatasetMatches(const std::string& dir, const Reference& ref, bool label) {
-    auto store = BrickStore::open(dir);
+    StoreOptions asWritten;
+    asWritten.shadingNormals = false; // the builder's bricks, not the normals the store adds
+    auto store = BrickStore::open(dir, asWritten);
     const LevelGeometry& g = store->geometry();
     int compared = 0;
     for (int level = 0; level < g.levelCount; ++level) {
@@ -178,7 +180,9 @@ TEST(BuildPipeline, LabelsAreNeverAveragedInSplitOrNearest) {
     fit.label = true;
     Reference ref = buildReference(info, labels, makeLevelGeometry(info.dims, 8), fit);
     expectDatasetMatches(dir, ref, true);
-    auto store = BrickStore::open(dir);
+    StoreOptions asWritten;
+    asWritten.shadingNormals = false; // the builder's bricks, not the normals the store adds
+    auto store = BrickStore::open(dir, asWritten);
     for (int level = 1; level < store->geometry().levelCount; ++level) {
         BrickPtr b = store->brick({Method::Split, std::uint8_t(level), 0, 0, 0});
         for (const SplitVoxel& v : b->split) {

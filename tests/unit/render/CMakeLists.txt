@@ -9,6 +9,7 @@ svr_test(render_test
         crack_test.cpp
         renderer_test.cpp
         macro_cells_test.cpp
+        patient_view_test.cpp
         view_json_test.cpp
     LIBS svr::render)
 target_include_directories(render_test PRIVATE ${PROJECT_SOURCE_DIR}/preprocess)

@@ -1,6 +1,7 @@
 // Analytic images: a uniform block gives alpha = 1 - exp(-sigma L) to float precision; split
 // voxels give the exact colour split, the right material for rays parallel to the plane, and
-// one material when t_plane lies outside the voxel; maximum intensity projection takes the
+// one material when t_plane lies outside the voxel; a uniform voxel is lit by the gradient
+// normal its plane word carries, ambient without one; maximum intensity projection takes the
 // largest visible value, of a split voxel the sides the ray crosses.
 #include <gtest/gtest.h>
 
@@ -133,6 +134,48 @@ TEST(Accumulation, PlanarInterfaceGivesTheExactColourSplit) {
         Rgba e = compose(segs);
         // The 11-bit octahedral normal tilts the plane by up to 5e-4 across a voxel: 2e-4.
         for (int px = 0; px < 4; ++px) expectPixel(r, px, e, 2e-4f);
+    }
+}
+
+TEST(Accumulation, UniformVoxelIsShadedWithItsGradientNormalAndAmbientWithout) {
+    // Uniform voxels of 200 (blue, 0.1 per voxel); the store's gradient normal in the plane word
+    // (store/uniform_normals.h), here tilted 60 degrees from the ray: n.l = 0.5.
+    const Vec3 tilted = normalize(Vec3(1.f, std::sqrt(3.f), 0.f));
+    for (bool withNormal : {true, false}) {
+        MemoryVolume mv;
+        mv.info = test::scalarInfo(8, 4, 4);
+        mv.brickEdge = 4;
+        mv.value = [](int, int, int) { return std::uint16_t(200); };
+        mv.splitOverride = [&](int level, int i, int j, int k, SplitVoxel& out) {
+            if (level != 0) return false;
+            // A corner voxel of each brick, off the rays' rows, differs: the bricks keep their
+            // payloads (a brick of one value is drawn as a whole, unlit).
+            out = makeUniformVoxel(i % 4 == 0 && j == 0 && k == 0 ? 50 : 200);
+            if (withNormal) out.plane = encodePlane(tilted, 0.f);
+            return true;
+        };
+        MemoryProvider p(mv);
+        for (BlendMode blend : {BlendMode::Composite, BlendMode::Maximum}) {
+            View v = test::orthographicView(Vec3(-5, 2, 2), Vec3(0, 2, 2), Vec3(0, 0, 1), 0.5f, 2, 2);
+            v.transferFunction = twoMaterials();
+            v.tolerance = 0.f;
+            v.blend = blend;
+            RenderResult r = renderFloat(p, v);
+            Lighting l;
+            const float sigF = sigmaFromOpacity(0.1f, 1.f);
+            if (blend == BlendMode::Maximum) { // unlit either way
+                const float a = 1.f - std::exp(-sigF);
+                for (int px = 0; px < 4; ++px) expectPixel(r, px, Rgba{0.f, 0.f, a, a}, 2e-5f);
+                continue;
+            }
+            const float nl = dot(decodePlaneNormal(encodePlane(tilted, 0.f)), Vec3(1, 0, 0));
+            EXPECT_NEAR(nl, 0.5f, 2e-3f);
+            const float k = withNormal ? l.ambient + l.diffuse * nl : l.ambient;
+            const float spec = withNormal ? l.specular * std::pow(nl, l.shininess) : 0.f;
+            Material blue{Vec3(spec, spec, k + spec), sigF};
+            std::vector<std::pair<Material, float>> segs(8, {blue, 1.f});
+            for (int px = 0; px < 4; ++px) expectPixel(r, px, compose(segs), 2e-5f);
+        }
     }
 }
 

@@ -2,9 +2,13 @@
 // database, empty-space skipping (bricks, macro cells, pixels) changing nothing, labels, anisotropic spacing, stats.
 #include <gtest/gtest.h>
 
+#include <cmath>
+#include <set>
+
 #include "core/error.h"
 #include "render/cpu_renderer.h"
 #include "render/presets.h"
+#include "render/ray_caster.h"
 #include "render_test_util.h"
 
 namespace svr {
@@ -259,10 +263,54 @@ TEST(Renderer, EmptyAndFullyOpaqueVolumesHaveNoNaN) {
     }
 }
 
+TEST(Renderer, PixelJitterIsAFractionThatNeighboursDoNotShare) {
+    std::set<float> seen;
+    for (int y = 0; y < 64; ++y)
+        for (int x = 0; x < 64; ++x) {
+            const float j = RayCaster::pixelJitter(x, y);
+            ASSERT_GE(j, 0.f);
+            ASSERT_LT(j, 1.f);
+            seen.insert(j);
+            if (x > 0) EXPECT_NE(j, RayCaster::pixelJitter(x - 1, y));
+        }
+    EXPECT_GT(seen.size(), 4000u); // of 4096 pixels
+    float mean = 0.f;
+    for (float j : seen) mean += j / float(seen.size());
+    EXPECT_NEAR(mean, 0.5f, 0.02f);
+}
+
+TEST(Renderer, LinearJitterChangesWhereSamplesFallNotWhatAUniformRegionAbsorbs) {
+    MemoryProvider p(sphere(32));
+    View v = defaultView(p.volume());
+    v.width = 40;
+    v.height = 30;
+    v.method = Method::Linear;
+    v.tolerance = 0.f;
+    CpuRenderer r(2);
+    RenderOptions on, off;
+    on.floatImage = off.floatImage = true;
+    off.linearJitter = false;
+    RenderResult a = r.render(p, v, on), b = r.render(p, v, off);
+    double differ = 0.0;
+    for (std::size_t i = 0; i < a.image.rgbaF.size(); ++i)
+        differ += std::fabs(a.image.rgbaF[i] - b.image.rgbaF[i]);
+    EXPECT_GT(differ, 0.0) << "the jitter moved no sample";
+    // Both integrate the same volume: the mean alpha agrees to a few percent.
+    double alphaA = 0.0, alphaB = 0.0;
+    for (std::size_t i = 3; i < a.image.rgbaF.size(); i += 4) {
+        alphaA += a.image.rgbaF[i];
+        alphaB += b.image.rgbaF[i];
+    }
+    EXPECT_NEAR(alphaA, alphaB, 0.03 * alphaB);
+    RenderOptions bad;
+    bad.linearStepScale = 0.f;
+    EXPECT_THROW(r.render(p, v, bad), Error);
+}
+
 TEST(Renderer, DefaultViewFramesTheVolume) {
     MemoryProvider p(sphere(32));
     View v = defaultView(p.volume());
-    EXPECT_EQ(v.transferFunction.preset, "mri");
+    EXPECT_EQ(v.transferFunction.preset, "auto");
     v.width = 40;
     v.height = 30;
     CpuRenderer r(2);

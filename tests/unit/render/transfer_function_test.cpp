@@ -50,6 +50,26 @@ TEST(TransferFunction, SixteenBitTablesHaveAtMost4096Entries) {
     EXPECT_EQ(tf.view().index(NAN), 0);
 }
 
+TEST(TransferFunction, RelativePointsSpanTheDisplayWindowWhenKnown) {
+    VolumeInfo v;
+    v.window = ValueWindow{120.0, 160.0};
+    TransferFunctionSpec s;
+    s.relative = true;
+    s.colors = {ColorPoint{0, 0, 0, 0}, ColorPoint{1, 1, 1, 1}};
+    TransferFunction tf(s, v, 100, 200);
+    EXPECT_NEAR(tf.view().lookup(140.f).g, 0.5f, 1e-6f);
+    EXPECT_NEAR(tf.view().lookup(110.f).g, 0.f, 1e-6f); // below the window: its first point
+    EXPECT_NEAR(tf.view().lookup(180.f).g, 1.f, 1e-6f); // above it: its last
+    // The same curves in real units give the same table.
+    TransferFunctionSpec absolute = absoluteSpec(s, v, 100, 200);
+    EXPECT_FALSE(absolute.relative);
+    EXPECT_DOUBLE_EQ(absolute.colors[0].x, 120.0);
+    EXPECT_DOUBLE_EQ(absolute.colors[1].x, 160.0);
+    TransferFunction same(absolute, v, 100, 200);
+    for (float x : {100.f, 125.f, 140.f, 155.f, 200.f})
+        EXPECT_NEAR(same.view().lookup(x).g, tf.view().lookup(x).g, 1e-6f) << x;
+}
+
 TEST(TransferFunction, RelativePointsSpanTheDataRange) {
     VolumeInfo v;
     TransferFunctionSpec s;

@@ -60,7 +60,7 @@ TEST(ViewJson, PresetsAndParaViewMaps) {
         EXPECT_EQ(s.preset, name);
         EXPECT_EQ(parseTransferFunction(nlohmann::json{{"preset", name}}, "t").preset, name);
     }
-    EXPECT_EQ(presetNames().size(), 5u);
+    EXPECT_EQ(presetNames().size(), 7u);
     auto pv = nlohmann::json::parse(R"([{"Name": "Cool", "ColorSpace": "Diverging",
         "RGBPoints": [0, 0.2, 0.3, 0.8, 255, 0.7, 0.0, 0.1], "Points": [0, 0, 0.5, 0, 255, 0.5, 0.5, 0]}])");
     TransferFunctionSpec s = parseTransferFunction(pv, "paraview.json");

@@ -7,4 +7,4 @@ svr_test(server_test
          nlohmann_json::nlohmann_json)
 target_include_directories(server_test PRIVATE ${PROJECT_SOURCE_DIR}/preprocess
                                                ${CMAKE_CURRENT_SOURCE_DIR})
-add_dependencies(server_test svr-server svr-render)
+add_dependencies(server_test svr-server svr-render svr-preprocess)

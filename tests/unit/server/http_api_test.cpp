@@ -65,6 +65,19 @@ TEST(HttpApi, DescribesADataset) {
     EXPECT_LT(ct["valueRange"]["min"].get<double>(), ct["valueRange"]["max"].get<double>());
     EXPECT_LT(ct["valueRange"]["min"].get<double>(), -500.0); // real units: air in HU
     EXPECT_EQ(ct["levels"], ct["levelInfo"].size());
+    // The phantom's frame is LPS: right-handed, and the default view is the anterior one (the
+    // eye on -y, superior up).
+    EXPECT_EQ(ct["orientation"], "LPS");
+    EXPECT_EQ(ct["mirrored"], false);
+    const json& camera = ct["defaultView"]["camera"];
+    EXPECT_LT(camera["position"][1].get<double>(), camera["focalPoint"][1].get<double>());
+    EXPECT_EQ(camera["position"][0], camera["focalPoint"][0]);
+    EXPECT_EQ(camera["viewUp"], json({0.0, 0.0, 1.0}));
+    // The display window lies inside the value range.
+    ASSERT_TRUE(ct.contains("window"));
+    EXPECT_LT(ct["window"]["min"].get<double>(), ct["window"]["max"].get<double>());
+    EXPECT_GE(ct["window"]["min"].get<double>(), ct["valueRange"]["min"].get<double>());
+    EXPECT_LE(ct["window"]["max"].get<double>(), ct["valueRange"]["max"].get<double>());
     EXPECT_EQ(ct["presets"][0], "ct-bone");
     EXPECT_EQ(ct["defaultView"]["transferFunction"]["preset"], "ct-bone");
     // Each fitting preset's curves, in the units of the dataset (HU: not relative).

@@ -37,8 +37,15 @@ TEST(Stability, ImpulsiveTransferFunction) {
         ASSERT_NEAR(split.image.rgbaF[i], nearest.image.rgbaF[i], 1e-5f) << i;
     const std::size_t centre = (24 * 48 + 24) * 4 + 3;
     // The 120 shell has outer radius 0.62 * 24 voxels; the 80 shell reaches 0.77 * 24.
+    // Linear's samples sit at each pixel's own depth (RenderOptions::linearJitter), so which
+    // pixels' samples miss the spike varies from pixel to pixel: its 5x5 pixels at the centre,
+    // on average, see it.
+    float linearCentre = 0.f;
+    for (int y = 22; y < 27; ++y)
+        for (int x = 22; x < 27; ++x) linearCentre += linear.image.rgbaF[std::size_t(y * 48 + x) * 4 + 3] / 25.f;
+    EXPECT_GT(linearCentre, 0.3f);
     for (const RenderResult* res : {&split, &nearest, &linear}) {
-        EXPECT_GT(res->image.rgbaF[centre], 0.3f);
+        if (res != &linear) EXPECT_GT(res->image.rgbaF[centre], 0.3f);
         for (int y = 0; y < 48; ++y)
             for (int x = 0; x < 48; ++x) {
                 float rx = float(x) + 0.5f - 24.f, ry = float(y) + 0.5f - 24.f;

@@ -55,7 +55,7 @@ TEST(DatasetRegistry, OpenTwiceIsTheSameObject) {
     EXPECT_EQ(first->name, "alpha");
     EXPECT_NE(registry.open("beta").get(), first.get());
     const BrickKey k = r.a.bricks.begin()->second.key;
-    EXPECT_TRUE(sameBrick(r.a.bricks.begin()->second, *first->store->brick(k)));
+    EXPECT_TRUE(sameBrick(served(r.a, r.a.bricks.begin()->second), *first->store->brick(k)));
 }
 
 TEST(DatasetRegistry, ARebuiltDatasetIsOpenedAgainWhileTheOldOneServesItsHolders) {
@@ -71,9 +71,9 @@ TEST(DatasetRegistry, ARebuiltDatasetIsOpenedAgainWhileTheOldOneServesItsHolders
     EXPECT_EQ(registry.open("alpha").get(), fresh.get()); // and then the same object again
     // The old one still reads its bricks (its file is open) for whoever holds it.
     const Brick& before = r.a.bricks.begin()->second;
-    EXPECT_TRUE(sameBrick(before, *old->store->brick(before.key)));
+    EXPECT_TRUE(sameBrick(served(r.a, before), *old->store->brick(before.key)));
     const Brick& after = rebuilt.bricks.begin()->second;
-    EXPECT_TRUE(sameBrick(after, *fresh->store->brick(after.key)));
+    EXPECT_TRUE(sameBrick(served(rebuilt, after), *fresh->store->brick(after.key)));
 }
 
 TEST(DatasetRegistry, ARemovedDatasetIsRefusedWhileItsHoldersReadOn) {
@@ -84,7 +84,7 @@ TEST(DatasetRegistry, ARemovedDatasetIsRefusedWhileItsHoldersReadOn) {
     EXPECT_NE(openError(registry, "beta").find("no dataset 'beta'"), std::string::npos);
     EXPECT_EQ(registry.names(), (std::vector<std::string>{"alpha"}));
     const Brick& b = r.b.bricks.rbegin()->second;
-    EXPECT_TRUE(sameBrick(b, *held->store->brick(b.key)));
+    EXPECT_TRUE(sameBrick(served(r.b, b), *held->store->brick(b.key)));
 }
 
 TEST(DatasetRegistry, ConcurrentOpensOpenOnce) {

@@ -62,7 +62,7 @@ TEST(DatasetWriter, ExistingDatasetNeedsOverwriteAndSurvivesAFailedRebuild) {
         EXPECT_THROW(w.putBrick(someBrick(2)), Error); // the same key twice
     } // destroyed: the rebuild failed
     EXPECT_EQ(listing(scratch.path()), std::vector<std::string>{"ds"});
-    auto store = BrickStore::open(scratch / "ds");
+    auto store = openAsStored(scratch / "ds");
     for (const auto& [packed, b] : old.bricks) ASSERT_TRUE(sameBrick(b, *store->brick(b.key)));
 }
 
@@ -71,7 +71,7 @@ TEST(DatasetWriter, OverwriteReplacesTheDataset) {
     writeDataset(scratch / "ds", {20, 12, 9}, 8, 8, 42);
     TestDataset fresh = writeDataset(scratch / "ds", {30, 12, 9}, 8, 16, 43, true);
     EXPECT_EQ(listing(scratch.path()), std::vector<std::string>{"ds"});
-    auto store = BrickStore::open(scratch / "ds");
+    auto store = openAsStored(scratch / "ds");
     EXPECT_EQ(store->volume().dims[0], 30);
     for (const auto& [packed, b] : fresh.bricks) ASSERT_TRUE(sameBrick(b, *store->brick(b.key)));
 }
@@ -106,7 +106,7 @@ TEST(DatasetWriter, InterruptedReplacementIsRestoredOnOpen) {
     // A crash between "dir -> dir.old-PID" and "tmp -> dir" of the two-rename protocol.
     fs::rename(scratch / "ds", store::asidePath(scratch / "ds", kDeadPid));
     fs::create_directories(store::temporaryPath(scratch / "ds", kDeadPid));
-    auto store = BrickStore::open(scratch / "ds");
+    auto store = openAsStored(scratch / "ds");
     for (const auto& [packed, b] : old.bricks) ASSERT_TRUE(sameBrick(b, *store->brick(b.key)));
     EXPECT_TRUE(fs::exists(scratch / "ds/bricks.db"));
     // The next build cleans the rest up.
@@ -173,7 +173,7 @@ TEST(DatasetWriter, ParallelPutsFromManyThreads) {
         EXPECT_EQ(w.bricksWritten(), bricks.size());
         w.commit(m);
     }
-    auto store = BrickStore::open(scratch / "ds");
+    auto store = openAsStored(scratch / "ds");
     for (const Brick& b : bricks) ASSERT_TRUE(sameBrick(b, *store->brick(b.key)));
 }
 

@@ -1,5 +1,6 @@
 // A dataset written with DatasetWriter reads back brick for brick, with its node index, its
-// metadata, and split and linear level 0 served from nearest level 0.
+// metadata, and split and linear level 0 served from nearest level 0; split bricks come with
+// the gradient normals of their uniform voxels (store/uniform_normals.h).
 #include <gtest/gtest.h>
 
 #include "store/store_format.h"
@@ -14,7 +15,7 @@ void expectDatasetReadsBack(const TestDataset& t) {
     ASSERT_EQ(g.levelCount, t.metadata.geometry.levelCount);
     for (const auto& [packed, original] : t.bricks) {
         BrickPtr b = store->brick(original.key);
-        ASSERT_TRUE(sameBrick(original, *b)) << store::brickName(original.key);
+        ASSERT_TRUE(sameBrick(served(t, original), *b)) << store::brickName(original.key);
         EXPECT_EQ(b->apron, original.key.method == Method::Linear ? 1 : 0);
         NodeInfo want = expectedNode(original), got = store->node(original.key);
         EXPECT_EQ(got.flags, want.flags) << store::brickName(original.key);
@@ -52,10 +53,15 @@ TEST(StoreRoundTrip, SplitLevelZeroIsServedFromNearest) {
                 auto values = expandValues(nearest);
                 auto voxels = expandSplit(*split);
                 ASSERT_EQ(values.size(), voxels.size());
+                Brick asSplit; // nearest's voxels as uniform split voxels, normals added below
+                asSplit.key = sk;
+                asSplit.edge = nearest.edge;
+                for (std::uint16_t v : values) asSplit.split.push_back(makeUniformVoxel(v));
+                const auto normals = expandSplit(withUniformNormals(t, asSplit));
                 for (std::size_t i = 0; i < values.size(); ++i) {
                     ASSERT_EQ(voxels[i].front, values[i]);
                     ASSERT_EQ(voxels[i].back, values[i]);
-                    ASSERT_EQ(voxels[i].plane, 0u);
+                    ASSERT_EQ(voxels[i].plane, split->uniform ? 0u : normals[i].plane);
                 }
                 NodeInfo sn = store->node(sk), nn = store->node(nk);
                 EXPECT_EQ(sn.flags, nn.flags);
@@ -160,6 +166,55 @@ TEST(StoreRoundTrip, LinearLevelZeroIsUniformWhenItsApronIs) {
     EXPECT_EQ(last->values[std::size_t(5 * 10 * 10 + 5 * 10 + 9)], 9); // clamped at the end
 }
 
+TEST(StoreRoundTrip, UniformSplitVoxelsCarryTheRampsGradientAcrossBrickBorders) {
+    ScratchDir scratch;
+    DatasetMetadata m = makeMetadata(makeVolume({16, 8, 8}, 8), 8);
+    auto ramp = [](int x, int y, int z) { return std::uint16_t(2 * x + 3 * y + 5 * z); };
+    {
+        DatasetWriter w(scratch / "ds", false);
+        for (std::uint32_t bx = 0; bx < 2; ++bx) {
+            Brick b;
+            b.key = {Method::Nearest, 0, bx, 0, 0};
+            b.edge = 8;
+            std::uint16_t lo = 0xffff, hi = 0;
+            for (int z = 0; z < 8; ++z)
+                for (int y = 0; y < 8; ++y)
+                    for (int x = 0; x < 8; ++x) {
+                        b.values.push_back(ramp(int(bx) * 8 + x, y, z));
+                        lo = std::min(lo, b.values.back());
+                        hi = std::max(hi, b.values.back());
+                    }
+            w.putBrick(b);
+            NodeInfo n;
+            n.flags = NodeInfo::kNodeExists;
+            n.minValue = bx == 0 ? lo : ramp(7, 0, 0); // the apron reaches one voxel over
+            n.maxValue = bx == 0 ? ramp(8, 7, 7) : hi;
+            w.putNode({Method::Linear, 0, bx, 0, 0}, n);
+        }
+        w.commit(m);
+    }
+    auto store = BrickStore::open(scratch / "ds");
+    const Vec3 want = normalize(Vec3(2.f, 3.f, 5.f));
+    int checked = 0;
+    for (std::uint32_t bx = 0; bx < 2; ++bx) {
+        BrickPtr b = store->brick({Method::Split, 0, bx, 0, 0});
+        ASSERT_FALSE(b->uniform);
+        for (int z = 1; z < 7; ++z)
+            for (int y = 1; y < 7; ++y)
+                for (int x = 0; x < 8; ++x) {
+                    const int gx = int(bx) * 8 + x;
+                    if (gx == 0 || gx == 15) continue; // the volume's border: one-sided
+                    const SplitVoxel& v = b->split[std::size_t((z * 8 + y) * 8 + x)];
+                    ASSERT_TRUE(v.uniform());
+                    ASSERT_NE(v.plane, 0u) << gx << "," << y << "," << z;
+                    // Within the octahedral encoding's 0.15 degree, on brick faces (x 7, 8) too.
+                    EXPECT_GT(dot(decodePlaneNormal(v.plane), want), 0.99999f) << gx << "," << y << "," << z;
+                    ++checked;
+                }
+    }
+    EXPECT_EQ(checked, 14 * 6 * 6);
+}
+
 TEST(StoreRoundTrip, LinearLevelZeroNodeThatDisagreesIsAnError) {
     ScratchDir scratch;
     DatasetMetadata m = makeMetadata(makeVolume({8, 8, 8}, 8), 8);
@@ -249,7 +304,7 @@ TEST(StoreRoundTrip, ManyStoresOnOneDatasetAtOnce) {
     std::vector<std::shared_ptr<BrickStore>> stores;
     for (int i = 0; i < 8; ++i) stores.push_back(BrickStore::open(t.dir));
     for (const auto& [packed, original] : t.bricks)
-        for (auto& s : stores) ASSERT_TRUE(sameBrick(original, *s->brick(original.key)));
+        for (auto& s : stores) ASSERT_TRUE(sameBrick(served(t, original), *s->brick(original.key)));
 }
 
 } // namespace

@@ -1,5 +1,7 @@
 #include "store_test_util.h"
 
+#include <cmath>
+
 #include <algorithm>
 #include <atomic>
 
@@ -202,12 +204,55 @@ TestDataset writeDataset(const std::string& dir, std::array<std::int64_t, 3> dim
     return t;
 }
 
-std::uint16_t sourceVoxel(const TestDataset& t, std::int64_t x, std::int64_t y, std::int64_t z) {
+std::uint16_t levelVoxel(const TestDataset& t, int level, std::int64_t x, std::int64_t y,
+                         std::int64_t z) {
     const int e = t.metadata.geometry.brickEdge;
-    BrickKey k{Method::Nearest, 0, std::uint32_t(x / e), std::uint32_t(y / e), std::uint32_t(z / e)};
+    BrickKey k{Method::Nearest, std::uint8_t(level), std::uint32_t(x / e), std::uint32_t(y / e),
+               std::uint32_t(z / e)};
     const Brick& b = t.bricks.at(k.pack());
     if (b.uniform) return b.uniformValue;
     return b.values[std::size_t(((z % e) * e + y % e) * e + x % e)];
+}
+
+std::uint16_t sourceVoxel(const TestDataset& t, std::int64_t x, std::int64_t y, std::int64_t z) {
+    return levelVoxel(t, 0, x, y, z);
+}
+
+Brick withUniformNormals(const TestDataset& t, const Brick& split) {
+    Brick out = split;
+    if (out.uniform || expectedNode(out).uniform()) return out; // stored as uniform: no voxels
+    const int e = out.edge, level = out.key.level;
+    const auto& dims = t.metadata.geometry.voxels[std::size_t(level)];
+    auto at = [&](std::int64_t x, std::int64_t y, std::int64_t z) {
+        auto clamp = [](std::int64_t v, std::int64_t n) { return v < 0 ? 0 : (v >= n ? n - 1 : v); };
+        return float(levelVoxel(t, level, clamp(x, dims[0]), clamp(y, dims[1]), clamp(z, dims[2])));
+    };
+    for (int k = 0; k < e; ++k)
+        for (int j = 0; j < e; ++j)
+            for (int i = 0; i < e; ++i) {
+                SplitVoxel& v = out.split[std::size_t((k * e + j) * e + i)];
+                if (v.front != v.back) continue;
+                // The voxel's place in the level (past the volume's end too: there the values
+                // are clamped copies, and so are the differences' ends).
+                const std::int64_t x = std::int64_t(out.key.x) * e + i;
+                const std::int64_t y = std::int64_t(out.key.y) * e + j;
+                const std::int64_t z = std::int64_t(out.key.z) * e + k;
+                Vec3 g(at(x + 1, y, z) - at(x - 1, y, z), at(x, y + 1, z) - at(x, y - 1, z),
+                       at(x, y, z + 1) - at(x, y, z - 1));
+                const float l = std::sqrt(g.x * g.x + g.y * g.y + g.z * g.z);
+                v.plane = l > 0.f ? encodePlane(Vec3(g.x / l, g.y / l, g.z / l), 0.f) : 0u;
+            }
+    return out;
+}
+
+Brick served(const TestDataset& t, const Brick& written) {
+    return written.key.method == Method::Split ? withUniformNormals(t, written) : written;
+}
+
+std::shared_ptr<BrickStore> openAsStored(const std::string& dir) {
+    StoreOptions options;
+    options.shadingNormals = false;
+    return BrickStore::open(dir, options);
 }
 
 } // namespace svr::test

@@ -50,6 +50,20 @@ struct TestDataset {
 
 // Level-0 voxel (x, y, z), inside the volume, as the nearest bricks written hold it.
 std::uint16_t sourceVoxel(const TestDataset& t, std::int64_t x, std::int64_t y, std::int64_t z);
+// The same for nearest's level `level`.
+std::uint16_t levelVoxel(const TestDataset& t, int level, std::int64_t x, std::int64_t y,
+                         std::int64_t z);
+
+// A split brick as the store serves it: every uniform voxel's plane word the octahedral normal
+// of the central differences of nearest's values on its level (store/uniform_normals.h),
+// computed here voxel by voxel from the written bricks, 0 where they vanish.
+Brick withUniformNormals(const TestDataset& t, const Brick& split);
+// A written brick as the store serves it (withUniformNormals for split, else itself).
+Brick served(const TestDataset& t, const Brick& written);
+
+// Opens a dataset serving its bricks exactly as stored (StoreOptions::shadingNormals off), for
+// tests of the storage layer alone.
+std::shared_ptr<BrickStore> openAsStored(const std::string& dir);
 
 VolumeInfo makeVolume(std::array<std::int64_t, 3> dims, int bits);
 DatasetMetadata makeMetadata(const VolumeInfo& volume, int edge);
