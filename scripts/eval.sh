@@ -10,7 +10,8 @@
 #   scripts/eval.sh --charts-only DIR          charts from CSV already in DIR (gnuplot needed)
 #
 # Datasets: cranium-bone, cranium-spike (sample head CT, ct-bone and ct-spike presets), mri
-# (Colin27 T1), aal (AAL atlas, 116 labels), labels-phantom (256^3), sheets (256^3 one-voxel
+# (Colin27 T1), mri-float32 (the same as float32), aal (AAL atlas, 116 labels), atlas-int16 (the
+# same as signed 16-bit labels), labels-phantom (256^3), sheets (256^3 one-voxel
 # sheets and tubes), plus the working set against view distance (cranium-bone, labels-phantom)
 # and against dataset size (CT phantoms, --scaling). Samples come from data/samples (made by
 # scripts/fetch-samples.sh); datasets are built into --work once and reused.
@@ -24,7 +25,7 @@ bin="$root/build/bin"
 samples="$root/data/samples"
 size=800x600
 repeats=5
-datasets="cranium-bone,cranium-spike,mri,aal,labels-phantom,sheets"
+datasets="cranium-bone,cranium-spike,mri,mri-float32,aal,atlas-int16,labels-phantom,sheets"
 scaling="256,512,1024"
 phantom=256
 pack=0
@@ -236,6 +237,15 @@ for d in "${list[@]+"${list[@]}"}"; do
             fi ;;
         mri) need_sample ch2.nii.gz && run mri --input "$samples/ch2.nii.gz" --preset mri ;;
         aal) need_sample aal.nii.gz && run aal --input "$samples/aal.nii.gz" --preset labels ;;
+        mri-float32 | atlas-int16)
+            # The samples in other voxel types, made here (scripts/make-eval-variants.py).
+            need_sample ch2.nii.gz && need_sample aal.nii.gz || continue
+            python3 "$root/scripts/make-eval-variants.py" "$samples" "$work/variants" >&2
+            if [[ "$d" == mri-float32 ]]; then
+                run mri-float32 --input "$work/variants/mri-float32.nii.gz" --preset mri
+            else
+                run atlas-int16 --input "$work/variants/atlas-int16.nii.gz" --kind label --preset labels
+            fi ;;
         labels-phantom) run labels-phantom --input "phantom:labels:${phantom}x${phantom}x${phantom}" --preset labels --distance-sweep ;;
         sheets) run sheets --input "phantom:sheets:${phantom}x${phantom}x${phantom}" --tf "$root/tests/bench/eval/tf/sheets.json" ;;
         *) echo "eval.sh: unknown dataset $d" >&2; exit 2 ;;

@@ -10,7 +10,9 @@ warm-up, and writes the camera it used as an svr view (--view-out) so svr render
 """
 import argparse
 import json
+import math
 import os
+import re
 import statistics
 import sys
 import time
@@ -39,7 +41,11 @@ def read_nrrd(path):
     if fields.get("encoding", "raw") != "raw":
         sys.exit(f"{path}: only raw NRRD encoding is supported here")
     sizes = [int(v) for v in fields["sizes"].split()]
-    spacing = [float(v) for v in fields.get("spacings", "1 1 1").split()]
+    if "space directions" in fields:  # the vectors' lengths (svr renders in the volume's frame)
+        vectors = re.findall(r"\(([^)]*)\)", fields["space directions"])
+        spacing = [math.sqrt(sum(float(c) ** 2 for c in v.split(","))) for v in vectors]
+    else:
+        spacing = [float(v) for v in fields.get("spacings", "1 1 1").split()]
     kind = NRRD_TYPES.get(fields["type"])
     if kind is None:
         sys.exit(f"{path}: NRRD type {fields['type']} is not supported here")
