@@ -195,6 +195,7 @@ NiftiHeader parseNiftiHeader(std::string_view bytes, const std::string& path) {
                                       std::to_string(b.i16(40 + 2 * std::size_t(a))) +
                                       " (only single 3-D volumes are supported)");
     h.type = niftiType(b.i16(70), path);
+    h.intentCode = b.i16(68);
 
     // Spatial units (xyzt_units bits 0-2): 1 metre, 2 millimetre, 3 micron; 0 unknown = mm.
     const int units = static_cast<unsigned char>(bytes[123]) & 7;
@@ -325,6 +326,9 @@ VoxelLayout niftiLayout(const std::string& path, bool noLabels) {
     }
 
     if (noLabels) return layout;
+    // Labels: the header's intent says so (NIFTI_INTENT_LABEL), or MRIcron's name and colour
+    // files lie beside it.
+    if (h.intentCode == kNiftiIntentLabel) layout.info.kind = VolumeKind::Label;
     const std::string base = withoutGz(path);
     const std::string txt = base + ".txt", lut = base + ".lut";
     const bool hasTxt = fileExists(txt), hasLut = fileExists(lut);

@@ -32,8 +32,11 @@ struct NiftiHeader {
     std::uint64_t voxOffset = 352;
     double slope = 1.0;
     double intercept = 0.0;
+    int intentCode = 0;   // NIFTI_INTENT_LABEL (1002): the voxels are labels
     std::string description;
 };
+
+constexpr int kNiftiIntentLabel = 1002;
 
 constexpr std::size_t kNiftiHeaderBytes = 348;
 

@@ -254,6 +254,23 @@ TEST(NiftiReader, LutAloneMakesALabelVolume) {
     EXPECT_FALSE(source->info().labels.empty());
 }
 
+TEST(NiftiReader, TheLabelIntentMakesALabelVolumeInEitherByteOrder) {
+    test::TempFolder dir;
+    for (bool big : {false, true}) {
+        test::NiftiSpec s = spec(4, 16, big); // int16
+        std::vector<std::int16_t> values(std::size_t(N), 0);
+        values[3] = 251 * 116 + 7;
+        for (std::int16_t intent : {std::int16_t(0), std::int16_t(1002)}) {
+            s.intentCode = intent;
+            const std::string path = dir.file(std::string("i") + std::to_string(intent) + (big ? "b" : "l") + ".nii");
+            test::writeFile(path, test::niftiHeader(s) + encode(values, big));
+            auto source = openVolume(path);
+            EXPECT_EQ(source->info().kind, intent == 1002 ? VolumeKind::Label : VolumeKind::Scalar)
+                << intent << (big ? " big" : " little");
+        }
+    }
+}
+
 TEST(NiftiReader, BadSiblingFilesAreErrorsNamingThem) {
     test::TempFolder dir;
     test::writeFile(dir.file("b.nii"),

@@ -77,6 +77,7 @@ std::string niftiHeader(const NiftiSpec& s) {
     put<std::int32_t>(h, 0, s.sizeofHdr, big);
     for (int i = 0; i < 8; ++i)
         put<std::int16_t>(h, 40 + 2 * std::size_t(i), s.dims[i], big);
+    put<std::int16_t>(h, 68, s.intentCode, big);
     put<std::int16_t>(h, 70, s.datatype, big);
     put<std::int16_t>(h, 72, s.bitpix, big);
     for (int i = 0; i < 8; ++i)

@@ -44,6 +44,7 @@ template <typename T> std::string encode(const std::vector<T>& values, bool bigE
 
 struct NiftiSpec {
     std::int16_t dims[8] = {3, 1, 1, 1, 1, 1, 1, 1};
+    std::int16_t intentCode = 0; // 1002: labels
     std::int16_t datatype = 2;
     std::int16_t bitpix = 8;
     float pixdim[8] = {1, 1, 1, 1, 1, 1, 1, 1};
