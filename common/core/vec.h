@@ -64,6 +64,10 @@ SVR_HOSTDEV inline int ceilToInt(float v) {
 #endif
 }
 
+// The smaller and the larger of two finite floats, as compares (no libm call on the host).
+SVR_HOSTDEV inline float minf(float a, float b) { return a < b ? a : b; }
+SVR_HOSTDEV inline float maxf(float a, float b) { return a > b ? a : b; }
+
 // As fminf(fmaxf(v, lo), hi), NaN to lo included, in compares the host compiler inlines.
 SVR_HOSTDEV inline float clampf(float v, float lo, float hi) { return v > lo ? (v < hi ? v : hi) : lo; }
 

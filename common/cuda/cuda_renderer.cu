@@ -192,7 +192,9 @@ public:
         const std::size_t splitAt = alignUp(nodesAt + cut.nodes.size() * sizeof(CutNode));
         const std::size_t valueAt = alignUp(splitAt + slots * sizeof(void*));
         const std::size_t tfAt = alignUp(valueAt + slots * sizeof(void*));
-        const std::size_t tableBytes = tfAt + tfEntries.size() * sizeof(TfEntry);
+        const auto& tfIntegral = plan.tf.integral();
+        const std::size_t integralAt = alignUp(tfAt + tfEntries.size() * sizeof(TfEntry));
+        const std::size_t tableBytes = integralAt + tfIntegral.size() * sizeof(TfEntry);
         char* h_tables = static_cast<char*>(context.stageTables(tableBytes));
         char* d_tables = context.tables.data();
         std::memcpy(h_tables + nodesAt, cut.nodes.data(), cut.nodes.size() * sizeof(CutNode));
@@ -214,6 +216,7 @@ public:
             stats.cutBytes += pool.slotBytes();
         }
         std::memcpy(h_tables + tfAt, tfEntries.data(), tfEntries.size() * sizeof(TfEntry));
+        std::memcpy(h_tables + integralAt, tfIntegral.data(), tfIntegral.size() * sizeof(TfEntry));
         SVR_CUDA_CHECK(cudaMemcpyAsync(d_tables, h_tables, tableBytes, cudaMemcpyHostToDevice, context.stream));
 
         // Outputs: the caller's device memory, or the context's scratch copied home after.
@@ -242,6 +245,7 @@ public:
 
         RenderFrame f = frameTemplate(plan, view, geometry.brickEdge, apron < 0 ? 0 : apron);
         f.tf.entries = reinterpret_cast<const TfEntry*>(d_tables + tfAt);
+        f.tf.integral = reinterpret_cast<const TfEntry*>(d_tables + integralAt);
         f.nodes = reinterpret_cast<const CutNode*>(d_tables + nodesAt);
         f.nodeCount = int(cut.nodes.size());
         f.splitBricks = reinterpret_cast<const SplitVoxel* const*>(d_tables + splitAt);

@@ -26,6 +26,7 @@ FramePlan planFrame(const BrickProvider& provider, const View& view, const Rende
         throw Error("linearStepScale must be in (0, 1]");
     plan.linearStep = 0.5f * options.linearStepScale;
     plan.jitter = options.linearJitter;
+    plan.preintegrate = view.preintegration;
     return plan;
 }
 
@@ -43,6 +44,7 @@ RenderFrame frameTemplate(const FramePlan& plan, const View& view, int brickEdge
     frame.background = view.background;
     frame.linearStep = plan.linearStep;
     frame.jitter = plan.jitter;
+    frame.preintegrate = plan.preintegrate && plan.tf.view().integral != nullptr;
     return frame;
 }
 

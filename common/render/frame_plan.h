@@ -19,6 +19,7 @@ struct FramePlan {
     bool hasData = false; // the dataset has a root brick for the view's method
     float linearStep = 0.5f; // data voxels between linear samples (options.linearStepScale / 2)
     bool jitter = true;      // options.linearJitter
+    bool preintegrate = false; // view.preintegration
 };
 
 // `range` is the dataset's stored value range (storedValueRange, cached per dataset).

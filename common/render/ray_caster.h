@@ -74,6 +74,9 @@ struct RenderFrame {
     // instead of at the steps' middles.
     float linearStep = 0.5f;
     bool jitter = false;
+    // Linear: each sample's transfer function averaged over the values its step passes
+    // (TransferFunctionView::average, from tf.integral) instead of read at the sample.
+    bool preintegrate = false;
     std::uint8_t* rgba8 = nullptr; // width * height * 4, may be null
     float* rgbaF = nullptr;        // width * height * 4, may be null
 };
@@ -475,17 +478,36 @@ struct RayCaster {
             float x01 = c001 + (c101 - c001) * fx, x11 = c011 + (c111 - c011) * fx;
             float y0 = x00 + (x10 - x00) * fy, y1 = x01 + (x11 - x01) * fy;
             float v = y0 + (y1 - y0) * fz;
-            const TfEntry& e = f.tf.lookup(v);
+            // Gradient of the trilinear cell itself: no extra fetches. Computed here only
+            // when pre-integrating; otherwise after the transparent samples are passed over.
+            auto gradient = [&]() {
+                float dx0 = (c100 - c000) + ((c110 - c010) - (c100 - c000)) * fy;
+                float dx1 = (c101 - c001) + ((c111 - c011) - (c101 - c001)) * fy;
+                float dy0 = x10 - x00, dy1 = x11 - x01;
+                return Vec3(dx0 + (dx1 - dx0) * fz, dy0 + (dy1 - dy0) * fz, y1 - y0);
+            };
+            TfEntry e = f.tf.lookup(v);
+            Vec3 g;
+            const bool preintegrate = f.preintegrate && f.blend == BlendMode::Composite;
+            if (preintegrate) {
+                g = gradient();
+                // The values the sample's step passes, linear in t through it (its gradient
+                // along the ray), held within the cell's corner values (so that every skip of
+                // empty space stays exact, and an edge's slope does not overshoot it); the
+                // transfer function averaged over them.
+                const float slope = dot(g, ray.d) * inv * 0.5f * dt;
+                const float lo = minf(minf(minf(c000, c100), minf(c010, c110)),
+                                      minf(minf(c001, c101), minf(c011, c111)));
+                const float hi = maxf(maxf(maxf(c000, c100), maxf(c010, c110)),
+                                      maxf(maxf(c001, c101), maxf(c011, c111)));
+                e = f.tf.average(v - slope, v + slope, lo, hi);
+            }
             if (!(e.sigma > 0.f)) continue;
             if (f.blend == BlendMode::Maximum) {
                 acc.take(v, e.sigma, dt);
                 continue;
             }
-            // Gradient of the trilinear cell itself: no extra fetches.
-            float dx0 = (c100 - c000) + ((c110 - c010) - (c100 - c000)) * fy;
-            float dx1 = (c101 - c001) + ((c111 - c011) - (c101 - c001)) * fy;
-            float dy0 = x10 - x00, dy1 = x11 - x01;
-            Vec3 g(dx0 + (dx1 - dx0) * fz, dy0 + (dy1 - dy0) * fz, y1 - y0);
+            if (!preintegrate) g = gradient();
             Vec3 normal;
             Vec3 color = gradientNormal(g, dir, normal) ? shade(e, normal, dir, f.lighting)
                                                         : ambientOnly(e, f.lighting);

@@ -31,6 +31,10 @@ struct View {
     TransferFunctionSpec transferFunction;
     Method method = Method::Split;
     BlendMode blend = BlendMode::Composite; // compositing or maximum intensity projection
+    // Linear: each sample's transfer function averaged over the values its step passes
+    // (linear through the sample along its gradient), so that a thin band of the transfer
+    // function between two samples still counts (ray_caster.h); off: read at the sample.
+    bool preintegration = false;
     float tolerance = 8.f;        // pixels a voxel may project to
     int width = 800, height = 600;
     Rgba background{0.f, 0.f, 0.f, 1.f}; // straight (not premultiplied) RGBA, 0..1

@@ -109,6 +109,17 @@ TransferFunction::TransferFunction(const TransferFunctionSpec& spec, const Volum
     mOpaquePrefix.assign(mEntries.size() + 1, 0);
     for (std::size_t i = 0; i < mEntries.size(); ++i)
         mOpaquePrefix[i + 1] = mOpaquePrefix[i] + (mEntries[i].sigma > 0.f ? 1u : 0u);
+    // Running sums in double, stored as float (the core takes differences of them).
+    mIntegral.assign(mEntries.size() + 1, TfEntry{});
+    double r = 0, g = 0, b = 0, sigma = 0;
+    for (std::size_t i = 0; i < mEntries.size(); ++i) {
+        const TfEntry& e = mEntries[i];
+        r += double(e.r) * e.sigma;
+        g += double(e.g) * e.sigma;
+        b += double(e.b) * e.sigma;
+        sigma += e.sigma;
+        mIntegral[i + 1] = TfEntry{float(r), float(g), float(b), float(sigma)};
+    }
 }
 
 bool TransferFunction::anyOpaque(std::uint16_t minValue, std::uint16_t maxValue) const {

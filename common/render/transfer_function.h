@@ -38,6 +38,76 @@ struct TransferFunctionView {
     int count = 0;
     float lo = 0.f;
     float scale = 0.f;
+    // count + 1 running sums of (r sigma, g sigma, b sigma, sigma) over the entries: [k] sums
+    // entries 0..k-1. Null when the frame does not pre-integrate.
+    const TfEntry* integral = nullptr;
+
+    // The integral of (c sigma, sigma) over table position x (entry k spans [k - 1/2, k + 1/2);
+    // past the ends the end entries go on), from the running sums.
+    SVR_HOSTDEV TfEntry integralTo(float x) const {
+        const float top = float(count) - 0.5f;
+        const float xc = x < -0.5f ? -0.5f : (x > top ? top : x);
+        int k = int(xc + 0.5f);
+        k = k > count - 1 ? count - 1 : k;
+        const TfEntry& e = entries[k];
+        const TfEntry& p = integral[k];
+        const float w = xc - (float(k) - 0.5f) + (x - xc); // the rest of x beyond an end too
+        return TfEntry{p.r + w * e.r * e.sigma, p.g + w * e.g * e.sigma, p.b + w * e.b * e.sigma,
+                       p.sigma + w * e.sigma};
+    }
+
+    // The transfer function averaged over the values a linear segment passes from `va` to
+    // `vb` (stored units), the values held at `low` and `high` where it would leave that range
+    // (the time it would spend past an end is spent at that end): the mean extinction, and the
+    // extinction-weighted mean colour.
+    SVR_HOSTDEV TfEntry average(float va, float vb, float low, float high) const {
+        if (va > vb) {
+            const float t = va;
+            va = vb;
+            vb = t;
+        }
+        const float span = vb - va;
+        if (!(span > 0.f)) return lookup(va < low ? low : (va > high ? high : va));
+        const float below = low > va ? (low - va) / span : 0.f;
+        const float above = vb > high ? (vb - high) / span : 0.f;
+        const float inside = 1.f - below - above;
+        float r = 0.f, g = 0.f, b = 0.f, sigma = 0.f;
+        auto add = [&](const TfEntry& e, float w) {
+            r += w * e.r * e.sigma;
+            g += w * e.g * e.sigma;
+            b += w * e.b * e.sigma;
+            sigma += w * e.sigma;
+        };
+        if (below > 0.f) add(lookup(low), below < 1.f ? below : 1.f);
+        if (above > 0.f) add(lookup(high), above < 1.f ? above : 1.f);
+        if (inside > 0.f) {
+            const float a = va > low ? va : low, c = vb < high ? vb : high;
+            const float xa = (a - lo) * scale, xc = (c - lo) * scale;
+            const int ka = index(a), kc = index(c);
+            if (!(xc - xa > 0.f)) {
+                add(lookup(0.5f * (a + c)), inside);
+            } else if (kc - ka <= 2) {
+                // A few entries: their overlaps summed directly (the running sums' rounding
+                // would show over so short a stretch).
+                const float w = inside / (xc - xa);
+                for (int k = ka; k <= kc; ++k) {
+                    const float from = xa > float(k) - 0.5f ? xa : float(k) - 0.5f;
+                    const float to = xc < float(k) + 0.5f ? xc : float(k) + 0.5f;
+                    if (to > from) add(entries[k], w * (to - from));
+                }
+            } else {
+                const TfEntry ia = integralTo(xa), ic = integralTo(xc);
+                const float w = inside / (xc - xa);
+                r += w * (ic.r - ia.r);
+                g += w * (ic.g - ia.g);
+                b += w * (ic.b - ia.b);
+                sigma += w * (ic.sigma - ia.sigma);
+            }
+        }
+        if (!(sigma > 0.f)) return TfEntry{};
+        const float inv = 1.f / sigma;
+        return TfEntry{r * inv, g * inv, b * inv, sigma};
+    }
 
     SVR_HOSTDEV int index(float value) const {
         // floor(x) clamped to [0, count - 1], the floor a truncation once x >= 1.
@@ -88,15 +158,17 @@ public:
                      std::uint16_t minStored, std::uint16_t maxStored);
 
     TransferFunctionView view() const {
-        return TransferFunctionView{mEntries.data(), int(mEntries.size()), mLo, mScale};
+        return TransferFunctionView{mEntries.data(), int(mEntries.size()), mLo, mScale, mIntegral.data()};
     }
     // Whether any stored value in [minValue, maxValue] has non-zero opacity. O(1).
     bool anyOpaque(std::uint16_t minValue, std::uint16_t maxValue) const;
     const std::vector<TfEntry>& entries() const { return mEntries; }
+    const std::vector<TfEntry>& integral() const { return mIntegral; } // entries() + 1 sums
 
 private:
     std::vector<TfEntry> mEntries;
     std::vector<std::uint32_t> mOpaquePrefix; // [i] = entries with sigma > 0 among [0, i)
+    std::vector<TfEntry> mIntegral;            // TransferFunctionView::integral
     float mLo = 0.f, mScale = 0.f;
 };
 

@@ -151,7 +151,7 @@ View parseView(const json& j, const View& defaults, const std::string& what,
                const std::set<std::string>& extraKeys) {
     try {
         std::set<std::string> known = {"camera", "clip", "transferFunction", "labels", "method",
-                                       "blendMode", "tolerance", "size", "background",
+                                       "blendMode", "preintegration", "tolerance", "size", "background",
                                        "lighting"};
         known.insert(extraKeys.begin(), extraKeys.end());
         onlyKeys(j, what, "the view", known);
@@ -184,6 +184,10 @@ View parseView(const json& j, const View& defaults, const std::string& what,
             if (!b.is_string() || (b != "composite" && b != "maximum"))
                 fail(what, "blendMode must be composite or maximum");
             v.blend = b == "maximum" ? BlendMode::Maximum : BlendMode::Composite;
+        }
+        if (j.contains("preintegration")) {
+            if (!j["preintegration"].is_boolean()) fail(what, "preintegration must be true or false");
+            v.preintegration = j["preintegration"].get<bool>();
         }
         if (j.contains("tolerance")) v.tolerance = number(j["tolerance"], what, "tolerance", 0.0, 1e6);
         if (j.contains("size")) {
@@ -260,6 +264,7 @@ json viewToJson(const View& v) {
     j["transferFunction"] = transferFunctionToJson(v.transferFunction);
     j["method"] = toString(v.method);
     j["blendMode"] = v.blend == BlendMode::Maximum ? "maximum" : "composite";
+    j["preintegration"] = v.preintegration;
     j["tolerance"] = v.tolerance;
     j["size"] = {v.width, v.height};
     j["background"] = {v.background.r, v.background.g, v.background.b, v.background.a};

@@ -3,6 +3,7 @@
 //   svr-render DATASET_DIR [--view VIEW.json] [--view-preset NAME] -o OUT.png
 //              [--method split|nearest|linear] [--blend composite|maximum] [--tolerance T]
 //              [--size WxH] [--backend cpu|cuda] [--threads N] [--linear-jitter on|off]
+//              [--preintegration on|off]
 //
 // Without --view the default view (the anterior view, superior up) frames the whole volume with
 // a preset suited to its kind; --view-preset names another patient view (patient_view.h).
@@ -28,7 +29,7 @@ const char* kUsage =
     "usage: svr-render DATASET_DIR [--view VIEW.json] [--view-preset NAME] -o OUT.png\n"
     "                  [--method split|nearest|linear] [--blend composite|maximum]\n"
     "                  [--tolerance T] [--size WxH] [--backend cpu|cuda] [--threads N]\n"
-    "                  [--linear-jitter on|off]\n"
+    "                  [--linear-jitter on|off] [--preintegration on|off]\n"
     "  --view-preset: anterior (the default), posterior, left, right, superior, inferior;\n"
     "                 the camera of --view wins over it\n";
 
@@ -47,7 +48,7 @@ int run(int argc, char** argv) {
         return 0;
     }
     args.allowOnly({"help", "view", "view-preset", "o", "output", "method", "blend", "tolerance",
-                    "size", "backend", "threads", "linear-jitter"});
+                    "size", "backend", "threads", "linear-jitter", "preintegration"});
     if (args.positionals().size() != 1) throw svr::Error(std::string("expected one DATASET_DIR\n") + kUsage);
     std::string output = args.has("o") ? args.required("o") : args.required("output");
 
@@ -64,6 +65,10 @@ int run(int argc, char** argv) {
         view.blend = *b == "maximum" ? svr::BlendMode::Maximum : svr::BlendMode::Composite;
     }
     if (args.has("tolerance")) view.tolerance = float(args.number("tolerance", 8.0));
+    if (auto p = args.optionalStr("preintegration")) {
+        if (*p != "on" && *p != "off") throw svr::Error("--preintegration must be on or off");
+        view.preintegration = *p == "on";
+    }
     if (auto size = args.optionalStr("size")) {
         auto wh = svr::parseIntList(*size, 2, "--size");
         if (wh[0] < 1 || wh[1] < 1 || wh[0] > svr::kMaxImageSide || wh[1] > svr::kMaxImageSide)

@@ -10,7 +10,7 @@
 //             [--preset P | --tf FILE.json] [--backend cpu|cuda] [--size 800x600]
 //             [--repeats 5] [--taus 1,2,4,8,16] [--methods split,nearest,linear]
 //             [--views N] [--threads T] [--save-images DIR] [--distance-sweep]
-//             [--linear-jitter on|off] [--no-uniform-normals]
+//             [--linear-jitter on|off] [--linear-preintegration on|off] [--no-uniform-normals]
 //   svr-bench --scaling 256,512,1024 --out DIR --work DIR [--backend ...] [--size ...]
 #include <algorithm>
 #include <chrono>
@@ -55,7 +55,8 @@ const char* const kUsage =
     "                 [--preset P | --tf FILE.json] [--backend cpu|cuda] [--size WxH]\n"
     "                 [--repeats N] [--taus 1,2,4,8,16] [--methods split,nearest,linear]\n"
     "                 [--views N] [--threads T] [--save-images DIR] [--distance-sweep]\n"
-    "                 [--linear-jitter on|off] [--no-uniform-normals]\n"
+    "                 [--linear-jitter on|off] [--linear-preintegration on|off]\n"
+    "                 [--no-uniform-normals]\n"
     "       svr-bench --scaling 256,512,1024 --out DIR --work DIR [--backend B] [--size WxH]\n";
 
 struct NamedView {
@@ -170,6 +171,7 @@ struct Measured {
 // One warm-up render (kept for its image), then `repeats` timed renders.
 // The options every frame of the run takes (--linear-jitter); the reference adds its own.
 RenderOptions gRunOptions;
+bool gPreintegration = false; // --linear-preintegration: the views' preintegration, not the reference's
 
 Measured measure(Renderer& renderer, BrickProvider& provider, const View& view, int repeats,
                  bool reference = false) {
@@ -282,10 +284,11 @@ int runEvaluation(const Args& args) {
     const std::string sizeText = std::to_string(width) + "x" + std::to_string(height);
     const std::string totalBricks = std::to_string(datasetBricks(dataset));
     std::fprintf(stderr, "svr-bench: %s (%s, %s), %zu views, %s, backend %s, reference %s at level 0%s,"
-                         " linear jitter %s, uniform normals %s\n",
+                         " linear jitter %s, pre-integration %s, uniform normals %s\n",
                  name.c_str(), labels ? "labels" : "scalar", presetName.c_str(), views.size(),
                  sizeText.c_str(), renderer->name(), toString(refMethod),
                  labels ? "" : " (quarter-voxel steps)", gRunOptions.linearJitter ? "on" : "off",
+                 gPreintegration ? "on" : "off",
                  args.flag("no-uniform-normals") ? "off" : "on");
 
     CsvFile csv(out + "/" + name + ".csv", kColumns);
@@ -344,6 +347,7 @@ int runEvaluation(const Args& args) {
                 View v = nv.view;
                 v.method = method;
                 v.tolerance = float(tau);
+                v.preintegration = gPreintegration;
                 Measured r = measure(*renderer, *store, v, repeats);
                 std::vector<double> m = metrics(r.image.image, float(tau));
                 emit(toString(method), tau, r, m);
@@ -472,12 +476,17 @@ int run(int argc, char** argv) {
     std::set<std::string> known = {"help", "name", "out", "dataset", "input", "work", "preset",
                                    "tf", "backend", "size", "repeats", "taus", "methods",
                                    "views", "threads", "save-images", "distance-sweep",
-                                   "scaling", "no-uniform-normals", "linear-jitter"};
+                                   "scaling", "no-uniform-normals", "linear-jitter",
+                                   "linear-preintegration"};
     for (const std::string& o : openOptionNames()) known.insert(o);
     args.allowOnly(known);
     const std::string jitter = args.str("linear-jitter", "on");
     if (jitter != "on" && jitter != "off") throw Error("--linear-jitter must be on or off");
     gRunOptions.linearJitter = jitter == "on";
+    const std::string preintegration = args.str("linear-preintegration", "off");
+    if (preintegration != "on" && preintegration != "off")
+        throw Error("--linear-preintegration must be on or off");
+    gPreintegration = preintegration == "on";
     if (args.has("scaling")) return runScaling(args);
     if (!args.has("dataset") && !args.has("input"))
         throw Error("give --dataset DIR or --input FILE|phantom:SPEC\n" + std::string(kUsage));

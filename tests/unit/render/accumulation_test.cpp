@@ -5,6 +5,7 @@
 // largest visible value, of a split voxel the sides the ray crosses.
 #include <gtest/gtest.h>
 
+#include <algorithm>
 #include <cmath>
 
 #include "render/cpu_renderer.h"
@@ -177,6 +178,47 @@ TEST(Accumulation, UniformVoxelIsShadedWithItsGradientNormalAndAmbientWithout) {
             for (int px = 0; px < 4; ++px) expectPixel(r, px, compose(segs), 2e-5f);
         }
     }
+}
+
+TEST(Accumulation, PreintegrationCountsABandThinnerThanAStep) {
+    // A ramp along x, 4 per voxel (voxel i holds 4 i), and a transfer function opaque only on
+    // value 101 (its table entry spans [100.5, 101.5): a quarter of a voxel, thinner than the
+    // half-voxel step, whose samples are 2 apart in value). The band's alpha along x is
+    // 1 - exp(-sigma * 0.25 mm). Read at the samples, a pixel sees it in full or not at all,
+    // depending on where its (jittered) samples fall; pre-integrated, nearly every pixel does.
+    MemoryVolume mv;
+    mv.info = test::scalarInfo(64, 4, 4);
+    mv.brickEdge = 16;
+    mv.value = [](int i, int, int) { return std::uint16_t(4 * i); };
+    MemoryProvider p(mv);
+    const float sigma = sigmaFromOpacity(0.9f, 1.f);
+    const float want = 1.f - std::exp(-sigma * 0.25f);
+    float spread[2] = {0.f, 0.f}, mean[2] = {0.f, 0.f};
+    for (bool preintegration : {false, true}) {
+        View v = test::orthographicView(Vec3(-5, 2, 2), Vec3(0, 2, 2), Vec3(0, 0, 1), 2.f, 8, 8);
+        v.transferFunction.colors = {ColorPoint{0, 1, 1, 1}, ColorPoint{255, 1, 1, 1}};
+        v.transferFunction.opacities = {OpacityPoint{100, 0.f}, OpacityPoint{101, 0.9f},
+                                        OpacityPoint{102, 0.f}};
+        v.method = Method::Linear;
+        v.tolerance = 0.f;
+        v.preintegration = preintegration;
+        RenderResult r = renderFloat(p, v);
+        float lo = 1.f, hi = 0.f;
+        for (int px = 0; px < 64; ++px) {
+            const float a = r.image.rgbaF[std::size_t(4 * px + 3)];
+            lo = std::min(lo, a);
+            hi = std::max(hi, a);
+            mean[preintegration] += a / 64.f;
+        }
+        spread[preintegration] = hi - lo;
+    }
+    // Pre-integrated, most pixels get the band's alpha to float precision; those whose step
+    // around the band's sample reaches past that sample's cell lose the part beyond it (the
+    // values are held within the cell's corners), so the spread is smaller, not nil.
+    EXPECT_GT(spread[0], 0.5f) << "read at the samples, some pixels see the band and some miss it";
+    EXPECT_LT(spread[1], 0.5f * spread[0]) << "pre-integrated, the pixels see it more alike";
+    EXPECT_NEAR(mean[1], want, 0.1f * want);
+    EXPECT_LT(std::fabs(mean[1] - want), std::fabs(mean[0] - want));
 }
 
 TEST(Accumulation, RayParallelToThePlaneSeesOneMaterial) {

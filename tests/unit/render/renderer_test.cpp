@@ -271,7 +271,9 @@ TEST(Renderer, PixelJitterIsAFractionThatNeighboursDoNotShare) {
             ASSERT_GE(j, 0.f);
             ASSERT_LT(j, 1.f);
             seen.insert(j);
-            if (x > 0) EXPECT_NE(j, RayCaster::pixelJitter(x - 1, y));
+            if (x > 0) {
+                EXPECT_NE(j, RayCaster::pixelJitter(x - 1, y));
+            }
         }
     EXPECT_GT(seen.size(), 4000u); // of 4096 pixels
     float mean = 0.f;

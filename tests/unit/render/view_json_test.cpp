@@ -17,6 +17,7 @@ const char* kExample = R"({
   "labels": [{"value": 3, "rgba": [1, 0, 0, 1]}],
   "method": "linear",
   "blendMode": "maximum",
+  "preintegration": true,
   "tolerance": 4,
   "size": [640, 480],
   "background": [0.1, 0.1, 0.2],
@@ -27,6 +28,7 @@ TEST(ViewJson, FullExampleParsesAndRoundTrips) {
     View v = parseViewText(kExample, View{}, "example");
     EXPECT_EQ(v.method, Method::Linear);
     EXPECT_EQ(v.blend, BlendMode::Maximum);
+    EXPECT_TRUE(v.preintegration);
     EXPECT_EQ(v.width, 640);
     EXPECT_EQ(v.height, 480);
     EXPECT_FLOAT_EQ(v.tolerance, 4.f);
@@ -93,6 +95,8 @@ TEST(ViewJson, BadInputIsAClearError) {
     expectRejected(R"({"camera": {"position": [0, 0]}})");
     expectRejected(R"({"camera": {"zoom": 2}})");
     expectRejected(R"({"method": "cubic"})");
+    expectRejected(R"({"preintegration": 1})");
+    expectRejected(R"({"preintegration": "yes"})");
     expectRejected(R"({"methd": "split"})");
     expectRejected(R"({"background": [2, 0, 0]})");
     expectRejected(R"({"lighting": {"ambient": -1}})");

@@ -45,7 +45,9 @@ TEST(Stability, ImpulsiveTransferFunction) {
         for (int x = 22; x < 27; ++x) linearCentre += linear.image.rgbaF[std::size_t(y * 48 + x) * 4 + 3] / 25.f;
     EXPECT_GT(linearCentre, 0.3f);
     for (const RenderResult* res : {&split, &nearest, &linear}) {
-        if (res != &linear) EXPECT_GT(res->image.rgbaF[centre], 0.3f);
+        if (res != &linear) {
+            EXPECT_GT(res->image.rgbaF[centre], 0.3f);
+        }
         for (int y = 0; y < 48; ++y)
             for (int x = 0; x < 48; ++x) {
                 float rx = float(x) + 0.5f - 24.f, ry = float(y) + 0.5f - 24.f;
