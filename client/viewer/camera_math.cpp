@@ -4,6 +4,7 @@
 #include <cmath>
 
 #include "core/error.h"
+#include "core/patient_frame.h"
 
 namespace svr::client {
 
@@ -141,7 +142,7 @@ double wheelFactor(double pixels) {
 }
 
 // The 3×3 `directions` rows into d; false (d untouched past the first bad entry) when malformed.
-static bool readDirections(const nlohmann::json& directions, double d[3][3]) {
+static bool readDirections(const nlohmann::json& directions, Matrix3& d) {
     bool ok = directions.is_array() && directions.size() == 3;
     for (std::size_t i = 0; ok && i < 3; ++i) {
         ok = directions[i].is_array() && directions[i].size() == 3;
@@ -154,39 +155,20 @@ static bool readDirections(const nlohmann::json& directions, double d[3][3]) {
 }
 
 bool isMirrored(const nlohmann::json& directions) {
-    double d[3][3];
-    if (!readDirections(directions, d)) return false;
-    const Vec3d r0{d[0][0], d[0][1], d[0][2]}, r1{d[1][0], d[1][1], d[1][2]},
-        r2{d[2][0], d[2][1], d[2][2]};
-    return dot(r0, cross(r1, r2)) < 0;
+    Matrix3 d{};
+    return readDirections(directions, d) && determinant(d) < 0;
 }
 
 Vec3d patientToVolume(const nlohmann::json& directions, const Vec3d& lps) {
-    double d[3][3] = {{1, 0, 0}, {0, 1, 0}, {0, 0, 1}};
-    if (!readDirections(directions, d)) return normalize(lps);
-    // Solve Dᵀ v = w: the columns of (Dᵀ)⁻¹ are cross products of Dᵀ's rows over the determinant;
-    // Dᵀ's rows are D's columns.
-    const Vec3d c0{d[0][0], d[1][0], d[2][0]}, c1{d[0][1], d[1][1], d[2][1]},
-        c2{d[0][2], d[1][2], d[2][2]};
-    const double det = dot(c0, cross(c1, c2));
-    if (!std::isfinite(det) || std::abs(det) < 1e-12) return normalize(lps);
-    const Vec3d r0 = cross(c1, c2), r1 = cross(c2, c0), r2 = cross(c0, c1);
-    const Vec3d v = add(add(scale(r0, lps[0]), scale(r1, lps[1])), scale(r2, lps[2]));
-    return normalize(scale(v, 1 / det));
+    Matrix3 d{};
+    Vector3d v;
+    if (!readDirections(directions, d) || !patientToVolumeAxes(d, lps, v, 1e-12))
+        return normalize(lps);
+    return normalize(v);
 }
 
 ViewCamera anatomicalView(const ViewCamera& c, char key, const nlohmann::json& description) {
-    struct Side {
-        char key;
-        Vec3d eye, up;
-    };
-    // LPS: L +x, P +y, S +z. A looks at the face (the patient's left on the image's right).
-    static const Side kSides[] = {{'A', {0, -1, 0}, {0, 0, 1}}, {'P', {0, 1, 0}, {0, 0, 1}},
-                                  {'L', {1, 0, 0}, {0, 0, 1}},  {'R', {-1, 0, 0}, {0, 0, 1}},
-                                  {'S', {0, 0, 1}, {0, -1, 0}}, {'I', {0, 0, -1}, {0, -1, 0}}};
-    const Side* side = nullptr;
-    for (const Side& s : kSides)
-        if (s.key == key) side = &s;
+    const PatientSide* side = patientSide(key);
     if (!side) return c;
     Vec3d extent{1, 1, 1};
     if (description.contains("extent"))

@@ -39,6 +39,14 @@ std::string Args::str(const std::string& name, const std::string& fallback) cons
     return it == mOptions.end() ? fallback : it->second;
 }
 
+bool Args::onOff(const std::string& name, bool fallback) const {
+    auto it = mOptions.find(name);
+    if (it == mOptions.end()) return fallback;
+    if (it->second != "on" && it->second != "off")
+        throw Error("--" + name + " must be on or off, not '" + it->second + "'");
+    return it->second == "on";
+}
+
 std::optional<std::string> Args::optionalStr(const std::string& name) const {
     auto it = mOptions.find(name);
     if (it == mOptions.end()) return std::nullopt;

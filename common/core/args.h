@@ -28,6 +28,8 @@ public:
     std::string required(const std::string& name) const;
     std::int64_t integer(const std::string& name, std::int64_t fallback) const;
     double number(const std::string& name, double fallback) const;
+    // --name on|off; svr::Error for anything else.
+    bool onOff(const std::string& name, bool fallback) const;
 
     // Throws unless every option given is in `known` (flags included).
     void allowOnly(const std::set<std::string>& known) const;

@@ -36,7 +36,7 @@ bool isMirrored(const VolumeInfo& volume);
 
 // The whole volume seen from `view`, looking at its centre, at `distanceScale` times the
 // distance at which its bounding sphere fills the 30-degree field of view; the transfer
-// function is the preset that suits the volume (defaultPreset).
+// function is the first preset that suits the volume (presets.h fittingPresets).
 View patientView(const VolumeInfo& volume, PatientView view, float distanceScale = 1.f);
 
 } // namespace svr

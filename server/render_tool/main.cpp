@@ -65,10 +65,7 @@ int run(int argc, char** argv) {
         view.blend = *b == "maximum" ? svr::BlendMode::Maximum : svr::BlendMode::Composite;
     }
     if (args.has("tolerance")) view.tolerance = float(args.number("tolerance", 8.0));
-    if (auto p = args.optionalStr("preintegration")) {
-        if (*p != "on" && *p != "off") throw svr::Error("--preintegration must be on or off");
-        view.preintegration = *p == "on";
-    }
+    view.preintegration = args.onOff("preintegration", view.preintegration);
     if (auto size = args.optionalStr("size")) {
         auto wh = svr::parseIntList(*size, 2, "--size");
         if (wh[0] < 1 || wh[1] < 1 || wh[0] > svr::kMaxImageSide || wh[1] > svr::kMaxImageSide)
@@ -81,9 +78,7 @@ int run(int argc, char** argv) {
     if (threads < 0 || threads > 1024) throw svr::Error("--threads must be 0..1024");
     auto renderer = svr::makeRenderer(args.str("backend", "cpu"), unsigned(threads));
     svr::RenderOptions options;
-    const std::string jitter = args.str("linear-jitter", options.linearJitter ? "on" : "off");
-    if (jitter != "on" && jitter != "off") throw svr::Error("--linear-jitter must be on or off");
-    options.linearJitter = jitter == "on";
+    options.linearJitter = args.onOff("linear-jitter", options.linearJitter);
     svr::RenderResult result = renderer->render(*store, view, options);
     if (svr::isMirrored(volume)) svr::flipLeftRight(result.image.rgba.data(), result.image.width, result.image.height);
     svr::writePng(output, result.image.rgba.data(), result.image.width, result.image.height);

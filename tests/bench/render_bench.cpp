@@ -130,9 +130,7 @@ int run(int argc, char** argv) {
     }
     CpuRenderer renderer(unsigned(args.integer("threads", 0)));
     RenderOptions options;
-    const std::string jitter = args.str("linear-jitter", "on");
-    if (jitter != "on" && jitter != "off") throw Error("--linear-jitter must be on or off");
-    options.linearJitter = jitter == "on";
+    options.linearJitter = args.onOff("linear-jitter", options.linearJitter);
     std::printf("# %s, %dx%d, CPU backend, %d %s x %d repeats, median\n", name.c_str(), w, h,
                 int(views.size()), args.has("view") ? "view" : "orbit views", repeats);
     std::printf("%-8s %5s %9s %9s %8s %9s %9s\n", "method", "tau", "ms", "trace_ms", "bricks",

@@ -480,13 +480,8 @@ int run(int argc, char** argv) {
                                    "linear-preintegration"};
     for (const std::string& o : openOptionNames()) known.insert(o);
     args.allowOnly(known);
-    const std::string jitter = args.str("linear-jitter", "on");
-    if (jitter != "on" && jitter != "off") throw Error("--linear-jitter must be on or off");
-    gRunOptions.linearJitter = jitter == "on";
-    const std::string preintegration = args.str("linear-preintegration", "off");
-    if (preintegration != "on" && preintegration != "off")
-        throw Error("--linear-preintegration must be on or off");
-    gPreintegration = preintegration == "on";
+    gRunOptions.linearJitter = args.onOff("linear-jitter", gRunOptions.linearJitter);
+    gPreintegration = args.onOff("linear-preintegration", false);
     if (args.has("scaling")) return runScaling(args);
     if (!args.has("dataset") && !args.has("input"))
         throw Error("give --dataset DIR or --input FILE|phantom:SPEC\n" + std::string(kUsage));
