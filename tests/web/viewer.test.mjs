@@ -175,6 +175,39 @@ describe('svr viewer in headless Chromium', () => {
         });
     });
 
+    test('#preintegration takes edits only under linear, changes the picture of a thin band, and the link keeps it', T, async () => {
+        // A band of opacity 1/62 of the way between the CT phantom's air (the range's minimum)
+        // and its body (992 HU above): crossed at every skin boundary, a plateau nowhere, and
+        // thinner than the values one step passes, so point samples catch it at scattered pixels
+        // and pre-integration at every one.
+        const { valueRange: r } = await server.api('/api/v1/datasets/ct');
+        const c = r.min + 496, w = 16;
+        const tf = { kind: 'scalar', opacities: [r.min, 0, c - w, 0, c, 1, c + w, 0, r.max, 0] };
+        const url = `${server.url}#dataset=ct&method=split&tf=${encodeURIComponent(JSON.stringify(tf))}`;
+        const { context, page } = await h.newPage(browser, url, { server });
+        try {
+            await h.withContext(page, server, async () => {
+                await h.need(page, '#preintegration', '#method');
+                assert.equal(await page.isChecked('#preintegration'), false, 'pre-integration is off when a view opens');
+                assert.equal(await page.isDisabled('#preintegration'), true, 'the checkbox takes edits under split, where pre-integration does not apply');
+                await h.selectAndSettle(page, '#method', 'linear');
+                assert.equal(await page.isDisabled('#preintegration'), false, 'the checkbox is still disabled under linear');
+                const sampled = await h.viewSignature(page);
+                const n = await h.frameCount(page);
+                await page.check('#preintegration');
+                const a = await h.waitForFinal(page, n, { what: 'after checking #preintegration' });
+                assert.equal(a.method, 'linear');
+                const integrated = await h.viewSignature(page);
+                const d = h.difference(sampled, integrated);
+                assert.ok(h.differs(d), `pre-integration did not change the thin band's picture (${h.fmtDiff(d)})`);
+                await page.waitForFunction(() => location.hash.includes('preintegration=1'), null, { timeout: 5000 });
+                await roundTrip(page, 'linear + pre-integration');
+            });
+        } finally {
+            await context.close();
+        }
+    });
+
     for (const [name, volume] of [['oriented', ORIENTED], ['mirrored', MIRRORED]])
     test(`the anatomical view buttons A P L R S I put the ${name} phantom's blobs on the expected sides`, T, async () => {
         const desc = await server.api(`/api/v1/datasets/${name}`);
@@ -220,7 +253,7 @@ describe('svr viewer in headless Chromium', () => {
     // The values the view controls show (null for one the page lacks).
     const controls = (page) => page.evaluate(() => {
         const ids = ['dataset', 'method', 'tf-preset', 'colormap', 'window', 'level', 'tau-interactive', 'tau-still',
-            'adaptive', 'frame-budget', 'quality-interactive', 'quality-still', 'lighting'];
+            'adaptive', 'frame-budget', 'quality-interactive', 'quality-still', 'lighting', 'preintegration'];
         return Object.fromEntries(ids.map((id) => {
             const el = document.getElementById(id);
             return [id, !el ? null : el.type === 'checkbox' ? el.checked : el.value];

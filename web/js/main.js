@@ -1,5 +1,5 @@
 // The viewer: wires the page's parts together. The client owns the view (dataset, camera,
-// transfer function, method, settings); every edit goes to the server as a stream input and into
+// transfer function, method, pre-integration, settings); every edit goes to the server as a stream input and into
 // the URL, and every (re)connection's hello carries the whole of it.
 
 import { Api, ApiError } from "./api.js";
@@ -64,6 +64,7 @@ class Viewer {
     this.camera = null;
     this.method = "split";
     this.blend = "composite";
+    this.preintegration = false; // linear only (docs/PROTOCOL.md); kept while another method shows
     this.lighting = true;
     this.settings = this.readSettingsControls();
     this.pendingView = null; // view fields waiting for the next animation frame
@@ -193,6 +194,8 @@ class Viewer {
     $("method").value = this.method;
     if (BLENDS.includes(state.blend)) this.blend = state.blend;
     $("blend").value = this.blend;
+    if (typeof state.preintegration === "boolean") this.preintegration = state.preintegration;
+    this.showPreintegration();
     if (state.settings && typeof state.settings === "object") this.writeSettingsControls(state.settings);
     if (typeof state.lighting === "boolean") this.lighting = state.lighting;
     $("lighting").checked = this.lighting;
@@ -207,6 +210,7 @@ class Viewer {
       camera: this.camera,
       method: this.method,
       blendMode: this.blend,
+      preintegration: this.preintegration,
       lighting: this.lighting ? this.description.defaultView.lighting : UNLIT,
       ...this.panel.viewFields(),
     };
@@ -225,7 +229,8 @@ class Viewer {
   urlState() {
     return {
       dataset: this.dataset, camera: this.camera, tf: this.panel.getState(), method: this.method,
-      blend: this.blend, settings: this.settings, lighting: this.lighting,
+      blend: this.blend, preintegration: this.preintegration, settings: this.settings,
+      lighting: this.lighting,
     };
   }
 
@@ -290,7 +295,12 @@ class Viewer {
     }
     $("method").onchange = () => {
       this.method = $("method").value;
+      this.showPreintegration();
       this.discreteChange({ method: this.method });
+    };
+    $("preintegration").onchange = () => {
+      this.preintegration = $("preintegration").checked;
+      this.discreteChange({ preintegration: this.preintegration });
     };
     $("blend").onchange = () => {
       this.blend = $("blend").value;
@@ -316,6 +326,13 @@ class Viewer {
       document.body.classList.toggle("panel-hidden", panel.hidden);
       $("panel-toggle").setAttribute("aria-expanded", String(!panel.hidden));
     };
+  }
+
+  // The checkbox shows the view's value, and takes edits only where it applies (linear).
+  showPreintegration() {
+    const box = $("preintegration");
+    box.checked = this.preintegration;
+    box.disabled = this.method !== "linear";
   }
 
   readSettingsControls() {

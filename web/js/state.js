@@ -1,7 +1,7 @@
 // The whole view in the URL's fragment, as Neuroglancer keeps its state: dataset, camera,
-// transfer function, method, blend mode, settings and lighting, so a link reopens the same view. The
+// transfer function, method, blend mode, pre-integration, settings and lighting, so a link reopens the same view. The
 // fragment never reaches the server (no proxy log sees it) and never holds the token.
-//   #dataset=cranium&method=split&blend=maximum&camera={...}&tf={...}&settings={...}&lighting=1
+//   #dataset=cranium&method=linear&blend=maximum&preintegration=1&camera={...}&tf={...}&settings={...}&lighting=1
 
 const JSON_KEYS = ["camera", "tf", "settings"];
 const WRITE_DELAY_MS = 250; // history.replaceState is rate-limited by browsers
@@ -23,8 +23,8 @@ export function readUrlState(hash = location.hash) {
       }
     } else if (key === "dataset" || key === "method" || key === "blend") {
       state[key] = value;
-    } else if (key === "lighting") {
-      state.lighting = value !== "0";
+    } else if (key === "lighting" || key === "preintegration") {
+      state[key] = value !== "0";
     }
   }
   return { state, problems };
@@ -35,6 +35,7 @@ export function encodeUrlState(state) {
   if (state.dataset) params.set("dataset", state.dataset);
   if (state.method) params.set("method", state.method);
   if (state.blend && state.blend !== "composite") params.set("blend", state.blend);
+  if (state.preintegration) params.set("preintegration", "1");
   for (const key of JSON_KEYS) if (state[key] !== undefined) params.set(key, JSON.stringify(state[key]));
   if (state.lighting !== undefined) params.set("lighting", state.lighting ? "1" : "0");
   return "#" + params.toString();
