@@ -341,8 +341,10 @@ private:
             const std::uint64_t budget = mOptions.poolBytes;
             mPools[int(Method::Split)] = std::make_unique<DeviceBrickPool>(
                 voxels * sizeof(SplitVoxel), std::size_t(budget * kSplitShare));
+            // Value slots hold a brick with its one-voxel apron (the store serves nearest and
+            // linear bricks with one); a brick without fits them too.
             mPools[int(Method::Nearest)] = std::make_unique<DeviceBrickPool>(
-                voxels * sizeof(std::uint16_t), std::size_t(budget * (1 - kSplitShare) / 2));
+                apronVoxels * sizeof(std::uint16_t), std::size_t(budget * (1 - kSplitShare) / 2));
             mPools[int(Method::Linear)] = std::make_unique<DeviceBrickPool>(
                 apronVoxels * sizeof(std::uint16_t), std::size_t(budget * (1 - kSplitShare) / 2));
             DeviceBrickPool* raw[kMethodCount] = {mPools[0].get(), mPools[1].get(), mPools[2].get()};

@@ -49,10 +49,9 @@ SVR_HOSTDEV inline float dequantizeSigned(std::uint32_t q, int bits) {
     return float(q) * scale - 1.f;
 }
 
-// Packs a unit normal and an offset into the 32-bit plane word.
-SVR_HOSTDEV inline std::uint32_t encodePlane(Vec3 n, float d) {
+// A unit normal's octahedral coordinates (u, v in [-1, 1]), each quantised to `bits`.
+SVR_HOSTDEV inline void encodeOctahedral(Vec3 n, int bits, std::uint32_t& qu, std::uint32_t& qv) {
     float l1 = fabsf(n.x) + fabsf(n.y) + fabsf(n.z);
-    if (l1 <= 0.f) return 0;
     float u = n.x / l1, v = n.y / l1;
     if (n.z < 0.f) {
         float ou = (1.f - fabsf(v)) * signNotZero(u);
@@ -60,15 +59,13 @@ SVR_HOSTDEV inline std::uint32_t encodePlane(Vec3 n, float d) {
         u = ou;
         v = ov;
     }
-    std::uint32_t qu = quantizeSigned(u, kOctBits);
-    std::uint32_t qv = quantizeSigned(v, kOctBits);
-    std::uint32_t qd = quantizeSigned(d / kSplitOffsetRange, kOffsetBits);
-    return (qu << (kOctBits + kOffsetBits)) | (qv << kOffsetBits) | qd;
+    qu = quantizeSigned(u, bits);
+    qv = quantizeSigned(v, bits);
 }
 
-SVR_HOSTDEV inline Vec3 decodePlaneNormal(std::uint32_t plane) {
-    float u = dequantizeSigned((plane >> (kOctBits + kOffsetBits)) & ((1u << kOctBits) - 1), kOctBits);
-    float v = dequantizeSigned((plane >> kOffsetBits) & ((1u << kOctBits) - 1), kOctBits);
+SVR_HOSTDEV inline Vec3 decodeOctahedral(std::uint32_t qu, std::uint32_t qv, int bits) {
+    float u = dequantizeSigned(qu, bits);
+    float v = dequantizeSigned(qv, bits);
     Vec3 n(u, v, 1.f - fabsf(u) - fabsf(v));
     if (n.z < 0.f) {
         float ox = (1.f - fabsf(n.y)) * signNotZero(n.x);
@@ -77,6 +74,36 @@ SVR_HOSTDEV inline Vec3 decodePlaneNormal(std::uint32_t plane) {
         n.y = oy;
     }
     return normalize(n);
+}
+
+// Packs a unit normal and an offset into the 32-bit plane word.
+SVR_HOSTDEV inline std::uint32_t encodePlane(Vec3 n, float d) {
+    if (!(fabsf(n.x) + fabsf(n.y) + fabsf(n.z) > 0.f)) return 0;
+    std::uint32_t qu, qv;
+    encodeOctahedral(n, kOctBits, qu, qv);
+    std::uint32_t qd = quantizeSigned(d / kSplitOffsetRange, kOffsetBits);
+    return (qu << (kOctBits + kOffsetBits)) | (qv << kOffsetBits) | qd;
+}
+
+SVR_HOSTDEV inline Vec3 decodePlaneNormal(std::uint32_t plane) {
+    return decodeOctahedral((plane >> (kOctBits + kOffsetBits)) & ((1u << kOctBits) - 1),
+                            (plane >> kOffsetBits) & ((1u << kOctBits) - 1), kOctBits);
+}
+
+// A uniform voxel has no plane; its word may carry a shading normal instead (the store's
+// uniform_normals.h), with the whole word for it: 16-bit octahedral u and v, within 0.004
+// degree. 0 means "no normal"; the one normal that would encode as 0, -z, takes the word's
+// other code for -z, all ones.
+SVR_HOSTDEV inline std::uint32_t encodeUniformNormal(Vec3 n) {
+    if (!(fabsf(n.x) + fabsf(n.y) + fabsf(n.z) > 0.f)) return 0;
+    std::uint32_t qu, qv;
+    encodeOctahedral(n, 16, qu, qv);
+    const std::uint32_t word = (qu << 16) | qv;
+    return word == 0u ? 0xffffffffu : word;
+}
+
+SVR_HOSTDEV inline Vec3 decodeUniformNormal(std::uint32_t word) {
+    return decodeOctahedral(word >> 16, word & 0xffffu, 16);
 }
 
 SVR_HOSTDEV inline float decodePlaneOffset(std::uint32_t plane) {

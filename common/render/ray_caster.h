@@ -9,7 +9,8 @@
 //            voxel: the plane cuts the segment at t_plane, the material the ray starts in comes
 //            first (n.d <= 0: F first), both shaded with the plane normal turned to the viewer;
 //            t_plane outside -> one.
-//   nearest  piecewise constant voxels, gradient shading from central differences.
+//   nearest  piecewise constant voxels, gradient shading from central differences (across brick
+//            borders where the brick has an apron, as the store serves it).
 //   linear   trilinear samples at half-voxel steps of the data level (a quarter for the
 //            evaluation's reference), each integrated over its exact share of the segment
 //            (opacity correction), gradient of the trilinear cell; with `jitter` each pixel's
@@ -336,7 +337,7 @@ struct RayCaster {
     SVR_HOSTDEV Vec3 uniformColour(const TfEntry& e, std::uint32_t plane, Vec3 dir) const {
         if (plane == 0u || !(e.sigma > 0.f) || f.blend == BlendMode::Maximum)
             return ambientOnly(e, f.lighting);
-        const Vec3 normal = faceViewer(normalize(decodePlaneNormal(plane) * f.invSpacing), dir);
+        const Vec3 normal = faceViewer(normalize(decodeUniformNormal(plane) * f.invSpacing), dir);
         return shade(e, lightTerms(normal, dir, f.lighting));
     }
 

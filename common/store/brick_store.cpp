@@ -126,11 +126,11 @@ struct BrickStore::Impl {
     }
 
     // Linear level 0: nearest level 0 and the neighbours' apron voxels, each nearest brick read
-    // (and checked against its node) through brick(), so neighbouring linear bricks share them
-    // in the cache.
+    // (and checked against its node) through storedNearest(), so neighbouring linear bricks
+    // share them in the cache.
     BrickPtr loadLinearLevelZero(const BrickKey& key, const NodeInfo& expected) {
         Brick brick = linearFromNearest(metadata.geometry, key,
-                                        [this](const BrickKey& k) { return this->brick(k); });
+                                        [this](const BrickKey& k) { return storedNearest(k); });
         if (brick.uniform != expected.uniform() || brick.minValue != expected.minValue ||
             brick.maxValue != expected.maxValue)
             failBrick(key, "brick disagrees with the node index (damaged database)");
@@ -145,22 +145,48 @@ struct BrickStore::Impl {
     void addShadingNormals(Brick& split) {
         BrickKey own = split.key;
         own.method = Method::Nearest;
-        auto nearestAt = [this](const BrickKey& k) -> BrickPtr {
-            if (!node(k).exists()) return nullptr;
-            try {
-                return this->brick(k);
-            } catch (const QueueWaitError&) {
-                throw;
-            } catch (const StoreError&) {
-                return nullptr;
-            }
-        };
+        auto nearestAt = [this](const BrickKey& k) { return neighbourNearest(k); };
         if (!nearestAt(own)) return;
         addUniformNormals(split, nearestWithApron(metadata.geometry, own, nearestAt));
     }
 
-    BrickPtr load(const BrickKey& key, const NodeInfo& expected) {
+    // A nearest brick as stored, to lend its voxels to a neighbour's apron or normals: null
+    // when absent or damaged (it lends nothing); a read that only waited too long in the queue
+    // is rethrown, so that no brick built without it is cached for good.
+    BrickPtr neighbourNearest(const BrickKey& k) {
+        if (!node(k).exists()) return nullptr;
+        try {
+            return storedNearest(k);
+        } catch (const QueueWaitError&) {
+            throw;
+        } catch (const StoreError&) {
+            return nullptr;
+        }
+    }
+
+    // A nearest brick as drawn (StoreOptions::nearestApron): the stored brick, whose damage
+    // fails it, with the one-voxel apron its neighbours lend (their damage does not).
+    BrickPtr loadNearestWithApron(const BrickKey& key) {
+        BrickPtr own = storedNearest(key);
+        if (own->uniform || node(key).uniform()) { // drawn as the constant it is: no apron read
+            Brick b;
+            b.key = key;
+            b.edge = own->edge;
+            b.apron = 1; // as every nearest brick of this store, so that a frame's agree
+            b.uniform = true;
+            b.uniformValue = b.minValue = b.maxValue = own->uniform ? own->uniformValue : node(key).minValue;
+            return std::make_shared<const Brick>(std::move(b));
+        }
+        return std::make_shared<const Brick>(
+            nearestWithApron(metadata.geometry, key, [&](const BrickKey& k) {
+                return k == key ? own : neighbourNearest(k);
+            }));
+    }
+
+    BrickPtr load(const BrickKey& key, const NodeInfo& expected, bool asStored) {
         if (key.method == Method::Linear && key.level == 0) return loadLinearLevelZero(key, expected);
+        if (key.method == Method::Nearest && options.nearestApron && !asStored)
+            return loadNearestWithApron(key);
         BrickKey readKey = key;
         if (!storedLevel(key.method, key.level)) readKey.method = Method::Nearest;
         std::optional<Bytes> record = readRecord(brickDbKey(readKey), "brick " + brickName(key));
@@ -186,7 +212,14 @@ struct BrickStore::Impl {
         return std::make_shared<const Brick>(std::move(brick));
     }
 
-    BrickPtr brick(const BrickKey& key) {
+    BrickPtr brick(const BrickKey& key) { return fetch(key, false); }
+
+    // A nearest brick as stored, for what is made from it (aprons, normals). With nearest
+    // served with an apron, it is cached under method code 3, which no BrickKey has, so that
+    // the two forms of one brick never meet in the cache.
+    BrickPtr storedNearest(const BrickKey& key) { return fetch(key, true); }
+
+    BrickPtr fetch(const BrickKey& key, bool asStored) {
         if (unsigned(key.method) >= unsigned(kMethodCount)) fail("brick with an unknown method");
         if (!metadata.geometry.contains(key.level, key.x, key.y, key.z))
             failBrick(key, "outside the dataset's geometry");
@@ -194,7 +227,8 @@ struct BrickStore::Impl {
         if (!expected.exists()) failBrick(key, "not in the dataset (the node index has no such brick)");
         if (reader->failed())
             fail("too many reads did not finish in time; the dataset is closed (open it again)");
-        const std::uint64_t packed = key.pack();
+        const bool ownCode = asStored && key.method == Method::Nearest && options.nearestApron;
+        const std::uint64_t packed = ownCode ? key.pack() | (3ull << 62) : key.pack();
         std::promise<BrickPtr> promise;
         {
             std::unique_lock<std::mutex> lock(mutex);
@@ -216,7 +250,7 @@ struct BrickStore::Impl {
         }
         BrickPtr result;
         try {
-            result = load(key, expected);
+            result = load(key, expected, asStored);
         } catch (const QueueWaitError&) {
             std::lock_guard<std::mutex> lock(mutex);
             loading.erase(packed);

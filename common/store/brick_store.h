@@ -91,6 +91,10 @@ struct StoreOptions {
     // read from nearest's bricks of the same level. Off: split bricks exactly as stored, for
     // checks of the database itself (verify, the storage layer's tests).
     bool shadingNormals = true;
+    // Serve nearest bricks with a one-voxel apron taken from their neighbours on the same level
+    // (store/linear_apron.h), so that nearest's central differences cross brick borders as
+    // split's uniform normals and linear's samples do. Off: nearest bricks as stored (apron 0).
+    bool nearestApron = true;
     // Fault injection for tests: called on the reader thread before each database read.
     std::function<void(std::uint64_t packedKey)> beforeRead;
 };

@@ -38,7 +38,7 @@ VerifyReport verifyDataset(const std::string& dir, unsigned threads,
     try {
         StoreOptions options;
         options.cacheBytes = 0; // every brick is read from the file, none kept
-        options.shadingNormals = false; // each brick as stored, neighbours not read
+        options.shadingNormals = options.nearestApron = false; // each brick as stored, neighbours not read
         store = BrickStore::open(dir, options);
     } catch (const std::exception& e) {
         report.metadataProblem = e.what();

@@ -23,8 +23,7 @@ void addUniformNormals(Brick& split, const Brick& values) {
                 const std::uint16_t* p = c + i;
                 Vec3 g(float(p[1]) - float(p[-1]), float(p[sy]) - float(p[-sy]),
                        float(p[sz]) - float(p[-sz]));
-                const float l = length(g);
-                voxel.plane = l > 0.f ? encodePlane(g / l, 0.f) : 0u;
+                voxel.plane = encodeUniformNormal(g); // octahedral: no normalising first
             }
         }
 }

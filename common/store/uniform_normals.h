@@ -4,9 +4,9 @@
 // voxel the gradient of its level instead: central differences of nearest's values on the same
 // level, the one-voxel apron taken from the neighbouring bricks (nearestWithApron), so the
 // differences are right across brick borders. The normal goes into the plane word, which a
-// uniform voxel leaves unused (it is 0 on disk): octahedral, as split planes are, with the
-// offset bits at their middle so that an encoded normal is never 0. Plane 0 still means "no
-// normal" (the gradient vanished), drawn with ambient light as before. Split voxels keep their
+// uniform voxel leaves unused (it is 0 on disk), octahedral with 16 bits a coordinate
+// (encodeUniformNormal, split_voxel.h), never 0. Plane 0 still means "no normal" (the gradient
+// vanished), drawn with ambient light as before. Split voxels keep their
 // plane's normal. No byte is added on disk or in memory; the cost is reading the neighbouring
 // nearest bricks when a split brick is loaded.
 #pragma once

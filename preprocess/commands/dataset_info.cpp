@@ -52,7 +52,7 @@ nlohmann::json accuracyJson(BrickStore& store, const std::string& sourcePath, co
 
 int datasetInfo(const std::string& dir, const Args& args) {
     StoreOptions options;
-    options.shadingNormals = false; // the data as stored: no neighbours read for the normals
+    options.shadingNormals = options.nearestApron = false; // the data as stored: no neighbours read
     auto store = BrickStore::open(dir, options);
     const DatasetMetadata& meta = store->metadata();
     nlohmann::json j = meta.toJson();

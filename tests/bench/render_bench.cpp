@@ -3,18 +3,22 @@
 // volume (air, soft tissue, a bone shell, noise), or opens a dataset given as the argument.
 // With --view the one view of that file (its size unless --width/--height) replaces the orbit;
 // --cases picks the method:tau pairs (default every method at every tau); --no-uniform-normals
-// (a dataset only) serves split bricks as stored, unlit uniform voxels; --linear-jitter off
-// samples linear at the middles of its steps.
+// (a dataset only) serves split bricks as stored, unlit uniform voxels; --no-nearest-apron
+// (a dataset only) serves nearest bricks as stored, without the neighbours' apron (their
+// gradients clamped at brick borders); --linear-jitter off samples linear at the middles of its
+// steps. first_ms is each view's first frame, from a store opened for it (its cache empty, the
+// files in the OS page cache): the cost of fetching and decoding the view's bricks.
 //
 //   render_bench [DATASET_DIR] [--size N] [--repeats R] [--threads T] [--width W] [--height H]
 //                [--view VIEW.json] [--cases split:1,linear:1,...] [--no-uniform-normals]
-//                [--linear-jitter on|off]
+//                [--no-nearest-apron] [--linear-jitter on|off]
 #include <algorithm>
 #include <chrono>
 #include <cmath>
 #include <cstdio>
 #include <cstdlib>
 #include <fstream>
+#include <functional>
 #include <iostream>
 #include <memory>
 #include <sstream>
@@ -71,20 +75,24 @@ View orbit(const VolumeInfo& info, int index, int count, int w, int h) {
 }
 
 int run(int argc, char** argv) {
-    Args args(argc, argv, {"no-uniform-normals"});
+    Args args(argc, argv, {"no-uniform-normals", "no-nearest-apron"});
     args.allowOnly({"size", "repeats", "threads", "width", "height", "view", "cases",
-                    "no-uniform-normals", "linear-jitter"});
+                    "no-uniform-normals", "no-nearest-apron", "linear-jitter"});
     int n = int(args.integer("size", 256));
     int repeats = int(args.integer("repeats", 3));
     int w = int(args.integer("width", 800)), h = int(args.integer("height", 600));
     std::shared_ptr<BrickProvider> provider;
+    std::function<std::shared_ptr<BrickProvider>()> reopen; // a fresh store: an empty cache
     std::string name;
     if (!args.positionals().empty()) {
 #if defined(SVR_BENCH_WITH_STORE)
         StoreOptions options;
         options.shadingNormals = !args.flag("no-uniform-normals"); // the before of that change
-        provider = BrickStore::open(args.positionals()[0], options);
-        name = args.positionals()[0];
+        options.nearestApron = !args.flag("no-nearest-apron");     // likewise
+        const std::string dir = args.positionals()[0];
+        reopen = [dir, options] { return std::shared_ptr<BrickProvider>(BrickStore::open(dir, options)); };
+        provider = reopen();
+        name = dir;
 #else
         throw Error("this build has no store: run without a dataset");
 #endif
@@ -133,15 +141,17 @@ int run(int argc, char** argv) {
     options.linearJitter = args.onOff("linear-jitter", options.linearJitter);
     std::printf("# %s, %dx%d, CPU backend, %d %s x %d repeats, median\n", name.c_str(), w, h,
                 int(views.size()), args.has("view") ? "view" : "orbit views", repeats);
-    std::printf("%-8s %5s %9s %9s %8s %9s %9s\n", "method", "tau", "ms", "trace_ms", "bricks",
-                "cut_nodes", "cut_MB");
+    std::printf("%-8s %5s %9s %9s %8s %9s %9s %9s\n", "method", "tau", "ms", "trace_ms", "bricks",
+                "cut_nodes", "cut_MB", reopen ? "first_ms" : "");
     for (auto [m, tau] : cases) {
-        std::vector<double> times, traces;
+        std::vector<double> times, traces, firsts;
         double bricks = 0, nodes = 0, bytes = 0;
         for (View v : views) {
             v.method = m;
             v.tolerance = tau;
-            renderer.render(*provider, v, options); // warm-up: bricks fetched, caches warm
+            if (reopen) provider = reopen();
+            // warm-up: bricks fetched, caches warm
+            firsts.push_back(renderer.render(*provider, v, options).stats.timeMs);
             for (int r = 0; r < repeats; ++r) {
                 RenderResult res = renderer.render(*provider, v, options);
                 times.push_back(res.stats.timeMs);
@@ -152,8 +162,10 @@ int run(int argc, char** argv) {
             }
         }
         double k = double(times.size());
-        std::printf("%-8s %5g %9.1f %9.1f %8.0f %9.0f %9.2f\n", toString(m), double(tau),
+        std::printf("%-8s %5g %9.1f %9.1f %8.0f %9.0f %9.2f", toString(m), double(tau),
                     median(times), median(traces), bricks / k, nodes / k, bytes / k / 1e6);
+        if (reopen) std::printf(" %9.1f", median(firsts));
+        std::printf("\n");
         std::fflush(stdout);
     }
     return 0;

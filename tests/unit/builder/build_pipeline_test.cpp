@@ -86,7 +86,7 @@ Reference buildReference(const VolumeInfo& info, const test::FunctionSource::Fun
 
 void expectDatasetMatches(const std::string& dir, const Reference& ref, bool label) {
     StoreOptions asWritten;
-    asWritten.shadingNormals = false; // the builder's bricks, not the normals the store adds
+    asWritten.shadingNormals = asWritten.nearestApron = false; // the builder's bricks, not what the store adds from neighbours
     auto store = BrickStore::open(dir, asWritten);
     const LevelGeometry& g = store->geometry();
     int compared = 0;
@@ -181,7 +181,7 @@ TEST(BuildPipeline, LabelsAreNeverAveragedInSplitOrNearest) {
     Reference ref = buildReference(info, labels, makeLevelGeometry(info.dims, 8), fit);
     expectDatasetMatches(dir, ref, true);
     StoreOptions asWritten;
-    asWritten.shadingNormals = false; // the builder's bricks, not the normals the store adds
+    asWritten.shadingNormals = asWritten.nearestApron = false; // the builder's bricks, not what the store adds from neighbours
     auto store = BrickStore::open(dir, asWritten);
     for (int level = 1; level < store->geometry().levelCount; ++level) {
         BrickPtr b = store->brick({Method::Split, std::uint8_t(level), 0, 0, 0});

@@ -152,7 +152,7 @@ TEST(Accumulation, UniformVoxelIsShadedWithItsGradientNormalAndAmbientWithout) {
             // A corner voxel of each brick, off the rays' rows, differs: the bricks keep their
             // payloads (a brick of one value is drawn as a whole, unlit).
             out = makeUniformVoxel(i % 4 == 0 && j == 0 && k == 0 ? 50 : 200);
-            if (withNormal) out.plane = encodePlane(tilted, 0.f);
+            if (withNormal) out.plane = encodeUniformNormal(tilted);
             return true;
         };
         MemoryProvider p(mv);
@@ -169,8 +169,8 @@ TEST(Accumulation, UniformVoxelIsShadedWithItsGradientNormalAndAmbientWithout) {
                 for (int px = 0; px < 4; ++px) expectPixel(r, px, Rgba{0.f, 0.f, a, a}, 2e-5f);
                 continue;
             }
-            const float nl = dot(decodePlaneNormal(encodePlane(tilted, 0.f)), Vec3(1, 0, 0));
-            EXPECT_NEAR(nl, 0.5f, 2e-3f);
+            const float nl = dot(decodeUniformNormal(encodeUniformNormal(tilted)), Vec3(1, 0, 0));
+            EXPECT_NEAR(nl, 0.5f, 1e-4f);
             const float k = withNormal ? l.ambient + l.diffuse * nl : l.ambient;
             const float spec = withNormal ? l.specular * std::pow(nl, l.shininess) : 0.f;
             Material blue{Vec3(spec, spec, k + spec), sigF};

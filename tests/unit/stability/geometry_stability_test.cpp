@@ -130,5 +130,34 @@ TEST(Stability, AnisotropicSpacingKeepsShapes) {
         }
 }
 
+// Brick borders must not show in the lighting: at level 0 a lit, smooth ball looks the same
+// whatever the brick edge, for nearest (its central differences reach into the neighbours
+// through the apron the store serves) and split (its uniform voxels' normals likewise). With
+// one-sided differences at the borders of the 8-voxel bricks their normals turn, and the
+// pictures differ there by tenths.
+TEST(Stability, LightingAtLevelZeroDoesNotDependOnTheBrickEdge) {
+    auto ball = [](std::int64_t i, std::int64_t j, std::int64_t k) {
+        const double x = double(i) - 19.3, y = double(j) - 17.6, z = double(k) - 18.1;
+        return std::uint16_t(std::clamp(250.0 - 12.0 * std::sqrt(x * x + y * y + z * z), 0.0, 250.0));
+    };
+    const VolumeInfo info = info8(40, 36, 38, {1.0, 1.2, 0.9});
+    auto small = buildFunction(info, ball, 8), large = buildFunction(info, ball, 16);
+    View v = perspectiveView(Vec3(-25, -30, 60), Vec3(20, 21, 17), Vec3(0, 0, 1), 40.f, 64, 56);
+    v.transferFunction.opacities = {OpacityPoint{0, 0.f}, OpacityPoint{110, 0.f}, OpacityPoint{130, 0.9f},
+                                    OpacityPoint{255, 0.9f}};
+    v.transferFunction.colors = {ColorPoint{0, 1, 1, 1}, ColorPoint{255, 1, 1, 1}};
+    auto rendererOwner = makeTestRenderer();
+    for (Method m : {Method::Split, Method::Nearest}) {
+        const RenderResult a = renderF(*rendererOwner, *small->store, v, m, 0.f);
+        const RenderResult b = renderF(*rendererOwner, *large->store, v, m, 0.f);
+        ASSERT_TRUE(sane(a) && sane(b));
+        ASSERT_GT(coverage(a), 200) << toString(m) << ": the view must see the ball";
+        float worst = 0.f;
+        for (std::size_t i = 0; i < a.image.rgbaF.size(); ++i)
+            worst = std::max(worst, std::fabs(a.image.rgbaF[i] - b.image.rgbaF[i]));
+        EXPECT_LE(worst, 1e-3f) << toString(m) << ": bricks of 8 against bricks of 16";
+    }
+}
+
 } // namespace
 } // namespace svr::stability

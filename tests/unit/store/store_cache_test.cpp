@@ -29,7 +29,7 @@ TEST(StoreCache, BoundedLruWithCounts) {
     ASSERT_GE(keys.size(), 10u);
     const std::uint64_t one = sizeof(Brick) + 8 * 8 * 8 * 2; // a decoded nearest brick
     StoreOptions options;
-    options.shadingNormals = false; // the storage layer alone: no neighbour reads
+    options.shadingNormals = options.nearestApron = false; // the storage layer alone: no neighbour reads
     options.cacheBytes = 3 * one;
     auto store = BrickStore::open(t.dir, options);
     StoreStats s0 = store->stats();
@@ -61,7 +61,7 @@ TEST(StoreCache, DisabledCacheReadsEveryTime) {
     ScratchDir scratch;
     TestDataset t = writeDataset(scratch / "ds", {20, 12, 9}, 8, 8, 22);
     StoreOptions options;
-    options.shadingNormals = false; // the storage layer alone: no neighbour reads
+    options.shadingNormals = options.nearestApron = false; // the storage layer alone: no neighbour reads
     options.cacheBytes = 0;
     auto store = BrickStore::open(t.dir, options);
     BrickKey k = t.bricks.begin()->second.key;
@@ -77,7 +77,7 @@ TEST(StoreCache, ConcurrentRequestsForOneKeyReadOnce) {
     BrickKey key = nonUniformKeys(t, Method::Linear).front();
     std::atomic<int> reads{0};
     StoreOptions options;
-    options.shadingNormals = false; // the storage layer alone: no neighbour reads
+    options.shadingNormals = options.nearestApron = false; // the storage layer alone: no neighbour reads
     options.beforeRead = [&](std::uint64_t packed) {
         if (packed == key.pack()) {
             ++reads;
@@ -104,7 +104,7 @@ TEST(StoreCache, EightThreadsReadRandomBricks) {
     std::vector<const Brick*> all;
     for (const auto& [packed, b] : t.bricks) all.push_back(&b);
     StoreOptions options;
-    options.shadingNormals = false; // the storage layer alone: no neighbour reads
+    options.shadingNormals = options.nearestApron = false; // the storage layer alone: no neighbour reads
     options.cacheBytes = 40 * 1024; // a few bricks: evictions and misses all the time
     auto store = BrickStore::open(t.dir, options);
     const StoreStats s0 = store->stats();
@@ -160,7 +160,7 @@ TEST(StoreCache, SharedCacheEvictsAcrossStoresLru) {
     const std::uint64_t one = sizeof(Brick) + 8 * 8 * 8 * 2; // a decoded nearest brick
     auto cache = std::make_shared<BrickCache>(3 * one);
     StoreOptions options;
-    options.shadingNormals = false; // the storage layer alone: no neighbour reads
+    options.shadingNormals = options.nearestApron = false; // the storage layer alone: no neighbour reads
     options.cache = cache;
     options.cacheBytes = 0; // ignored when a cache is given
     auto a = BrickStore::open(ta.dir, options);
@@ -215,7 +215,7 @@ TEST(StoreCache, EightThreadsOnTwoStoresSharingACache) {
     TestDataset tb = writeDataset(scratch / "b", {33, 40, 20}, 8, 8, 28);
     auto cache = std::make_shared<BrickCache>(60 * 1024);
     StoreOptions options;
-    options.shadingNormals = false; // the storage layer alone: no neighbour reads
+    options.shadingNormals = options.nearestApron = false; // the storage layer alone: no neighbour reads
     options.cache = cache;
     std::shared_ptr<BrickStore> stores[2] = {BrickStore::open(ta.dir, options),
                                             BrickStore::open(tb.dir, options)};

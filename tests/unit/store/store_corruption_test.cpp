@@ -44,7 +44,7 @@ void writeFile(const fs::path& p, const std::vector<char>& bytes) {
 Outcome readAll(const std::string& dir, const TestDataset& t, StoreOptions options = {}) {
     Outcome o;
     options.cacheBytes = 0;
-    options.shadingNormals = false; // damage to each brick alone, as stored
+    options.shadingNormals = options.nearestApron = false; // damage to each brick alone, as stored
     options.readerThreads = 1;
     options.dbCacheBytes = 1 << 20;
     std::shared_ptr<BrickStore> store;

@@ -1,6 +1,7 @@
 // A dataset written with DatasetWriter reads back brick for brick, with its node index, its
 // metadata, and split and linear level 0 served from nearest level 0; split bricks come with
-// the gradient normals of their uniform voxels (store/uniform_normals.h).
+// the gradient normals of their uniform voxels (store/uniform_normals.h), nearest bricks with
+// their neighbours' one-voxel apron.
 #include <gtest/gtest.h>
 
 #include "store/store_format.h"
@@ -16,7 +17,7 @@ void expectDatasetReadsBack(const TestDataset& t) {
     for (const auto& [packed, original] : t.bricks) {
         BrickPtr b = store->brick(original.key);
         ASSERT_TRUE(sameBrick(served(t, original), *b)) << store::brickName(original.key);
-        EXPECT_EQ(b->apron, original.key.method == Method::Linear ? 1 : 0);
+        EXPECT_EQ(b->apron, original.key.method == Method::Split ? 0 : 1);
         NodeInfo want = expectedNode(original), got = store->node(original.key);
         EXPECT_EQ(got.flags, want.flags) << store::brickName(original.key);
         EXPECT_EQ(got.minValue, want.minValue);
@@ -208,7 +209,7 @@ TEST(StoreRoundTrip, UniformSplitVoxelsCarryTheRampsGradientAcrossBrickBorders) 
                     ASSERT_TRUE(v.uniform());
                     ASSERT_NE(v.plane, 0u) << gx << "," << y << "," << z;
                     // Within the octahedral encoding's 0.15 degree, on brick faces (x 7, 8) too.
-                    EXPECT_GT(dot(decodePlaneNormal(v.plane), want), 0.99999f) << gx << "," << y << "," << z;
+                    EXPECT_GT(dot(decodeUniformNormal(v.plane), want), 0.99999f) << gx << "," << y << "," << z;
                     ++checked;
                 }
     }

@@ -239,19 +239,50 @@ Brick withUniformNormals(const TestDataset& t, const Brick& split) {
                 const std::int64_t z = std::int64_t(out.key.z) * e + k;
                 Vec3 g(at(x + 1, y, z) - at(x - 1, y, z), at(x, y + 1, z) - at(x, y - 1, z),
                        at(x, y, z + 1) - at(x, y, z - 1));
-                const float l = std::sqrt(g.x * g.x + g.y * g.y + g.z * g.z);
-                v.plane = l > 0.f ? encodePlane(Vec3(g.x / l, g.y / l, g.z / l), 0.f) : 0u;
+                v.plane = encodeUniformNormal(g);
             }
     return out;
 }
 
+Brick withNearestApron(const TestDataset& t, const Brick& nearest) {
+    Brick out = nearest;
+    out.apron = 1;
+    const NodeInfo node = expectedNode(nearest);
+    if (node.uniform()) { // drawn as its constant: the apron only named
+        out.uniform = true;
+        out.uniformValue = node.minValue;
+        out.values.clear();
+        return out;
+    }
+    const int e = out.edge, s = out.stride(), level = out.key.level;
+    const auto& dims = t.metadata.geometry.voxels[std::size_t(level)];
+    auto clamp = [](std::int64_t v, std::int64_t n) { return v < 0 ? 0 : (v >= n ? n - 1 : v); };
+    out.values.assign(out.voxelCount(), 0);
+    for (int k = -1; k <= e; ++k)
+        for (int j = -1; j <= e; ++j)
+            for (int i = -1; i <= e; ++i) {
+                const std::int64_t x = std::int64_t(out.key.x) * e + i;
+                const std::int64_t y = std::int64_t(out.key.y) * e + j;
+                const std::int64_t z = std::int64_t(out.key.z) * e + k;
+                // the level's voxel there, clamped to the volume (past its end, the last one)
+                out.values[std::size_t(((k + 1) * s + (j + 1)) * s + (i + 1))] =
+                    levelVoxel(t, level, clamp(x, dims[0]), clamp(y, dims[1]), clamp(z, dims[2]));
+            }
+    const auto [lo, hi] = std::minmax_element(out.values.begin(), out.values.end());
+    out.minValue = *lo;
+    out.maxValue = *hi;
+    return out;
+}
+
 Brick served(const TestDataset& t, const Brick& written) {
-    return written.key.method == Method::Split ? withUniformNormals(t, written) : written;
+    if (written.key.method == Method::Split) return withUniformNormals(t, written);
+    if (written.key.method == Method::Nearest) return withNearestApron(t, written);
+    return written;
 }
 
 std::shared_ptr<BrickStore> openAsStored(const std::string& dir) {
     StoreOptions options;
-    options.shadingNormals = false;
+    options.shadingNormals = options.nearestApron = false;
     return BrickStore::open(dir, options);
 }
 

@@ -58,10 +58,15 @@ std::uint16_t levelVoxel(const TestDataset& t, int level, std::int64_t x, std::i
 // of the central differences of nearest's values on its level (store/uniform_normals.h),
 // computed here voxel by voxel from the written bricks, 0 where they vanish.
 Brick withUniformNormals(const TestDataset& t, const Brick& split);
-// A written brick as the store serves it (withUniformNormals for split, else itself).
+// A nearest brick as the store serves it: its voxels and a one-voxel apron of its level's
+// voxels around it (clamped to the volume), computed here from the written bricks.
+Brick withNearestApron(const TestDataset& t, const Brick& nearest);
+// A written brick as the store serves it (withUniformNormals for split, withNearestApron for
+// nearest, else itself).
 Brick served(const TestDataset& t, const Brick& written);
 
-// Opens a dataset serving its bricks exactly as stored (StoreOptions::shadingNormals off), for
+// Opens a dataset serving its bricks exactly as stored (StoreOptions::shadingNormals and
+// nearestApron off), for
 // tests of the storage layer alone.
 std::shared_ptr<BrickStore> openAsStored(const std::string& dir);
 

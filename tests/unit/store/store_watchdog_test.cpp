@@ -50,7 +50,7 @@ TEST(StoreWatchdog, QueuedSlowReadsDoNotTimeOut) {
     TestDataset t = writeDataset(scratch / "ds", {40, 33, 20}, 8, 16, 61);
     std::vector<BrickKey> keys = storedKeys(t);
     StoreOptions options;
-    options.shadingNormals = false; // the storage layer alone: no neighbour reads
+    options.shadingNormals = options.nearestApron = false; // the storage layer alone: no neighbour reads
     options.readerThreads = 1;
     options.readTimeoutMs = 150; // each read takes 30 ms; 8 callers queue up to 210 ms
     options.cacheBytes = 0;      // every call reads
@@ -92,7 +92,7 @@ TEST(StoreWatchdog, HangingReadFailsOnlyItsBrick) {
     auto gate = std::make_shared<Gate>();
     auto hungReads = std::make_shared<std::atomic<int>>(0);
     StoreOptions options;
-    options.shadingNormals = false; // the storage layer alone: no neighbour reads
+    options.shadingNormals = options.nearestApron = false; // the storage layer alone: no neighbour reads
     options.readerThreads = 1; // the others can only be read if the stuck thread is replaced
     options.readTimeoutMs = 200;
     options.beforeRead = [gate, hungReads, packed = hung.pack()](std::uint64_t key) {
@@ -131,7 +131,7 @@ TEST(StoreWatchdog, TooManyAbandonedThreadsFailTheStore) {
     ASSERT_GE(keys.size(), 4u);
     auto gate = std::make_shared<Gate>();
     StoreOptions options;
-    options.shadingNormals = false; // the storage layer alone: no neighbour reads
+    options.shadingNormals = options.nearestApron = false; // the storage layer alone: no neighbour reads
     options.readerThreads = 1; // kAbandonedPerThread (2) abandoned threads fail it
     options.readTimeoutMs = 100;
     const std::uint64_t a = keys[0].pack(), b = keys[1].pack();
@@ -161,7 +161,7 @@ TEST(StoreWatchdog, QueueWaitFailsTheReadNotTheStore) {
     std::vector<BrickKey> keys = storedKeys(t);
     auto gate = std::make_shared<Gate>();
     StoreOptions options;
-    options.shadingNormals = false; // the storage layer alone: no neighbour reads
+    options.shadingNormals = options.nearestApron = false; // the storage layer alone: no neighbour reads
     options.readerThreads = 1;
     options.readTimeoutMs = 20000; // the held read never times out here
     options.queueTimeoutMs = 100;
