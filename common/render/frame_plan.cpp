@@ -27,6 +27,9 @@ FramePlan planFrame(const BrickProvider& provider, const View& view, const Rende
     plan.linearStep = 0.5f * options.linearStepScale;
     plan.jitter = options.linearJitter;
     plan.preintegrate = view.preintegration;
+    if (!(options.splitEdgeWidth >= 0.f && options.splitEdgeWidth <= 4.f))
+        throw Error("splitEdgeWidth must be in [0, 4] level-0 voxels");
+    plan.splitEdgeWidth = volume.kind == VolumeKind::Scalar ? options.splitEdgeWidth : 0.f;
     return plan;
 }
 
@@ -45,6 +48,7 @@ RenderFrame frameTemplate(const FramePlan& plan, const View& view, int brickEdge
     frame.linearStep = plan.linearStep;
     frame.jitter = plan.jitter;
     frame.preintegrate = plan.preintegrate && plan.tf.view().integral != nullptr;
+    frame.splitEdgeHalf = plan.tf.view().integral != nullptr ? 0.5f * plan.splitEdgeWidth : 0.f;
     return frame;
 }
 

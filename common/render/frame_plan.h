@@ -20,6 +20,7 @@ struct FramePlan {
     float linearStep = 0.5f; // data voxels between linear samples (options.linearStepScale / 2)
     bool jitter = true;      // options.linearJitter
     bool preintegrate = false; // view.preintegration
+    float splitEdgeWidth = 0.f; // options.splitEdgeWidth, 0 for label volumes
 };
 
 // `range` is the dataset's stored value range (storedValueRange, cached per dataset).

@@ -8,7 +8,8 @@
 //            plane word carries (store/uniform_normals.h), ambient only without one; split
 //            voxel: the plane cuts the segment at t_plane, the material the ray starts in comes
 //            first (n.d <= 0: F first), both shaded with the plane normal turned to the viewer;
-//            t_plane outside -> one.
+//            t_plane outside -> one; with an edge band (splitEdgeHalf) a third segment around
+//            t_plane at the value half way through the band (docs/ARCHITECTURE.md, "Split edges").
 //   nearest  piecewise constant voxels, gradient shading from central differences (across brick
 //            borders where the brick has an apron, as the store serves it).
 //   linear   trilinear samples at half-voxel steps of the data level (a quarter for the
@@ -78,6 +79,9 @@ struct RenderFrame {
     // Linear: each sample's transfer function averaged over the values its step passes
     // (TransferFunctionView::average, from tf.integral) instead of read at the sample.
     bool preintegrate = false;
+    // Split: half the width of a split plane's edge band, level-0 voxels (RenderOptions::
+    // splitEdgeWidth); 0: a sharp step.
+    float splitEdgeHalf = 0.f;
     std::uint8_t* rgba8 = nullptr; // width * height * 4, may be null
     float* rgbaF = nullptr;        // width * height * 4, may be null
 };
@@ -358,9 +362,9 @@ struct RayCaster {
         float nd = dot(nv, ray.d) * inv;                       // per mm
         float side0 = dot(nv, ray.at(ta) - centre) * inv - offset; // > 0: on the F side
         Vec3 cf, cb; // unlit for the maximum, which draws no light
+        LightTerms light{};
         if (f.blend == BlendMode::Composite) {
-            const LightTerms light = lightTerms(faceViewer(normalize(nv * f.invSpacing), dir),
-                                                dir, f.lighting);
+            light = lightTerms(faceViewer(normalize(nv * f.invSpacing), dir), dir, f.lighting);
             cf = shade(ef, light);
             cb = shade(eb, light);
         }
@@ -378,6 +382,24 @@ struct RayCaster {
         Vec3 c1 = frontFirst ? cf : cb, c2 = frontFirst ? cb : cf;
         float s1 = frontFirst ? ef.sigma : eb.sigma, s2 = frontFirst ? eb.sigma : ef.sigma;
         float v1 = frontFirst ? vf : vb, v2 = frontFirst ? vb : vf;
+        if (f.splitEdgeHalf > 0.f && f.blend == BlendMode::Composite) {
+            // The edge band: [tPlane - h, tPlane + h] along the ray, the value linear from v1 to
+            // v2 across it; the part inside this voxel is one segment with the transfer function
+            // at its middle value (the average over the values it passes measured the same and
+            // cost a fifth of the frame). A voxel whose two sides are transparent was left above,
+            // even where a value between them is not.
+            const float h = f.splitEdgeHalf * inv / fabsf(nd);
+            const float r0 = maxf(ta, tPlane - h), r1 = minf(tb, tPlane + h);
+            if (r1 > r0) {
+                const float k = (v2 - v1) / (2.f * h);
+                const float wa = v1 + k * (r0 - (tPlane - h)), wb = v1 + k * (r1 - (tPlane - h));
+                const TfEntry e = f.tf.lookup(0.5f * (wa + wb));
+                if (r0 > ta) put(acc, c1, s1, r0 - ta, v1);
+                put(acc, shade(e, light), e.sigma, r1 - r0, 0.5f * (wa + wb));
+                if (tb > r1) put(acc, c2, s2, tb - r1, v2);
+                return;
+            }
+        }
         if (!(tPlane > ta)) {
             put(acc, c2, s2, tb - ta, v2);
         } else if (!(tPlane < tb)) {

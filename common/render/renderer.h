@@ -78,6 +78,12 @@ struct RenderOptions {
     // Linear: each pixel's samples at its own depth within their steps (ray_caster.h
     // pixelJitter), which turns the bands of equal sampling depth into fine noise.
     bool linearJitter = true;
+    // Split, scalar volumes: a split voxel's plane drawn as a band this many level-0 voxels
+    // wide through which the value goes linearly from B to F (ray_caster.h splitVoxel): the
+    // edge as the data show it, a partial-volume step under trilinear reconstruction, whose
+    // tent is 2 voxels wide; 0 draws a sharp step. Label volumes always get the step: the
+    // values between two labels are other labels.
+    float splitEdgeWidth = 2.f;
 };
 
 // Where a frame's pixels go: memory the caller owns. Rgba8 is straight alpha composited over

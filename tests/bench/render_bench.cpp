@@ -6,12 +6,13 @@
 // (a dataset only) serves split bricks as stored, unlit uniform voxels; --no-nearest-apron
 // (a dataset only) serves nearest bricks as stored, without the neighbours' apron (their
 // gradients clamped at brick borders); --linear-jitter off samples linear at the middles of its
-// steps. first_ms is each view's first frame, from a store opened for it (its cache empty, the
+// steps; --split-edge W draws split planes as edge bands W level-0 voxels wide
+// (RenderOptions::splitEdgeWidth). first_ms is each view's first frame, from a store opened for it (its cache empty, the
 // files in the OS page cache): the cost of fetching and decoding the view's bricks.
 //
 //   render_bench [DATASET_DIR] [--size N] [--repeats R] [--threads T] [--width W] [--height H]
 //                [--view VIEW.json] [--cases split:1,linear:1,...] [--no-uniform-normals]
-//                [--no-nearest-apron] [--linear-jitter on|off]
+//                [--no-nearest-apron] [--linear-jitter on|off] [--split-edge W]
 #include <algorithm>
 #include <chrono>
 #include <cmath>
@@ -77,7 +78,7 @@ View orbit(const VolumeInfo& info, int index, int count, int w, int h) {
 int run(int argc, char** argv) {
     Args args(argc, argv, {"no-uniform-normals", "no-nearest-apron"});
     args.allowOnly({"size", "repeats", "threads", "width", "height", "view", "cases",
-                    "no-uniform-normals", "no-nearest-apron", "linear-jitter"});
+                    "no-uniform-normals", "no-nearest-apron", "linear-jitter", "split-edge"});
     int n = int(args.integer("size", 256));
     int repeats = int(args.integer("repeats", 3));
     int w = int(args.integer("width", 800)), h = int(args.integer("height", 600));
@@ -139,6 +140,7 @@ int run(int argc, char** argv) {
     CpuRenderer renderer(unsigned(args.integer("threads", 0)));
     RenderOptions options;
     options.linearJitter = args.onOff("linear-jitter", options.linearJitter);
+    options.splitEdgeWidth = float(args.number("split-edge", options.splitEdgeWidth));
     std::printf("# %s, %dx%d, CPU backend, %d %s x %d repeats, median\n", name.c_str(), w, h,
                 int(views.size()), args.has("view") ? "view" : "orbit views", repeats);
     std::printf("%-8s %5s %9s %9s %8s %9s %9s %9s\n", "method", "tau", "ms", "trace_ms", "bricks",

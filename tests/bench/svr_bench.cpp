@@ -11,6 +11,7 @@
 //             [--repeats 5] [--taus 1,2,4,8,16] [--methods split,nearest,linear]
 //             [--views N] [--threads T] [--save-images DIR] [--distance-sweep]
 //             [--linear-jitter on|off] [--linear-preintegration on|off] [--no-uniform-normals]
+//             [--split-edge W]
 //   svr-bench --scaling 256,512,1024 --out DIR --work DIR [--backend ...] [--size ...]
 #include <algorithm>
 #include <chrono>
@@ -56,7 +57,7 @@ const char* const kUsage =
     "                 [--repeats N] [--taus 1,2,4,8,16] [--methods split,nearest,linear]\n"
     "                 [--views N] [--threads T] [--save-images DIR] [--distance-sweep]\n"
     "                 [--linear-jitter on|off] [--linear-preintegration on|off]\n"
-    "                 [--no-uniform-normals]\n"
+    "                 [--no-uniform-normals] [--split-edge W]\n"
     "       svr-bench --scaling 256,512,1024 --out DIR --work DIR [--backend B] [--size WxH]\n";
 
 struct NamedView {
@@ -284,12 +285,12 @@ int runEvaluation(const Args& args) {
     const std::string sizeText = std::to_string(width) + "x" + std::to_string(height);
     const std::string totalBricks = std::to_string(datasetBricks(dataset));
     std::fprintf(stderr, "svr-bench: %s (%s, %s), %zu views, %s, backend %s, reference %s at level 0%s,"
-                         " linear jitter %s, pre-integration %s, uniform normals %s\n",
+                         " linear jitter %s, pre-integration %s, uniform normals %s, split edge %g\n",
                  name.c_str(), labels ? "labels" : "scalar", presetName.c_str(), views.size(),
                  sizeText.c_str(), renderer->name(), toString(refMethod),
                  labels ? "" : " (quarter-voxel steps)", gRunOptions.linearJitter ? "on" : "off",
                  gPreintegration ? "on" : "off",
-                 args.flag("no-uniform-normals") ? "off" : "on");
+                 args.flag("no-uniform-normals") ? "off" : "on", double(gRunOptions.splitEdgeWidth));
 
     CsvFile csv(out + "/" + name + ".csv", kColumns);
     // Summary rows keyed by (method, tau): the per-view values, medians taken at the end.
@@ -477,11 +478,12 @@ int run(int argc, char** argv) {
                                    "tf", "backend", "size", "repeats", "taus", "methods",
                                    "views", "threads", "save-images", "distance-sweep",
                                    "scaling", "no-uniform-normals", "linear-jitter",
-                                   "linear-preintegration"};
+                                   "linear-preintegration", "split-edge"};
     for (const std::string& o : openOptionNames()) known.insert(o);
     args.allowOnly(known);
     gRunOptions.linearJitter = args.onOff("linear-jitter", gRunOptions.linearJitter);
     gPreintegration = args.onOff("linear-preintegration", false);
+    gRunOptions.splitEdgeWidth = float(args.number("split-edge", gRunOptions.splitEdgeWidth));
     if (args.has("scaling")) return runScaling(args);
     if (!args.has("dataset") && !args.has("input"))
         throw Error("give --dataset DIR or --input FILE|phantom:SPEC\n" + std::string(kUsage));

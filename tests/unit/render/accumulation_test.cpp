@@ -17,10 +17,13 @@ namespace {
 using test::MemoryProvider;
 using test::MemoryVolume;
 
-RenderResult renderFloat(MemoryProvider& p, const View& v) {
+// Split planes as sharp steps unless `splitEdge` says otherwise (RenderOptions::splitEdgeWidth):
+// the exact segments of the step are what most cases here check.
+RenderResult renderFloat(MemoryProvider& p, const View& v, float splitEdge = 0.f) {
     CpuRenderer r(2);
     RenderOptions o;
     o.floatImage = true;
+    o.splitEdgeWidth = splitEdge;
     return r.render(p, v, o);
 }
 
@@ -136,6 +139,68 @@ TEST(Accumulation, PlanarInterfaceGivesTheExactColourSplit) {
         // The 11-bit octahedral normal tilts the plane by up to 5e-4 across a voxel: 2e-4.
         for (int px = 0; px < 4; ++px) expectPixel(r, px, e, 2e-4f);
     }
+}
+
+// The edge band: with splitEdgeWidth 0.4 the plane x = centre + 0.2 becomes a band 0.4 voxel
+// wide around it, drawn with the transfer function at its middle value (125, half way between
+// B = 50 and F = 200: purple, opacity 0.075), the sides shortened by 0.2 each.
+TEST(Accumulation, EdgeBandDrawsTheValueHalfWayBetweenTheSides) {
+    MemoryProvider p = splitRow(Vec3(1, 0, 0), 0.2f);
+    Lighting l;
+    float k = l.ambient + l.diffuse, sp = l.specular;
+    Material red{Vec3(k + sp, sp, sp), sigmaFromOpacity(0.05f, 1.f)};
+    Material blue{Vec3(sp, sp, k + sp), sigmaFromOpacity(0.1f, 1.f)};
+    Material purple{Vec3(0.5f * k + sp, sp, 0.5f * k + sp), sigmaFromOpacity(0.075f, 1.f)};
+    const float d = decodePlaneOffset(encodePlane(Vec3(1, 0, 0), 0.2f));
+    for (bool forward : {true, false}) {
+        View v = forward ? test::orthographicView(Vec3(-5, 2, 2), Vec3(0, 2, 2), Vec3(0, 0, 1), 0.5f, 2, 2)
+                         : test::orthographicView(Vec3(20, 2, 2), Vec3(0, 2, 2), Vec3(0, 0, 1), 0.5f, 2, 2);
+        v.transferFunction = twoMaterials();
+        v.tolerance = 0.f;
+        RenderResult r = renderFloat(p, v, 0.4f);
+        std::vector<std::pair<Material, float>> segs;
+        for (int i = 0; i < 8; ++i) {
+            if (forward) {
+                segs.push_back({red, 0.5f + d - 0.2f});
+                segs.push_back({purple, 0.4f});
+                segs.push_back({blue, 0.5f - d - 0.2f});
+            } else {
+                segs.push_back({blue, 0.5f - d - 0.2f});
+                segs.push_back({purple, 0.4f});
+                segs.push_back({red, 0.5f + d - 0.2f});
+            }
+        }
+        for (int px = 0; px < 4; ++px) expectPixel(r, px, compose(segs), 2e-4f);
+        // And without the band, the step of PlanarInterfaceGivesTheExactColourSplit: not this.
+        RenderResult step = renderFloat(p, v);
+        EXPECT_GT(std::fabs(step.image.rgbaF[0] - r.image.rgbaF[0]) + std::fabs(step.image.rgbaF[2] - r.image.rgbaF[2]), 1e-3f);
+    }
+}
+
+// A label volume keeps the sharp step whatever splitEdgeWidth says: half way between labels 1
+// and 3 lies label 2, which is not there.
+TEST(Accumulation, LabelVolumesGetNoEdgeBand) {
+    MemoryVolume mv;
+    mv.info = test::scalarInfo(8, 4, 4);
+    mv.info.kind = VolumeKind::Label;
+    mv.brickEdge = 4;
+    mv.value = [](int, int, int) { return std::uint16_t(1); };
+    mv.splitOverride = [](int level, int, int, int, SplitVoxel& out) {
+        if (level != 0) return false;
+        out = makeSplitVoxel(3, 1, Vec3(1, 0, 0), 0.2f);
+        return true;
+    };
+    MemoryProvider p(mv);
+    View v = test::orthographicView(Vec3(-5, 2, 2), Vec3(0, 2, 2), Vec3(0, 0, 1), 0.5f, 2, 2);
+    v.transferFunction = TransferFunctionSpec{};
+    v.transferFunction.labels = {LabelColor{1, 1, 0, 0, 0.1f}, LabelColor{2, 0, 1, 0, 1.f},
+                                 LabelColor{3, 0, 0, 1, 0.1f}};
+    v.lighting.specular = 0.f; // white highlights would read as green
+    v.tolerance = 0.f;
+    RenderResult r = renderFloat(p, v, 2.f);
+    for (int px = 0; px < 4; ++px) EXPECT_LT(r.image.rgbaF[std::size_t(4 * px + 1)], 1e-6f) << px;
+    EXPECT_GT(r.image.rgbaF[0], 0.05f); // red and blue are drawn
+    EXPECT_GT(r.image.rgbaF[2], 0.05f);
 }
 
 TEST(Accumulation, UniformVoxelIsShadedWithItsGradientNormalAndAmbientWithout) {
