@@ -217,7 +217,23 @@ std::vector<std::uint8_t> encodeJpegFromYuv420(const std::uint8_t* const planes[
     unsigned char* buffer = nullptr;
     unsigned long size = 0;
     const unsigned char* src[3] = {planes[0], planes[1], planes[2]};
-    const int strides[3] = {width, (width + 1) / 2, (width + 1) / 2};
+    int strides[3] = {width, (width + 1) / 2, (width + 1) / 2};
+    // libjpeg-turbo reads a 4:2:0 luma plane of even width and height (tjPlaneWidth/Height: whole
+    // chroma samples): past the end of a tightly packed odd-sized one. Such a frame's luma goes
+    // through a copy with its last column and row repeated; the chroma planes have their size.
+    if ((width | height) & 1) {
+        thread_local std::vector<unsigned char> padded;
+        const int pw = width + (width & 1), ph = height + (height & 1);
+        padded.resize(std::size_t(pw) * std::size_t(ph));
+        for (int row = 0; row < ph; ++row) {
+            const unsigned char* in = planes[0] + std::size_t(std::min(row, height - 1)) * std::size_t(width);
+            unsigned char* out = padded.data() + std::size_t(row) * std::size_t(pw);
+            std::memcpy(out, in, std::size_t(width));
+            if (pw > width) out[width] = in[width - 1];
+        }
+        src[0] = padded.data();
+        strides[0] = pw;
+    }
     int rc = tjCompressFromYUVPlanes(handle, src, width, strides, height, TJSAMP_420, &buffer, &size,
                                      quality, TJFLAG_FASTDCT);
     return takeJpeg(handle, rc, buffer, size);

@@ -34,7 +34,8 @@ Image8 decodeJpeg(const std::uint8_t* data, std::size_t size, const std::string&
 std::vector<std::uint8_t> encodeJpeg(const std::uint8_t* rgba, int width, int height, int quality);
 // Encodes a frame already in YCbCr 4:2:0 planes (render/yuv.h, FrameOutput Yuv420: Y is
 // width x height, Cb and Cr ceil(width/2) x ceil(height/2), tightly packed): the colour
-// conversion and chroma subsampling are skipped.
+// conversion and chroma subsampling are skipped (an odd-sized frame's luma is copied once, padded
+// to even, as libjpeg-turbo reads it).
 std::vector<std::uint8_t> encodeJpegFromYuv420(const std::uint8_t* const planes[3], int width,
                                                int height, int quality);
 

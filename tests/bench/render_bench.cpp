@@ -55,8 +55,8 @@ std::unique_ptr<test::MemoryProvider> ctPhantom(int n) {
         Vec3 p = (Vec3(float(i), float(j), float(k)) - c) / (float(n) * 0.5f);
         p.z *= 1.3f;
         float r = length(p);
-        std::uint32_t h = std::uint32_t(i * 73856093) ^ std::uint32_t(j * 19349663) ^
-                          std::uint32_t(k * 83492791);
+        std::uint32_t h = std::uint32_t(i) * 73856093u ^ std::uint32_t(j) * 19349663u ^
+                          std::uint32_t(k) * 83492791u;
         float noise = float((h >> 8) % 41) - 20.f;
         float hu = r > 0.9f ? -1000.f : (r > 0.8f ? 40.f : (r > 0.7f ? 900.f : 30.f));
         return std::uint16_t(std::lround(hu + noise + 32768.f));

@@ -8,6 +8,9 @@
 #include <cstdlib>
 #include <fstream>
 
+#include <sys/mman.h>
+#include <unistd.h>
+
 #include "core/error.h"
 #include "image/image.h"
 #include "render/yuv.h"
@@ -99,6 +102,32 @@ TEST(Jpeg, EncodesFromYcbcrPlanes) {
     }
     const std::uint8_t* none[3] = {nullptr, nullptr, nullptr};
     EXPECT_THROW(encodeJpegFromYuv420(none, 8, 8, 90), Error);
+}
+
+// libjpeg-turbo reads a 4:2:0 luma plane of even width and height. An odd-sized frame's planes,
+// tightly packed, each end just before a page that cannot be read: the encoder must not touch
+// it (before the fix it read the 22nd row of a 21-row plane and died here).
+TEST(Jpeg, OddSizedPlanesAreNotReadPastTheirEnd) {
+    const int w = 37, h = 21;
+    const std::size_t page = std::size_t(sysconf(_SC_PAGESIZE));
+    auto pixels = gradient(w, h);
+    const std::size_t sizes[3] = {std::size_t(w) * h, std::size_t((w + 1) / 2) * ((h + 1) / 2),
+                                  std::size_t((w + 1) / 2) * ((h + 1) / 2)};
+    std::uint8_t* guarded[3];
+    void* maps[3];
+    for (int i = 0; i < 3; ++i) {
+        maps[i] = mmap(nullptr, 2 * page, PROT_READ | PROT_WRITE, MAP_PRIVATE | MAP_ANONYMOUS, -1, 0);
+        ASSERT_NE(maps[i], MAP_FAILED);
+        ASSERT_EQ(mprotect(static_cast<std::uint8_t*>(maps[i]) + page, page, PROT_NONE), 0);
+        guarded[i] = static_cast<std::uint8_t*>(maps[i]) + page - sizes[i];
+    }
+    YuvPlanes planes{guarded[0], guarded[1], guarded[2], w, h};
+    for (int by = 0; by < (h + 1) / 2; ++by)
+        for (int bx = 0; bx < (w + 1) / 2; ++bx) rgbaBlockToYuv420(pixels.data(), planes, bx, by);
+    const std::uint8_t* p[3] = {guarded[0], guarded[1], guarded[2]};
+    auto jpeg = encodeJpegFromYuv420(p, w, h, 90);
+    EXPECT_LT(jpegError(jpeg, pixels, w, h, TJSAMP_420), 4.0);
+    for (void* m : maps) munmap(m, 2 * page);
 }
 
 // decodeJpeg gives back the encoded picture (within JPEG's loss), opaque; other bytes and a

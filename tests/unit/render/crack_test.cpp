@@ -21,8 +21,8 @@ MemoryVolume noisyVolume(Vec3 spacing) {
     v.brickEdge = 8;
     v.value = [](int i, int j, int k) {
         if (i < 16 && j < 16) return std::uint16_t(120); // some uniform bricks too
-        std::uint32_t h = std::uint32_t(i * 73856093) ^ std::uint32_t(j * 19349663) ^
-                          std::uint32_t(k * 83492791);
+        std::uint32_t h = std::uint32_t(i) * 73856093u ^ std::uint32_t(j) * 19349663u ^
+                          std::uint32_t(k) * 83492791u;
         return std::uint16_t(1 + (h >> 7) % 250);
     };
     return v;

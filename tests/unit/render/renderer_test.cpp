@@ -104,8 +104,8 @@ MemoryVolume sparse(int n) {
         float c = float(n) * 0.5f;
         float r = length(Vec3(float(i) + 0.5f - c, float(j) + 0.5f - c, float(k) + 0.5f - c));
         if (std::fabs(r - float(n) * 0.3f) < 3.f) return std::uint16_t(150);
-        std::uint32_t h = std::uint32_t(i * 73856093) ^ std::uint32_t(j * 19349663) ^
-                          std::uint32_t(k * 83492791);
+        std::uint32_t h = std::uint32_t(i) * 73856093u ^ std::uint32_t(j) * 19349663u ^
+                          std::uint32_t(k) * 83492791u;
         bool border = i % 4 == 0 || i % 4 == 3 || j % 4 == 0 || k % 4 == 3;
         return std::uint16_t(border && h % 97 == 0 ? 240 : 10);
     };

@@ -10,8 +10,8 @@ namespace svr::stability {
 namespace {
 
 std::uint16_t noise(std::int64_t i, std::int64_t j, std::int64_t k) {
-    std::uint32_t h = std::uint32_t(i * 73856093) ^ std::uint32_t(j * 19349663) ^
-                      std::uint32_t(k * 83492791);
+    std::uint32_t h = std::uint32_t(i) * 73856093u ^ std::uint32_t(j) * 19349663u ^
+                      std::uint32_t(k) * 83492791u;
     return std::uint16_t(1 + (h >> 7) % 250);
 }
 
