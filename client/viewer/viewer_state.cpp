@@ -13,6 +13,7 @@ using nlohmann::json;
 const char* const kKeyHelp =
     "mouse  left drag orbits; right, middle or shift+left drag pans; the wheel zooms\n"
     "m      method: split -> nearest -> linear\n"
+    "e      pre-integration on/off (linear: thin transfer-function bands drawn whole)\n"
     "[ ]    halve / double the interactive tau (turns adaptive tau off); t toggles adaptive\n"
     "1..5   the dataset's transfer-function presets\n"
     "r      reset to the default view\n"
@@ -33,6 +34,7 @@ json ViewerState::hello() const {
     json view{{"size", {mViewport.width, mViewport.height}}};
     if (mCamera) view["camera"] = cameraToJson(*mCamera);
     if (!mMethod.empty()) view["method"] = mMethod;
+    if (mPreintegrationTouched) view["preintegration"] = mPreintegration;
     if (mPreset) view["transferFunction"] = *mPreset;
     json settings{{"stillFormat", mStillFormat}};
     if (mSettingsTouched) {
@@ -56,6 +58,8 @@ void ViewerState::onReady(const json& ready) {
     }
     if (mMethod.empty() && view.contains("method") && view["method"].is_string())
         mMethod = view["method"].get<std::string>();
+    if (!mPreintegrationTouched && view.contains("preintegration") && view["preintegration"].is_boolean())
+        mPreintegration = view["preintegration"].get<bool>();
     const json settings = ready.value("settings", json::object());
     auto number = [&](const char* key, double fallback) {
         return settings.contains(key) && settings[key].is_number() ? settings[key].get<double>()
@@ -113,6 +117,11 @@ std::optional<json> ViewerState::key(char key, bool shift, std::string& note) {
         note = "method " + mMethod;
         return m;
     }
+    case 'e': {
+        json m = togglePreintegration();
+        note = mPreintegration ? "pre-integration on (drawn by linear only)" : "pre-integration off";
+        return m;
+    }
     case '[':
     case ']': {
         json m = scaleTau(key == '[' ? 0.5 : 2.0);
@@ -146,6 +155,12 @@ json ViewerState::cycleMethod() {
         ++i;
     mMethod = kMethods[(i + 1) % 3]; // an unknown method starts over at split
     return json{{"type", "method"}, {"method", mMethod}};
+}
+
+json ViewerState::togglePreintegration() {
+    mPreintegration = !mPreintegration;
+    mPreintegrationTouched = true;
+    return json{{"type", "view"}, {"view", {{"preintegration", mPreintegration}}}};
 }
 
 json ViewerState::scaleTau(double factor) {

@@ -1,5 +1,5 @@
-// What the window's client owns of the view (camera, method, preset, interactive tau, the
-// viewport) and what the keys do to it. Every change gives the stream message to send, and
+// What the window's client owns of the view (camera, method, pre-integration, preset,
+// interactive tau, the viewport) and what the keys do to it. Every change gives the stream message to send, and
 // hello() is the whole state, so a reconnection restores the view as the user left it. No SDL:
 // tests drive it directly.
 #pragma once
@@ -27,8 +27,8 @@ public:
     // The hello for the next connection (docs/PROTOCOL.md): dataset, token, the view as it is
     // (the server's default for what the client does not know yet), settings.
     nlohmann::json hello() const;
-    // A `ready`: adopts the server's camera, method and tau where the client has none, and the
-    // largest frame side it takes.
+    // A `ready`: adopts the server's camera, method, pre-integration and tau where the client has
+    // none, and the largest frame side it takes.
     void onReady(const nlohmann::json& ready);
     void setDescription(nlohmann::json description) { mDescription = std::move(description); }
     bool hasDescription() const { return mDescription.is_object(); }
@@ -44,12 +44,13 @@ public:
     nlohmann::json cameraMessage() const;
     double minDistance() const;
 
-    // A key of the window (m [ ] t r R a p l s i 1..5, as kKeyHelp says): the message to send,
+    // A key of the window (m e [ ] t r R a p l s i 1..5, as kKeyHelp says): the message to send,
     // or nothing; `note` says what happened or why not. Other keys do nothing.
     std::optional<nlohmann::json> key(char key, bool shift, std::string& note);
 
     // What the keys do. Each returns the message to send, or nothing with `note` saying why.
     nlohmann::json cycleMethod();           // m: split -> nearest -> linear
+    nlohmann::json togglePreintegration();  // e
     nlohmann::json scaleTau(double factor); // [ ]: halve, double (adaptive off)
     nlohmann::json toggleAdaptive();        // t
     std::optional<nlohmann::json> preset(int index, std::string& note);    // 1..5 (0-based here)
@@ -57,6 +58,7 @@ public:
     std::optional<nlohmann::json> anatomical(char key, std::string& note); // A P L R S I
 
     const std::string& method() const { return mMethod; }
+    bool preintegration() const { return mPreintegration; }
     double tauInteractive() const { return mTau.value_or(8); }
     bool adaptive() const { return mAdaptive; }
     std::vector<std::string> presets() const;
@@ -67,6 +69,7 @@ private:
     std::optional<std::string> mPreset;
     std::optional<double> mTau;
     bool mAdaptive = true, mSettingsTouched = false;
+    bool mPreintegration = false, mPreintegrationTouched = false;
     double mTauMin = 1, mTauMax = 64;
     int mMaxSide = 4096;
     Size mViewport{960, 640};

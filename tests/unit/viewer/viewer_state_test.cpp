@@ -72,6 +72,12 @@ TEST(ViewerState, KeysGiveTheMessagesTheServerTakes) {
         s.scaleTau(0.5);
     EXPECT_EQ(s.tauInteractive(), 1);
     EXPECT_EQ(s.toggleAdaptive()["settings"]["adaptive"], true);
+    EXPECT_FALSE(s.hello()["view"].contains("preintegration")); // the server's until toggled
+    EXPECT_EQ(s.togglePreintegration(), json({{"type", "view"}, {"view", {{"preintegration", true}}}}));
+    EXPECT_EQ(s.hello()["view"]["preintegration"], true); // a reconnection keeps it
+    std::string note;
+    EXPECT_EQ((*s.key('e', false, note))["view"]["preintegration"], false);
+    EXPECT_EQ(note, "pre-integration off");
 }
 
 TEST(ViewerState, PresetsAndViewsNeedTheDescription) {
