@@ -48,7 +48,7 @@ RenderFrame frameTemplate(const FramePlan& plan, const View& view, int brickEdge
     frame.linearStep = plan.linearStep;
     frame.jitter = plan.jitter;
     frame.preintegrate = plan.preintegrate && plan.tf.view().integral != nullptr;
-    frame.splitEdgeHalf = plan.tf.view().integral != nullptr ? 0.5f * plan.splitEdgeWidth : 0.f;
+    frame.splitEdgeHalf = 0.5f * plan.splitEdgeWidth;
     return frame;
 }
 

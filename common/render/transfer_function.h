@@ -39,7 +39,8 @@ struct TransferFunctionView {
     float lo = 0.f;
     float scale = 0.f;
     // count + 1 running sums of (r sigma, g sigma, b sigma, sigma) over the entries: [k] sums
-    // entries 0..k-1. Null when the frame does not pre-integrate.
+    // entries 0..k-1 (TransferFunction::view() always sets it; null only in a view made by hand,
+    // which then cannot pre-integrate).
     const TfEntry* integral = nullptr;
 
     // The integral of (c sigma, sigma) over table position x (entry k spans [k - 1/2, k + 1/2);
