@@ -86,8 +86,7 @@ std::vector<std::uint8_t> encodePng(const std::uint8_t* rgba, int width, int hei
     return out;
 }
 
-void writePng(const std::string& path, const std::uint8_t* rgba, int width, int height) {
-    std::vector<std::uint8_t> bytes = encodePng(rgba, width, height);
+void writeFileAtomically(const std::string& path, const std::vector<std::uint8_t>& bytes) {
     std::string tmp = path + ".tmp-" + std::to_string(::getpid());
     {
         std::ofstream f(tmp, std::ios::binary | std::ios::trunc);
@@ -104,6 +103,10 @@ void writePng(const std::string& path, const std::uint8_t* rgba, int width, int 
         std::remove(tmp.c_str());
         throw fileError(path, "cannot rename into place: " + why);
     }
+}
+
+void writePng(const std::string& path, const std::uint8_t* rgba, int width, int height) {
+    writeFileAtomically(path, encodePng(rgba, width, height));
 }
 
 Image8 decodePng(const std::uint8_t* data, std::size_t size, const std::string& what) {

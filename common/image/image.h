@@ -19,7 +19,10 @@ void flipLeftRight(std::uint8_t* rgba, int width, int height);
 
 // Encodes to PNG (RGBA, 8 bits per channel). Throws svr::Error on bad dimensions.
 std::vector<std::uint8_t> encodePng(const std::uint8_t* rgba, int width, int height);
-// Writes a PNG file atomically (temporary file renamed); svr::Error names the file on failure.
+// Writes a file atomically (a temporary file beside it, renamed): a reader never sees half of
+// it, and a failed write leaves what was there. svr::Error names the file on failure.
+void writeFileAtomically(const std::string& path, const std::vector<std::uint8_t>& bytes);
+// Writes a PNG file atomically.
 void writePng(const std::string& path, const std::uint8_t* rgba, int width, int height);
 // Reads any PNG (grey, palette, 16-bit, with or without alpha) as RGBA8; svr::Error naming the
 // file for anything that is not a valid PNG or is larger than 16384 x 16384.

@@ -21,6 +21,14 @@ std::unique_ptr<Renderer> makeCudaRenderer();
 
 namespace svr {
 
+BlendMode parseBlendMode(const std::string& name) {
+    if (name == "composite") return BlendMode::Composite;
+    if (name == "maximum") return BlendMode::Maximum;
+    throw Error("unknown blend mode '" + name + "' (use composite or maximum)");
+}
+
+const char* toString(BlendMode blend) { return blend == BlendMode::Maximum ? "maximum" : "composite"; }
+
 std::unique_ptr<Renderer> makeRenderer(const std::string& backend, unsigned threads) {
     if (backend == "cpu") return std::make_unique<CpuRenderer>(threads);
     if (backend == "cuda") {

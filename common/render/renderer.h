@@ -25,6 +25,11 @@ namespace svr {
 
 constexpr int kMaxImageSide = 4096;
 
+// "composite" or "maximum" (the view JSON's blendMode, svr-render --blend); any other name is
+// an svr::Error that lists the two.
+BlendMode parseBlendMode(const std::string& name);
+const char* toString(BlendMode blend);
+
 // Everything that determines one frame (docs/PROTOCOL.md gives its JSON form).
 struct View {
     CameraParams camera;

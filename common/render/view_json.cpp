@@ -181,9 +181,12 @@ View parseView(const json& j, const View& defaults, const std::string& what,
         }
         if (j.contains("blendMode")) {
             const json& b = j["blendMode"];
-            if (!b.is_string() || (b != "composite" && b != "maximum"))
-                fail(what, "blendMode must be composite or maximum");
-            v.blend = b == "maximum" ? BlendMode::Maximum : BlendMode::Composite;
+            if (!b.is_string()) fail(what, "blendMode must be composite or maximum");
+            try {
+                v.blend = parseBlendMode(b.get<std::string>());
+            } catch (const Error& e) {
+                fail(what, e.what());
+            }
         }
         if (j.contains("preintegration")) {
             if (!j["preintegration"].is_boolean()) fail(what, "preintegration must be true or false");
@@ -263,7 +266,7 @@ json viewToJson(const View& v) {
         j["clip"] = nullptr;
     j["transferFunction"] = transferFunctionToJson(v.transferFunction);
     j["method"] = toString(v.method);
-    j["blendMode"] = v.blend == BlendMode::Maximum ? "maximum" : "composite";
+    j["blendMode"] = toString(v.blend);
     j["preintegration"] = v.preintegration;
     j["tolerance"] = v.tolerance;
     j["size"] = {v.width, v.height};

@@ -4,6 +4,7 @@
 // flipped, as the viewers show it); --view-preset left looks at that side; a bad name is refused.
 #include <gtest/gtest.h>
 
+#include <cstdlib>
 #include <fstream>
 
 #include "image/image.h"
@@ -86,6 +87,47 @@ TEST(RenderTool, AnUnknownViewPresetIsRefusedWithTheNames) {
     const std::string err = readText(work.file("stderr.txt"));
     EXPECT_NE(err.find("anterior, posterior, left, right, superior, inferior"), std::string::npos) << err;
     EXPECT_FALSE(std::filesystem::exists(work.file("out.png")));
+}
+
+// The extension picks the format: .jpg is a JPEG of the same picture as the .png (within what
+// JPEG loses at quality 95); any other extension, and --quality for a PNG, are refused and no
+// file is written.
+TEST(RenderTool, OutputFormatFollowsTheExtension) {
+    TempDir work("render-tool-format");
+    writeVolume(work.path(), "lps", "(1,0,0) (0,1,0) (0,0,1)");
+    ASSERT_EQ(run(work, {kPreprocessBinary, "build", work.file("lps.nhdr"), "-o", work.file("ds"), "--quiet"}), 0);
+    const std::vector<std::string> common{kRenderBinary, work.file("ds"), "--size", "48x40", "--tolerance", "0"};
+    auto with = [&](std::vector<std::string> extra) {
+        std::vector<std::string> args = common;
+        args.insert(args.end(), extra.begin(), extra.end());
+        return args;
+    };
+    ASSERT_EQ(run(work, with({"-o", work.file("out.png")})), 0) << readText(work.file("stderr.txt"));
+    ASSERT_EQ(run(work, with({"-o", work.file("out.JPG"), "--quality", "95"})), 0) << readText(work.file("stderr.txt"));
+    const Image8 png = readPng(work.file("out.png"));
+    const std::string jpegBytes = readText(work.file("out.JPG"));
+    const Image8 jpeg = decodeJpeg(reinterpret_cast<const std::uint8_t*>(jpegBytes.data()), jpegBytes.size(), "out.JPG");
+    ASSERT_EQ(jpeg.width, 48);
+    ASSERT_EQ(jpeg.height, 40);
+    double error = 0, lit = 0;
+    for (std::size_t i = 0; i < png.rgba.size(); i += 4)
+        for (int c = 0; c < 3; ++c) {
+            error += std::abs(int(png.rgba[i + c]) - int(jpeg.rgba[i + c]));
+            lit += png.rgba[i + c];
+        }
+    EXPECT_GT(lit, 0.0) << "the PNG shows nothing";
+    EXPECT_LT(error / double(png.rgba.size() / 4 * 3), 6.0) << "mean error per channel, of 255";
+
+    for (const std::vector<std::string>& bad :
+         {std::vector<std::string>{"-o", work.file("out.bmp")},
+          std::vector<std::string>{"-o", work.file("q.png"), "--quality", "80"},
+          std::vector<std::string>{"-o", work.file("q.jpg"), "--quality", "0"},
+          std::vector<std::string>{"-o", work.file("e.png"), "--split-edge", "5"}}) {
+        EXPECT_NE(run(work, with(bad)), 0) << bad[1];
+        EXPECT_FALSE(std::filesystem::exists(bad[1])) << bad[1];
+        EXPECT_FALSE(readText(work.file("stderr.txt")).empty()) << bad[1];
+    }
+    EXPECT_NE(readText(work.file("stderr.txt")).find("--split-edge"), std::string::npos);
 }
 
 } // namespace
