@@ -232,20 +232,23 @@ struct BrickStore::Impl {
         std::promise<BrickPtr> promise;
         {
             std::unique_lock<std::mutex> lock(mutex);
+            // The counts are the caller's requests: what a brick is made from (its neighbours'
+            // apron and normals) is looked up through here too, and is not counted.
+            const bool counted = !asStored;
             if (BrickPtr hit = cache->find(datasetId, packed)) {
-                ++stats.cacheHits;
+                if (counted) ++stats.cacheHits;
                 return hit;
             }
             auto bad = broken.find(packed);
             if (bad != broken.end()) throw StoreError(bad->second);
             auto pending = loading.find(packed);
             if (pending != loading.end()) {
-                ++stats.joins;
+                if (counted) ++stats.joins;
                 std::shared_future<BrickPtr> wait = pending->second;
                 lock.unlock();
                 return wait.get(); // the loader is under the watchdog, so this ends
             }
-            ++stats.cacheMisses;
+            if (counted) ++stats.cacheMisses;
             loading.emplace(packed, promise.get_future().share());
         }
         BrickPtr result;

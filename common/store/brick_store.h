@@ -100,11 +100,14 @@ struct StoreOptions {
 };
 
 struct StoreStats {
-    std::uint64_t cacheHits = 0, cacheMisses = 0; // this store's brick() calls
+    // This store's brick() calls, answered from the cache or read; the neighbours a brick's
+    // apron and normals are made from are looked up too, and not counted. bytesRead counts
+    // every read.
+    std::uint64_t cacheHits = 0, cacheMisses = 0;
     std::uint64_t bytesRead = 0;    // compressed bytes read from the database
     std::uint64_t bytesCached = 0;  // decoded bytes in the cache now (a shared cache: all stores')
     std::uint64_t reopens = 0;      // environment reopened after DB_RUNRECOVERY
-    std::uint64_t joins = 0;        // requests that waited for another thread's read of the key
+    std::uint64_t joins = 0;        // brick() calls that waited for another thread's read of the key
     std::uint64_t timeouts = 0;     // reads abandoned by the watchdog (each failed alone)
     std::uint64_t queueTimeouts = 0; // reads refused after queueTimeoutMs waiting for a thread
 };

@@ -57,6 +57,40 @@ TEST(StoreCache, BoundedLruWithCounts) {
     EXPECT_GT(s.bytesRead, s0.bytesRead);
 }
 
+// With the apron and the normals on, a brick is made from its neighbours, looked up through
+// the same cache: the counts stay the caller's requests, and the reads show the neighbours.
+TEST(StoreCache, CountsAreTheCallersRequestsNotTheNeighboursLookedUp) {
+    ScratchDir scratch;
+    TestDataset t = writeDataset(scratch / "ds", {40, 33, 20}, 8, 16, 21);
+    // A nearest brick of level 0, not uniform: its apron comes from its neighbours.
+    std::vector<BrickKey> keys;
+    for (const BrickKey& k : nonUniformKeys(t, Method::Nearest))
+        if (k.level == 0) keys.push_back(k);
+    ASSERT_FALSE(keys.empty());
+    const BrickKey key = keys.front();
+    auto store = BrickStore::open(t.dir); // apron and normals on, the default
+    const StoreStats s0 = store->stats();
+    store->brick(key);
+    const StoreStats s1 = store->stats();
+    EXPECT_EQ(s1.cacheMisses - s0.cacheMisses, 1u);
+    EXPECT_EQ(s1.cacheHits - s0.cacheHits, 0u);
+    store->brick(key);
+    store->brick(key);
+    const StoreStats s2 = store->stats();
+    EXPECT_EQ(s2.cacheMisses - s0.cacheMisses, 1u);
+    EXPECT_EQ(s2.cacheHits - s0.cacheHits, 2u);
+    EXPECT_EQ(s2.bytesRead, s1.bytesRead) << "hits read nothing";
+
+    // The same brick read alone: its own record only, fewer bytes than with its neighbours.
+    StoreOptions alone;
+    alone.shadingNormals = alone.nearestApron = false;
+    auto plain = BrickStore::open(t.dir, alone);
+    const std::uint64_t b0 = plain->stats().bytesRead;
+    plain->brick(key);
+    EXPECT_LT(plain->stats().bytesRead - b0, s1.bytesRead - s0.bytesRead)
+        << "the apron's neighbours were read and counted in bytesRead";
+}
+
 TEST(StoreCache, DisabledCacheReadsEveryTime) {
     ScratchDir scratch;
     TestDataset t = writeDataset(scratch / "ds", {20, 12, 9}, 8, 8, 22);
