@@ -352,7 +352,11 @@ struct RayCaster {
                                 Accumulator& acc) const {
         const TfEntry& ef = f.tf.lookup(float(v.front));
         const TfEntry& eb = f.tf.lookup(float(v.back));
-        if (!(ef.sigma > 0.f) && !(eb.sigma > 0.f)) return; // both sides transparent
+        const bool band = f.splitEdgeHalf > 0.f && f.blend == BlendMode::Composite;
+        // Both sides transparent: nothing to draw, unless the edge band passes a visible value
+        // between them (an impulsive transfer function's shell between two clear materials).
+        const bool clearSides = !(ef.sigma > 0.f) && !(eb.sigma > 0.f);
+        if (clearSides && !(band && f.tf.visibleBetween(float(v.front), float(v.back)))) return;
         Vec3 nv = decodePlaneNormal(v.plane);
         float offset = decodePlaneOffset(v.plane);
         float inv = 1.f / n.cellSize;
@@ -382,18 +386,19 @@ struct RayCaster {
         Vec3 c1 = frontFirst ? cf : cb, c2 = frontFirst ? cb : cf;
         float s1 = frontFirst ? ef.sigma : eb.sigma, s2 = frontFirst ? eb.sigma : ef.sigma;
         float v1 = frontFirst ? vf : vb, v2 = frontFirst ? vb : vf;
-        if (f.splitEdgeHalf > 0.f && f.blend == BlendMode::Composite) {
+        if (band) {
             // The edge band: [tPlane - h, tPlane + h] along the ray, the value linear from v1 to
             // v2 across it; the part inside this voxel is one segment with the transfer function
             // at its middle value (the average over the values it passes measured the same and
-            // cost a fifth of the frame). A voxel whose two sides are transparent was left above,
-            // even where a value between them is not.
+            // cost a fifth of the frame), or, where both sides are transparent, that average:
+            // the visible values between them are what there is to see.
             const float h = f.splitEdgeHalf * inv / fabsf(nd);
             const float r0 = maxf(ta, tPlane - h), r1 = minf(tb, tPlane + h);
             if (r1 > r0) {
                 const float k = (v2 - v1) / (2.f * h);
                 const float wa = v1 + k * (r0 - (tPlane - h)), wb = v1 + k * (r1 - (tPlane - h));
-                const TfEntry e = f.tf.lookup(0.5f * (wa + wb));
+                const TfEntry e = clearSides ? f.tf.average(wa, wb, minf(vf, vb), maxf(vf, vb))
+                                             : f.tf.lookup(0.5f * (wa + wb));
                 if (r0 > ta) put(acc, c1, s1, r0 - ta, v1);
                 put(acc, shade(e, light), e.sigma, r1 - r0, 0.5f * (wa + wb));
                 if (tb > r1) put(acc, c2, s2, tb - r1, v2);

@@ -57,6 +57,20 @@ struct TransferFunctionView {
                        p.sigma + w * e.sigma};
     }
 
+    // Whether some value strictly between the entries of `va` and `vb` has extinction, the
+    // entries of va and vb being transparent (from the running sums: equal where every entry
+    // between is 0, exactly, as sums of zeros are). False without the running sums.
+    SVR_HOSTDEV bool visibleBetween(float va, float vb) const {
+        if (!integral) return false;
+        float xa = (va - lo) * scale, xb = (vb - lo) * scale;
+        if (xa > xb) {
+            const float t = xa;
+            xa = xb;
+            xb = t;
+        }
+        return integralTo(xb).sigma > integralTo(xa).sigma;
+    }
+
     // The transfer function averaged over the values a linear segment passes from `va` to
     // `vb` (stored units), the values held at `low` and `high` where it would leave that range
     // (the time it would spend past an end is spent at that end): the mean extinction, and the

@@ -177,6 +177,40 @@ TEST(Accumulation, EdgeBandDrawsTheValueHalfWayBetweenTheSides) {
     }
 }
 
+// Both sides transparent (B = 50, F = 200) and a spike of opacity at 125 between them: the edge
+// band draws the transfer function averaged over the values it passes (the spike's entries
+// summed over the 150 values from B to F), where a sharp step draws nothing; a spike outside
+// [B, F] draws nothing either way.
+TEST(Accumulation, EdgeBandBetweenTwoClearSidesDrawsTheVisibleValuesBetween) {
+    MemoryProvider p = splitRow(Vec3(1, 0, 0), 0.2f);
+    auto spikeAt = [](float at) {
+        TransferFunctionSpec s;
+        s.colors = {ColorPoint{0, 0, 1, 0}, ColorPoint{255, 0, 1, 0}};
+        s.opacities = {OpacityPoint{0, 0.f}, OpacityPoint{at - 5, 0.f}, OpacityPoint{at, 0.5f},
+                       OpacityPoint{at + 5, 0.f}, OpacityPoint{255, 0.f}};
+        return s;
+    };
+    View v = test::orthographicView(Vec3(-5, 2, 2), Vec3(0, 2, 2), Vec3(0, 0, 1), 0.5f, 2, 2);
+    v.tolerance = 0.f;
+    v.lighting.specular = 0.f;
+    v.transferFunction = spikeAt(125);
+    RenderResult band = renderFloat(p, v, 0.4f);
+    double sum = 0; // the spike's table entries, one per value of the 8-bit table
+    for (int value = 121; value <= 129; ++value)
+        sum += sigmaFromOpacity(0.5f * (1.f - std::fabs(float(value) - 125.f) / 5.f), 1.f);
+    const double depth = 8 * 0.4 * sum / 150.0; // 8 voxels, a band 0.4 voxel long in each
+    const float alpha = float(1.0 - std::exp(-depth));
+    const float k = v.lighting.ambient + v.lighting.diffuse; // the plane faces the ray
+    for (int px = 0; px < 4; ++px) expectPixel(band, px, Rgba{0.f, k * alpha, 0.f, alpha}, 2e-4f);
+    EXPECT_GT(alpha, 0.05f);
+
+    RenderResult step = renderFloat(p, v);
+    EXPECT_EQ(step.image.rgbaF[3], 0.f) << "a sharp step between two clear sides";
+    v.transferFunction = spikeAt(240);
+    RenderResult outside = renderFloat(p, v, 0.4f);
+    EXPECT_EQ(outside.image.rgbaF[3], 0.f) << "the spike is not between B and F";
+}
+
 // A label volume keeps the sharp step whatever splitEdgeWidth says: half way between labels 1
 // and 3 lies label 2, which is not there.
 TEST(Accumulation, LabelVolumesGetNoEdgeBand) {
