@@ -136,6 +136,7 @@ int run(int argc, char** argv) {
                {"runs", runs}};
     sweep["config"]["sweep"] = o.sweep;
     sweep["config"]["interrupted"] = interrupted();
+    sweep["capacity"] = sweepCapacity(runs, o.capacityFps, o.capacityP99Ms);
     writeSweepChart(o.chartFile, o.chartWidth, o.chartHeight, titleOf(o, "sweep"), runs);
     writeJson(o.out, sweep);
     if (!o.quiet) printSweepTable(sweep);

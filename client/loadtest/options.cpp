@@ -40,7 +40,10 @@ latency histogram) are written, and a table printed. Ctrl-C stops early and stil
   --decode         decode every JPEG/PNG and report the client's decode time
   --token T        the server's token (default: env SVR_TOKEN)
   --http           POST /api/v1/render from N clients (--format jpeg|png): requests/s, latency
-  --sweep LIST     the stream test at each session count, one chart of fps and latency
+  --sweep LIST     the stream test at each session count, one chart of fps and latency, and
+                   the capacity: the most sessions that (with every count below) each held
+                   --capacity-fps F interactive frames/s (default 30) with the latency's p99 at
+                   most --capacity-p99 MS (default 33) and no errors
   --reconnect N    outages a session rides through (default 3, 0: an outage is an error): a
                    lost stream reconnects, its hello carries the view, the final frame after
                    it is the picture back (reported per session: reconnects, time to picture)
@@ -134,7 +137,8 @@ Options parse(int argc, char** argv) {
     args.allowOnly({"help",     "decode",   "http",      "allow-remote", "quiet",   "dataset",
                     "sessions", "duration", "size",      "path",         "out",     "o",
                     "token",    "settings", "stagger",   "drain",        "timeout", "threads",
-                    "format",   "sweep",    "chart-size",   "reconnect", "session-prefix"});
+                    "format",   "sweep",    "chart-size",   "reconnect", "session-prefix",
+                    "capacity-fps", "capacity-p99"});
     Options o;
     const auto& pos = args.positionals();
     if (pos.size() != 1)
@@ -149,6 +153,13 @@ Options parse(int argc, char** argv) {
     if (args.has("sweep")) o.sweep = parseSweep(args.required("sweep"));
     if (o.http && !o.sweep.empty())
         throw UsageError("--sweep runs the stream test; it does not combine with --http");
+    if ((args.has("capacity-fps") || args.has("capacity-p99")) && o.sweep.empty())
+        throw UsageError("--capacity-fps and --capacity-p99 are a sweep's bar: give --sweep");
+    o.capacityFps = args.number("capacity-fps", o.capacityFps);
+    if (!(o.capacityFps > 0) || o.capacityFps > 1000) throw UsageError("--capacity-fps must be in (0, 1000]");
+    o.capacityP99Ms = args.number("capacity-p99", o.capacityP99Ms);
+    if (!(o.capacityP99Ms > 0) || o.capacityP99Ms > 60000)
+        throw UsageError("--capacity-p99 must be in (0, 60000] ms");
     o.sessions = int(args.integer("sessions", o.sweep.empty() ? 2 : o.sweep.back()));
     if (o.sessions < 1 || o.sessions > kMaxSessions) throw UsageError("--sessions must be 1..256");
     o.durationS = args.number("duration", 10);

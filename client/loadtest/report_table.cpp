@@ -107,6 +107,12 @@ void printSweepTable(const json& sweep) {
                     o["timeToFinalMs"]["p50"].get<double>(), o["fpsAggregate"].get<double>(),
                     o["errors"]["count"].get<int>());
     }
+    if (!sweep.contains("capacity")) return;
+    const json& c = sweep["capacity"];
+    std::printf("capacity: %d%s session(s) (each >= %g interactive fps, p99 <= %g ms, no errors)%s\n",
+                c["sessions"].get<int>(), c["atLimit"].get<bool>() ? "+" : "", c["fps"].get<double>(),
+                c["p99Ms"].get<double>(),
+                c["atLimit"].get<bool>() ? "; the sweep's largest count passed: sweep further" : "");
 }
 
 } // namespace svr::loadtest

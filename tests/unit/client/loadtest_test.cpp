@@ -124,7 +124,8 @@ TEST(Loadtest, SweepWritesEveryRunAndOneChart) {
     TempDir dir("loadtest-sweep");
     const Outcome o =
         loadtest({url(server), "--sweep", "1,2", "--dataset", "labels", "--duration", "2", "--size",
-                  "64x64", "--chart-size", "800x400", "--out", dir.file("s.json")});
+                  "64x64", "--chart-size", "800x400", "--capacity-fps", "0.01", "--capacity-p99",
+                  "60000", "--out", dir.file("s.json")});
     ASSERT_EQ(o.code, 0) << o.err << o.out;
     const json r = readJson(dir.file("s.json"));
     EXPECT_EQ(r["mode"], "sweep");
@@ -138,6 +139,21 @@ TEST(Loadtest, SweepWritesEveryRunAndOneChart) {
     const Image8 chart = readPng(dir.file("s.png"));
     EXPECT_EQ(chart.width, 800);
     EXPECT_EQ(chart.height, 400);
+    // A bar every healthy run holds: the capacity is the sweep's top, which passed.
+    EXPECT_EQ(r["capacity"]["sessions"], 2);
+    EXPECT_TRUE(r["capacity"]["atLimit"].get<bool>());
+    EXPECT_NE(o.out.find("capacity: 2+ session(s)"), std::string::npos) << o.out;
+
+    // A bar no run holds (1000 interactive fps each): no capacity.
+    const Outcome high =
+        loadtest({url(server), "--sweep", "1", "--dataset", "labels", "--duration", "1", "--size",
+                  "64x64", "--capacity-fps", "1000", "--out", dir.file("h.json")});
+    ASSERT_EQ(high.code, 0) << high.err << high.out;
+    const json h = readJson(dir.file("h.json"));
+    EXPECT_EQ(h["capacity"]["sessions"], 0);
+    EXPECT_FALSE(h["capacity"]["atLimit"].get<bool>());
+    EXPECT_EQ(h["capacity"]["fps"], 1000.0);
+    EXPECT_EQ(h["capacity"]["p99Ms"], 33.0) << "the default p99 bar";
 }
 
 TEST(Loadtest, CtrlCStopsEarlyAndStillReports) {
@@ -254,6 +270,9 @@ TEST(Loadtest, BadOptionsExitTwoWithOneLine) {
         {{ws, "--dataset", "ct", "--size", "0x5", "--out", out}, "--size"},
         {{ws, "--dataset", "ct", "--frobnicate", "1", "--out", out}, "unknown option --frobnicate"},
         {{ws, "--dataset", "ct", "--sweep", "4,2", "--out", out}, "--sweep"},
+        {{ws, "--dataset", "ct", "--capacity-fps", "30", "--out", out}, "give --sweep"},
+        {{ws, "--dataset", "ct", "--sweep", "2,4", "--capacity-p99", "0", "--out", out}, "--capacity-p99"},
+        {{ws, "--dataset", "ct", "--sweep", "2,4", "--capacity-fps", "nan", "--out", out}, "--capacity-fps"},
         {{ws, "--dataset", "ct", "--settings", "[1]", "--out", out}, "--settings"},
         {{ws, "--dataset", "ct", "--path", dir.file("missing.json"), "--out", out}, "missing.json"},
         {{"ftp://127.0.0.1:1", "--dataset", "ct", "--out", out}, "only ws://"},
