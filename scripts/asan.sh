@@ -12,6 +12,11 @@ export ASAN_OPTIONS="detect_leaks=1:abort_on_error=0:strict_string_checks=1"
 export UBSAN_OPTIONS="print_stacktrace=1:halt_on_error=1"
 export LSAN_OPTIONS="suppressions=$PWD/tests/support/lsan.supp"
 export SVR_PROGRESS=0
+# svr-client's window under Xvfb: SDL's OpenGL renderer loads Mesa's software GL driver and
+# unloads it before the leak check, which then finds 112 bytes in a module it cannot name, so
+# no suppression can match them. SDL's software renderer draws the same frame (the test compares
+# the window's pixels) without loading GL, so every leak left is one LeakSanitizer can name.
+export SDL_RENDER_DRIVER=software SDL_FRAMEBUFFER_ACCELERATION=0
 # The browser, Docker and hostile-network tests measure the same binaries from outside; the
 # GPU tests skip themselves without a GPU.
 ctest --test-dir build-asan --output-on-failure -j"$(nproc)" --timeout 900 -LE "web|deploy|faults" "$@"
