@@ -10,9 +10,9 @@
 # a 64-session run (/metrics). Binaries from the gpu preset in .gpu with this script:
 #   cmake --preset gpu && cmake --build build-gpu -j2 --target svr-server svr-preprocess svr-loadtest
 #   cp build-gpu/bin/{svr-server,svr-preprocess,svr-loadtest} .gpu/ && strip .gpu/svr-*
-#   cp scripts/gpu/scaling-batch.sh .gpu/        (then, carrying .gpu: bash .gpu/scaling-batch.sh ct)
+#   cp scripts/gpu/{scaling-batch,worker-metrics}.sh .gpu/        (then, carrying .gpu: bash .gpu/scaling-batch.sh ct)
 set -u
-B=$(dirname "$0"); W=/tmp/scaling; mkdir -p $W/data
+B=$(dirname "$0"); . "$B/worker-metrics.sh"; W=/tmp/scaling; mkdir -p $W/data
 which=${1:-ct}
 S=$OUT/scaling-$which.txt
 nvidia-smi -L | tee $S; date -u >> $S
@@ -41,10 +41,7 @@ for size in 800x600 1920x1080; do
                 --size $size --session-prefix b --out $W/balance.json > /dev/null 2>&1 &
             lt=$!
             sleep 5
-            exec 3<>/dev/tcp/127.0.0.1/$port
-            printf 'GET /metrics HTTP/1.0\r\n\r\n' >&3
-            grep svr_worker_ <&3 | grep -v "^#" >> $S
-            exec 3<&-
+            workerMetrics $port >> $S
             wait $lt
         fi
         kill -TERM $srv 2>/dev/null; wait $srv

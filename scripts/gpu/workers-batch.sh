@@ -5,8 +5,8 @@
 # (/metrics per worker). Binaries from the gpu preset in .gpu with this script:
 #   cmake --preset gpu && cmake --build build-gpu -j2 --target svr-server svr-preprocess svr-loadtest
 #   cp build-gpu/bin/{svr-server,svr-preprocess,svr-loadtest} .gpu/ && strip .gpu/svr-*
-#   cp scripts/gpu/workers-batch.sh .gpu/        (then: bash .gpu/workers-batch.sh)
-B=$(dirname "$0"); W=/tmp/wk; mkdir -p $W/data
+#   cp scripts/gpu/{workers-batch,worker-metrics}.sh .gpu/        (then: bash .gpu/workers-batch.sh)
+B=$(dirname "$0"); . "$B/worker-metrics.sh"; W=/tmp/wk; mkdir -p $W/data
 S=$OUT/workers.txt
 nvidia-smi -L | tee $S; date -u >> $S
 timeout 40 $B/svr-preprocess build phantom:ct:512x512x400 -o $W/data/ct --quiet >> $S 2>&1
@@ -30,10 +30,7 @@ for gpus in 0 0,0 0 0,0; do
         timeout 15 $L --sessions 4 --duration 5 --size 400x300 --out $W/w4.json > /dev/null 2>&1 &
         lt=$!
         sleep 3
-        exec 3<>/dev/tcp/127.0.0.1/18091
-        printf 'GET /metrics HTTP/1.0\r\n\r\n' >&3
-        grep svr_worker_ <&3 | grep -v "^#" >> $S
-        exec 3<&-
+        workerMetrics 18091 >> $S
         wait $lt
     fi
     kill -TERM $srv 2>/dev/null; wait $srv
