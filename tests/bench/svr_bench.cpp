@@ -9,9 +9,11 @@
 //   svr-bench --name NAME --out DIR (--dataset DIR | --input FILE|phantom:... [--work DIR])
 //             [--preset P | --tf FILE.json] [--backend cpu|cuda] [--size 800x600]
 //             [--repeats 5] [--taus 1,2,4,8,16] [--methods split,nearest,linear]
-//             [--views N] [--threads T] [--save-images DIR] [--distance-sweep]
+//             [--views N] [--threads T] [--save-images DIR [--image-tau T]] [--distance-sweep]
 //             [--linear-jitter on|off] [--linear-preintegration on|off] [--no-uniform-normals]
 //             [--split-edge W]
+// --save-images writes the first view's reference and each method's picture at --image-tau
+// (one of --taus, 8 unless given), and them side by side.
 //   svr-bench --scaling 256,512,1024 --out DIR --work DIR [--backend ...] [--size ...]
 #include <algorithm>
 #include <chrono>
@@ -55,7 +57,8 @@ const char* const kUsage =
     "[--work DIR])\n"
     "                 [--preset P | --tf FILE.json] [--backend cpu|cuda] [--size WxH]\n"
     "                 [--repeats N] [--taus 1,2,4,8,16] [--methods split,nearest,linear]\n"
-    "                 [--views N] [--threads T] [--save-images DIR] [--distance-sweep]\n"
+    "                 [--views N] [--threads T] [--save-images DIR [--image-tau T]]\n"
+    "                 [--distance-sweep]\n"
     "                 [--linear-jitter on|off] [--linear-preintegration on|off]\n"
     "                 [--no-uniform-normals] [--split-edge W]\n"
     "       svr-bench --scaling 256,512,1024 --out DIR --work DIR [--backend B] [--size WxH]\n";
@@ -297,7 +300,12 @@ int runEvaluation(const Args& args) {
     std::map<std::pair<int, double>, std::vector<std::vector<double>>> summary;
     const std::optional<std::string> imagesDir = args.optionalStr("save-images");
     if (imagesDir) fs::create_directories(*imagesDir);
-    const double imageTau = 8.0;
+    const double imageTau = args.number("image-tau", 8.0);
+    if (imagesDir && std::find(taus.begin(), taus.end(), imageTau) == taus.end())
+        throw Error("--image-tau " + args.str("image-tau", "8") + " is not one of --taus (the pictures are of a tau measured)");
+    if (!imagesDir && args.has("image-tau")) throw Error("--image-tau picks the pictures of --save-images: give it too");
+    std::ostringstream tauName;
+    tauName << "tau" << imageTau; // tau8, tau16, tau0.5
 
     for (std::size_t vi = 0; vi < views.size(); ++vi) {
         const NamedView& nv = views[vi];
@@ -365,7 +373,7 @@ int runEvaluation(const Args& args) {
                 auto it = atImageTau.find(int(method));
                 if (it == atImageTau.end()) continue;
                 const RenderImage& img = it->second.image;
-                writePng(*imagesDir + "/" + name + "-" + toString(method) + "-tau8.png",
+                writePng(*imagesDir + "/" + name + "-" + toString(method) + "-" + tauName.str() + ".png",
                          img.rgba.data(), width, height);
                 panels.push_back(&img);
             }
@@ -478,7 +486,7 @@ int run(int argc, char** argv) {
                                    "tf", "backend", "size", "repeats", "taus", "methods",
                                    "views", "threads", "save-images", "distance-sweep",
                                    "scaling", "no-uniform-normals", "linear-jitter",
-                                   "linear-preintegration", "split-edge"};
+                                   "linear-preintegration", "split-edge", "image-tau"};
     for (const std::string& o : openOptionNames()) known.insert(o);
     args.allowOnly(known);
     gRunOptions.linearJitter = args.onOff("linear-jitter", gRunOptions.linearJitter);
