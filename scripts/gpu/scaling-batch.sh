@@ -4,10 +4,11 @@
 #   bash .gpu/scaling-batch.sh ct    the 512x512x400 CT phantom
 #   bash .gpu/scaling-batch.sh big   a 2048^3 CT phantom, so that bricks are shared and evicted
 # For each size (800x600, 1920x1080) and placement (--gpus 0, then every GPU), svr-loadtest
-# --sweep 8,16,32,64; each sweep prints its capacity (the most sessions each holding >= 30
-# interactive fps with p99 <= 33 ms, no errors). The summary ends with the capacity per
-# placement and its ratio to N x one GPU's (the aim is >= 0.9), then the per-worker balance of
-# a 64-session run (/metrics). Binaries from the gpu preset in .gpu with this script:
+# --sweep 8,16,32,64 (10 s each, sessions 50 ms apart); each sweep prints its capacity (the
+# most sessions each holding >= 30 interactive fps with p99 <= 33 ms, no errors). The summary
+# ends with the capacity per placement and its ratio to N x one GPU's (the aim is >= 0.9), then
+# the per-worker balance of a 64-session run (/metrics). Binaries from the gpu preset in .gpu
+# with this script:
 #   cmake --preset gpu && cmake --build build-gpu -j2 --target svr-server svr-preprocess svr-loadtest
 #   cp build-gpu/bin/{svr-server,svr-preprocess,svr-loadtest} .gpu/ && strip .gpu/svr-*
 #   cp scripts/gpu/{scaling-batch,worker-metrics}.sh .gpu/        (then, carrying .gpu: bash .gpu/scaling-batch.sh ct)
@@ -32,15 +33,16 @@ for size in 800x600 1920x1080; do
         srv=$!
         sleep 3
         tag=$which-$size-$(echo $gpus | tr , _)
-        timeout 100 $B/svr-loadtest ws://127.0.0.1:$port --dataset $which --sweep 8,16,32,64 \
-            --duration 6 --size $size --session-prefix s --out $OUT/sweep-$tag.json > $W/lt.txt 2>&1
+        # Sessions 50 ms apart (64 start within 3.2 s), so that they overlap for most of the 10 s.
+        timeout 150 $B/svr-loadtest ws://127.0.0.1:$port --dataset $which --sweep 8,16,32,64 \
+            --duration 10 --stagger 50 --size $size --session-prefix s --out $OUT/sweep-$tag.json > $W/lt.txt 2>&1
         grep -v "^sweep:" $W/lt.txt | tail -7 >> $S
         echo "capacity $which $size gpus=$gpus $(sed -n 's/^capacity: \([0-9]*+\{0,1\}\).*/\1/p' $W/lt.txt)" >> $W/capacity.txt
         if [ "$gpus" = "$all" ] && [ "$size" = 800x600 ]; then # the balance over the workers
-            timeout 20 $B/svr-loadtest ws://127.0.0.1:$port --dataset $which --sessions 64 --duration 8 \
-                --size $size --session-prefix b --out $W/balance.json > /dev/null 2>&1 &
+            timeout 30 $B/svr-loadtest ws://127.0.0.1:$port --dataset $which --sessions 64 --duration 10 \
+                --stagger 50 --size $size --session-prefix b --out $W/balance.json > /dev/null 2>&1 &
             lt=$!
-            sleep 5
+            sleep 8 # every session started (3.2 s) and past its warm-up
             workerMetrics $port >> $S
             wait $lt
         fi
