@@ -1,6 +1,7 @@
 # svr-loadtest: concurrent stream sessions (Beast, one io_context) or HTTP renders against
 # svr-server, a JSON report and a PNG chart; make-path writes client/paths/.
 add_executable(svr-loadtest
+    capacity.cpp
     chart.cpp
     http_mode.cpp
     main.cpp

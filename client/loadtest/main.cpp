@@ -1,11 +1,13 @@
 // svr-loadtest: N concurrent stream sessions (or HTTP clients) against svr-server, replaying
 // camera paths; writes REPORT.json, a chart REPORT.png and prints a table (see --help).
+#include <algorithm>
 #include <cstdio>
 #include <cstring>
 #include <ctime>
 
 #include "client/core/camera_path.h"
 #include "core/tool_main.h"
+#include "loadtest/capacity.h"
 #include "loadtest/chart.h"
 #include "loadtest/http_mode.h"
 #include "loadtest/make_path.h"
@@ -81,6 +83,26 @@ json oneStreamRun(const Options& o, const client::CameraPath& path, const std::s
     return report;
 }
 
+// A stream session that would start after --duration has ended replays nothing and counts as
+// a session at 0 frames/s: the harness, not the server, would be measured. Refused.
+void checkEverySessionStarts(const Options& o, const client::CameraPath& path) {
+    const int sessions = o.sweep.empty() ? o.sessions : o.sweep.back();
+    double latest = 0;
+    int last = 0;
+    for (int i = 0; i < sessions; ++i)
+        if (sessionStartDelayMs(o, path, i) > latest) {
+            latest = sessionStartDelayMs(o, path, i);
+            last = i;
+        }
+    if (latest < o.durationS * 1000) return;
+    char text[256];
+    std::snprintf(text, sizeof text,
+                  "session %d would start %.1f s in (--stagger %g ms apart), after --duration %g s "
+                  "has ended: give a longer --duration or a smaller --stagger",
+                  last, latest / 1000, o.staggerMs, o.durationS);
+    throw UsageError(text);
+}
+
 int finish(double good, const std::string& out) {
     if (good > 0) return 0;
     std::fprintf(stderr, "svr-loadtest: nothing was measured; the errors are in %s\n", out.c_str());
@@ -102,6 +124,7 @@ int run(int argc, char** argv) {
         o = parseOptions(argc, argv);
         installSignalHandlers();
         path = loadPath(o, source);
+        if (!o.http) checkEverySessionStarts(o, path);
     } catch (const UsageError& e) {
         std::fprintf(stderr, "svr-loadtest: %s\n", e.what());
         return 2;

@@ -21,12 +21,14 @@ const char* usageText() {
   svr-loadtest http://HOST:PORT --http --dataset NAME --sessions N --duration S --out R.json
                [--format jpeg|png] [--size WxH] [--path PATH.json] [--token T]
   svr-loadtest ws://HOST:PORT --sweep 1,2,4,8,16,32 --dataset NAME --duration S --out R.json
+               [--capacity-fps F] [--capacity-p99 MS] (and the stream options above)
   svr-loadtest make-path --help        (writes the camera paths of client/paths/)
 
 Each stream session connects, says hello (dataset, --size, --settings), waits for the first
 final frame (warm-up), then replays the camera path (bursts of interaction, still periods;
-looped) until --duration, staggered by --stagger ms per session. Without --path the path is an
-orbit generated from the dataset's description. It reports per session and overall: frames/s
+looped) until --duration, staggered by --stagger ms per session (every session must start
+before --duration ends). Without --path the path is an orbit generated from the dataset's
+description. It reports per session and overall: frames/s
 (interactive, while input arrives; and overall), input-to-frame latency p50/p95/p99/max of
 interactive frames (arrival minus the send time of the input each frame answers), time from a
 burst's last input to its final frame, bytes/s, frames by kind, dropped frames (gaps in the

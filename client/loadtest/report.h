@@ -31,12 +31,6 @@ nlohmann::json streamReport(const Options& options, const nlohmann::json& config
 nlohmann::json httpReport(const Options& options, const nlohmann::json& config,
                           const std::vector<HttpClientResult>& clients, double runMs);
 
-// A sweep's capacity: the largest session count that, with every count below it, held the bar:
-// each session's interactive frames/s at least `fps` (overall.fpsInteractiveMin), the latency's
-// p99 at most `p99Ms`, no errors. {"sessions": N (0 when the first count failed), "fps",
-// "p99Ms", "atLimit": the sweep's last count passed (the capacity is at least N: sweep further)}.
-nlohmann::json sweepCapacity(const std::vector<nlohmann::json>& runs, double fps, double p99Ms);
-
 // The tables printed after a run (stdout).
 void printStreamTable(const nlohmann::json& report);
 void printHttpTable(const nlohmann::json& report);

@@ -71,6 +71,10 @@ bool interrupted() {
     return gSignals.load() > 0;
 }
 
+double sessionStartDelayMs(const Options& o, const client::CameraPath& path, int index) {
+    return std::fmod(double(index) * o.staggerMs, std::max(1.0, path.durationMs()));
+}
+
 StreamRun runStream(const Options& o, const client::CameraPath& path) {
     std::atomic<bool> stop{interrupted()};
     std::atomic<int> live{0};
@@ -80,14 +84,11 @@ StreamRun runStream(const Options& o, const client::CameraPath& path) {
         net::io_context io(o.threads);
         RunContext run{&o, &path, Clock::now(), {}, &stop, &live};
         run.deadline = run.start + std::chrono::milliseconds(std::int64_t(o.durationS * 1000));
-        // The stagger wraps at the path's length: sessions start at different points of its
-        // rhythm, none later than one path after the first.
-        const double cycle = std::max(1.0, path.durationMs());
         const std::string prefix = o.sessionPrefix.empty() ? randomSessionPrefix() : o.sessionPrefix;
         for (int i = 0; i < o.sessions; ++i) {
             out.sessions[std::size_t(i)].index = i;
             out.sessions[std::size_t(i)].sessionId = prefix + "-" + std::to_string(i);
-            const double delay = std::fmod(double(i) * o.staggerMs, cycle);
+            const double delay = sessionStartDelayMs(o, path, i);
             std::make_shared<StreamSession>(io, run, out.sessions[std::size_t(i)], delay)->start();
         }
         runBounded(io, o, run, stop, live);

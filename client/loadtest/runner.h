@@ -20,6 +20,11 @@ void installSignalHandlers();
 // True once SIGINT or SIGTERM has come.
 bool interrupted();
 
+// When stream session `index` starts, ms after the run's start: index x --stagger, wrapped at
+// the path's length (sessions start at different points of its rhythm, none later than one
+// path after the first).
+double sessionStartDelayMs(const Options& options, const client::CameraPath& path, int index);
+
 struct StreamRun {
     std::vector<SessionResult> sessions;
     double runMs = 0;

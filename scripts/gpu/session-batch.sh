@@ -30,7 +30,7 @@ L="$B/svr-loadtest ws://127.0.0.1:18090 --dataset ct"
 timeout 30 $L --sessions 1 --duration 10 --size 1920x1080 --settings '{"qualityInteractive": 80}' --out $W/lt1.json > $OUT/loadtest.txt 2>&1
 timeout 30 $L --sessions 8 --duration 10 --size 800x600 --out $W/lt8.json >> $OUT/loadtest.txt 2>&1
 timeout 30 $L --sessions 32 --duration 10 --size 800x600 --out $W/lt32.json >> $OUT/loadtest.txt 2>&1
-timeout 80 $L --sweep 1,2,4,8,16,32,64 --duration 4 --size 800x600 --out $OUT/lt-sweep.json >> $OUT/loadtest.txt 2>&1
+timeout 80 $L --sweep 1,2,4,8,16,32,64 --duration 4 --stagger 50 --size 800x600 --out $OUT/lt-sweep.json >> $OUT/loadtest.txt 2>&1
 kill -TERM %1; wait; tail -3 $W/server.log >> $OUT/loadtest.txt
 t gpu_render_bench
 timeout 60 $B/gpu_render_bench --work $W/g --views 4 --repeats 5 --small-pool-mb 213 > $OUT/gpu_render_bench.txt 2>&1

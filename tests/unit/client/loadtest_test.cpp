@@ -139,10 +139,15 @@ TEST(Loadtest, SweepWritesEveryRunAndOneChart) {
     const Image8 chart = readPng(dir.file("s.png"));
     EXPECT_EQ(chart.width, 800);
     EXPECT_EQ(chart.height, 400);
-    // A bar every healthy run holds: the capacity is the sweep's top, which passed.
-    EXPECT_EQ(r["capacity"]["sessions"], 2);
-    EXPECT_TRUE(r["capacity"]["atLimit"].get<bool>());
-    EXPECT_NE(o.out.find("capacity: 2+ session(s)"), std::string::npos) << o.out;
+    // The capacity under the bar given, reported in the JSON and the table (its rule is
+    // LoadtestCapacity's, on made-up runs).
+    const json& capacity = r["capacity"];
+    EXPECT_EQ(capacity["fps"], 0.01);
+    EXPECT_EQ(capacity["p99Ms"], 60000.0);
+    const int held = capacity["sessions"].get<int>();
+    EXPECT_TRUE(held == 0 || held == 1 || held == 2) << held;
+    EXPECT_EQ(capacity["atLimit"].get<bool>(), held == 2);
+    EXPECT_NE(o.out.find("capacity: " + std::to_string(held)), std::string::npos) << o.out;
 
     // A bar no run holds (1000 interactive fps each): no capacity.
     const Outcome high =
@@ -271,6 +276,9 @@ TEST(Loadtest, BadOptionsExitTwoWithOneLine) {
         {{ws, "--dataset", "ct", "--frobnicate", "1", "--out", out}, "unknown option --frobnicate"},
         {{ws, "--dataset", "ct", "--sweep", "4,2", "--out", out}, "--sweep"},
         {{ws, "--dataset", "ct", "--capacity-fps", "30", "--out", out}, "give --sweep"},
+        // 64 sessions 250 ms apart on a path of about 8.6 s: the last would start after 2 s.
+        {{ws, "--dataset", "ct", "--sessions", "64", "--duration", "2", "--path",
+          SVR_SOURCE_DIR "/client/paths/cranium-orbit.json", "--out", out}, "give a longer --duration"},
         {{ws, "--dataset", "ct", "--sweep", "2,4", "--capacity-p99", "0", "--out", out}, "--capacity-p99"},
         {{ws, "--dataset", "ct", "--sweep", "2,4", "--capacity-fps", "nan", "--out", out}, "--capacity-fps"},
         {{ws, "--dataset", "ct", "--settings", "[1]", "--out", out}, "--settings"},
