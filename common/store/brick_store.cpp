@@ -138,9 +138,9 @@ struct BrickStore::Impl {
     }
 
     // Uniform voxels get the level's gradient (uniform_normals.h) from nearest's bricks of the
-    // same level, read through brick() so that neighbours share them in the cache. A neighbour
-    // that is absent or damaged lends no apron; without the brick's own nearest values its
-    // uniform voxels stay unlit. Neither fails the brick, whose own data is intact; a read that
+    // same level, read through storedNearest() so that neighbours share them in the cache. A
+    // neighbour that is absent or damaged lends no apron; without the brick's own nearest values
+    // its uniform voxels stay unlit. Neither fails the brick, whose own data is intact; a read that
     // only waited too long in the queue does, so that no unlit copy is cached for good.
     void addShadingNormals(Brick& split) {
         BrickKey own = split.key;

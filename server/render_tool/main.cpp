@@ -95,7 +95,13 @@ int run(int argc, char** argv) {
         view = svr::patientView(volume, svr::parsePatientView(*preset));
     if (auto path = args.optionalStr("view")) view = svr::parseViewText(readFile(*path), view, *path);
     if (auto m = args.optionalStr("method")) view.method = svr::parseMethod(m->c_str());
-    if (auto b = args.optionalStr("blend")) view.blend = svr::parseBlendMode(*b);
+    if (auto b = args.optionalStr("blend")) {
+        try {
+            view.blend = svr::parseBlendMode(*b);
+        } catch (const svr::Error& e) {
+            throw svr::Error(std::string("--blend: ") + e.what());
+        }
+    }
     if (args.has("tolerance")) view.tolerance = float(args.number("tolerance", 8.0));
     view.preintegration = args.onOff("preintegration", view.preintegration);
     if (auto size = args.optionalStr("size")) {

@@ -302,7 +302,7 @@ int runEvaluation(const Args& args) {
     if (imagesDir) fs::create_directories(*imagesDir);
     const double imageTau = args.number("image-tau", 8.0);
     if (imagesDir && std::find(taus.begin(), taus.end(), imageTau) == taus.end())
-        throw Error("--image-tau " + args.str("image-tau", "8") + " is not one of --taus (the pictures are of a tau measured)");
+        throw Error("--save-images takes its pictures at --image-tau (8 unless given), which must be one of --taus");
     if (!imagesDir && args.has("image-tau")) throw Error("--image-tau picks the pictures of --save-images: give it too");
     std::ostringstream tauName;
     tauName << "tau" << imageTau; // tau8, tau16, tau0.5
