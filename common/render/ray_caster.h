@@ -375,6 +375,15 @@ struct RayCaster {
         const float vf = float(v.front), vb = float(v.back);
         if (fabsf(nd) < 1e-12f) { // parallel to the plane: the side of the segment's middle
             float mid = dot(nv, ray.at(0.5f * (ta + tb)) - centre) * inv - offset;
+            // Within the edge band the ray keeps one value of it, its distance from the plane
+            // (in this level's voxels; the band's half-width is splitEdgeHalf level-0 voxels).
+            const float halfBand = f.splitEdgeHalf * inv;
+            if (band && fabsf(mid) < halfBand) {
+                const float value = vb + (vf - vb) * (0.5f + 0.5f * mid / halfBand);
+                const TfEntry& e = f.tf.lookup(value);
+                put(acc, shade(e, light), e.sigma, tb - ta, value);
+                return;
+            }
             if (mid >= 0.f)
                 put(acc, cf, ef.sigma, tb - ta, vf);
             else

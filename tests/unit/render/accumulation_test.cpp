@@ -338,6 +338,28 @@ TEST(Accumulation, RayParallelToThePlaneSeesOneMaterial) {
     }
 }
 
+// Parallel to the plane inside the edge band (width 0.8 voxel, so the rows at 0.25 voxel from
+// the plane are in it), a ray keeps the band's value at its distance: 50 + 150 (0.5 ± 0.3125),
+// read from the table's entries 172 (F side) and 78 (B side).
+TEST(Accumulation, RayParallelToThePlaneInsideTheBandSeesTheBandsValueThere) {
+    MemoryProvider p = splitRow(Vec3(0, 1, 0), 0.f);
+    View v = test::orthographicView(Vec3(-5, 2, 2), Vec3(0, 2, 2), Vec3(0, 0, 1), 2.f, 1, 8);
+    v.camera.viewUp = Vec3(0, 1, 0);
+    v.transferFunction = twoMaterials();
+    v.tolerance = 0.f;
+    RenderResult r = renderFloat(p, v, 0.8f);
+    Lighting l; // the normal is perpendicular to the ray: ambient only
+    auto at = [&](int entry) {
+        const float t = float(entry - 50) / 150.f; // red at 50 to blue at 200, 0.05 to 0.1
+        return Material{Vec3(l.ambient * (1.f - t), 0, l.ambient * t), sigmaFromOpacity(0.05f + 0.05f * t, 1.f)};
+    };
+    for (int row = 0; row < 8; ++row) {
+        float y = 4.f - (float(row) + 0.5f) * 0.5f;
+        bool front = y - std::floor(y) > 0.5f;
+        expectPixel(r, row, compose({{at(front ? 172 : 78), 8.f}}), 2e-4f);
+    }
+}
+
 TEST(Accumulation, PlaneOutsideTheSegmentGivesOneMaterial) {
     // The plane cuts only the (+x, +y) corner of each voxel; rays at local y = -0.25 miss it.
     MemoryProvider p = splitRow(normalize(Vec3(1, 1, 0)), 0.6f);
