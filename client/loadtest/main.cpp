@@ -89,11 +89,13 @@ void checkEverySessionStarts(const Options& o, const client::CameraPath& path) {
     const int sessions = o.sweep.empty() ? o.sessions : o.sweep.back();
     double latest = 0;
     int last = 0;
-    for (int i = 0; i < sessions; ++i)
-        if (sessionStartDelayMs(o, path, i) > latest) {
-            latest = sessionStartDelayMs(o, path, i);
+    for (int i = 0; i < sessions; ++i) {
+        const double delay = sessionStartDelayMs(o, path, i);
+        if (delay > latest) {
+            latest = delay;
             last = i;
         }
+    }
     if (latest < o.durationS * 1000) return;
     char text[256];
     std::snprintf(text, sizeof text,

@@ -53,7 +53,7 @@ struct Options {
     bool http = false;    // POST /api/v1/render instead of the stream
     std::string httpFormat = "jpeg";
     std::vector<int> sweep; // session counts; empty: one run
-    // A sweep's capacity (report.h sweepCapacity): every session at least this many
+    // A sweep's capacity (capacity.h sweepCapacity): every session at least this many
     // interactive frames/s, with the latency's p99 at most this.
     double capacityFps = 30, capacityP99Ms = 33;
     int reconnects = 3;     // outages a session rides through (0: an outage is an error)

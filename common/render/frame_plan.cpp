@@ -27,8 +27,9 @@ FramePlan planFrame(const BrickProvider& provider, const View& view, const Rende
     plan.linearStep = 0.5f * options.linearStepScale;
     plan.jitter = options.linearJitter;
     plan.preintegrate = view.preintegration;
-    if (!(options.splitEdgeWidth >= 0.f && options.splitEdgeWidth <= 4.f))
-        throw Error("splitEdgeWidth must be in [0, 4] level-0 voxels");
+    if (!(options.splitEdgeWidth >= 0.f && options.splitEdgeWidth <= kMaxSplitEdgeWidth))
+        throw Error("splitEdgeWidth must be in [0, " + std::to_string(int(kMaxSplitEdgeWidth)) +
+                    "] level-0 voxels");
     plan.splitEdgeWidth = volume.kind == VolumeKind::Scalar ? options.splitEdgeWidth : 0.f;
     return plan;
 }

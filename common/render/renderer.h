@@ -67,6 +67,9 @@ private:
     std::atomic<Clock::rep> mDeadline{std::numeric_limits<Clock::rep>::max()};
 };
 
+// The widest edge band RenderOptions::splitEdgeWidth may ask for, level-0 voxels.
+constexpr float kMaxSplitEdgeWidth = 4.f;
+
 // Options that are not part of what the user sees.
 struct RenderOptions {
     bool floatImage = false; // also return the premultiplied float accumulation (evaluation)
@@ -88,7 +91,7 @@ struct RenderOptions {
     // edge as the data show it, a partial-volume step under trilinear reconstruction, whose
     // tent is 2 voxels wide; 0 draws a sharp step. Label volumes always get the step: the
     // values between two labels are other labels.
-    float splitEdgeWidth = 2.f;
+    float splitEdgeWidth = 2.f; // 0 .. kMaxSplitEdgeWidth
 };
 
 // Where a frame's pixels go: memory the caller owns. Rgba8 is straight alpha composited over

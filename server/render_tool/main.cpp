@@ -14,6 +14,7 @@
 // viewers show them: a left-handed scanner frame is written flipped left-right.
 #include <cctype>
 #include <cstdio>
+#include <filesystem>
 #include <fstream>
 #include <iostream>
 #include <sstream>
@@ -42,17 +43,11 @@ const char* kUsage =
 
 enum class OutputFormat { Png, Jpeg };
 
-bool endsWith(const std::string& text, const std::string& suffix) {
-    if (text.size() < suffix.size()) return false;
-    for (std::size_t i = 0; i < suffix.size(); ++i)
-        if (std::tolower(static_cast<unsigned char>(text[text.size() - suffix.size() + i])) != suffix[i])
-            return false;
-    return true;
-}
-
 OutputFormat outputFormat(const std::string& path) {
-    if (endsWith(path, ".png")) return OutputFormat::Png;
-    if (endsWith(path, ".jpg") || endsWith(path, ".jpeg")) return OutputFormat::Jpeg;
+    std::string ext = std::filesystem::path(path).extension().string();
+    for (char& c : ext) c = char(std::tolower(static_cast<unsigned char>(c)));
+    if (ext == ".png") return OutputFormat::Png;
+    if (ext == ".jpg" || ext == ".jpeg") return OutputFormat::Jpeg;
     throw svr::Error("-o '" + path + "': name a .png, .jpg or .jpeg file (the extension picks the format)");
 }
 
@@ -84,7 +79,9 @@ int run(int argc, char** argv) {
     options.linearJitter = args.onOff("linear-jitter", options.linearJitter);
     if (args.has("split-edge")) {
         const double w = args.number("split-edge", options.splitEdgeWidth);
-        if (!(w >= 0.0 && w <= 4.0)) throw svr::Error("--split-edge must be 0..4 level-0 voxels");
+        if (!(w >= 0.0 && w <= svr::kMaxSplitEdgeWidth))
+            throw svr::Error("--split-edge must be 0.." + std::to_string(int(svr::kMaxSplitEdgeWidth)) +
+                             " level-0 voxels");
         options.splitEdgeWidth = float(w);
     }
 

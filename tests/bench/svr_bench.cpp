@@ -299,11 +299,11 @@ int runEvaluation(const Args& args) {
     // Summary rows keyed by (method, tau): the per-view values, medians taken at the end.
     std::map<std::pair<int, double>, std::vector<std::vector<double>>> summary;
     const std::optional<std::string> imagesDir = args.optionalStr("save-images");
-    if (imagesDir) fs::create_directories(*imagesDir);
     const double imageTau = args.number("image-tau", 8.0);
     if (imagesDir && std::find(taus.begin(), taus.end(), imageTau) == taus.end())
         throw Error("--save-images takes its pictures at --image-tau (8 unless given), which must be one of --taus");
     if (!imagesDir && args.has("image-tau")) throw Error("--image-tau picks the pictures of --save-images: give it too");
+    if (imagesDir) fs::create_directories(*imagesDir);
     std::ostringstream tauName;
     tauName << "tau" << imageTau; // tau8, tau16, tau0.5
 
