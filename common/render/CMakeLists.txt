@@ -17,6 +17,7 @@ add_library(svr_render STATIC
     camera.cpp
     cpu_renderer.cpp
     cut.cpp
+    depth_bounds.cpp
     frame_plan.cpp
     macro_cells.cpp
     patient_view.cpp

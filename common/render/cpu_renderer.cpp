@@ -7,6 +7,7 @@
 
 #include "core/error.h"
 #include "render/cut.h"
+#include "render/depth_bounds.h"
 #include "render/frame_plan.h"
 #include "render/macro_cells.h"
 #include "render/ray_caster.h"
@@ -30,44 +31,19 @@ struct CpuFrameContext : FrameContext {
     std::vector<std::uint8_t> scratch;                  // RGBA behind a Yuv420 output
 };
 
-// The pixels whose rays can meet `box` (level-0 index space): the bounding rectangle of its
-// corners' projections, one pixel wider on each side; the whole image when a corner is not in
-// front of a perspective eye. A pixel outside gets no sample, as its ray would.
-struct PixelRect {
-    int x0, y0, x1, y1; // x1, y1 exclusive
-    bool contains(int x, int y) const { return x >= x0 && x < x1 && y >= y0 && y < y1; }
-};
-
-PixelRect pixelsMeeting(const Camera& camera, const Box& box, Vec3 spacing) {
-    const PixelRect all{0, 0, camera.width, camera.height};
-    float xMin = kInfinity, xMax = -kInfinity, yMin = kInfinity, yMax = -kInfinity;
-    for (int corner = 0; corner < 8; ++corner) {
-        Vec3 p((corner & 1 ? box.hi.x : box.lo.x) * spacing.x,
-               (corner & 2 ? box.hi.y : box.lo.y) * spacing.y,
-               (corner & 4 ? box.hi.z : box.lo.z) * spacing.z);
-        float x, y;
-        if (!camera.project(p, x, y)) return all;
-        xMin = std::min(xMin, x);
-        xMax = std::max(xMax, x);
-        yMin = std::min(yMin, y);
-        yMax = std::max(yMax, y);
-    }
-    auto clampTo = [](float v, int hi) { return int(std::min(std::max(v, 0.f), float(hi))); };
-    return PixelRect{clampTo(std::floor(xMin) - 1.f, camera.width),
-                     clampTo(std::floor(yMin) - 1.f, camera.height),
-                     clampTo(std::ceil(xMax) + 2.f, camera.width),
-                     clampTo(std::ceil(yMax) + 2.f, camera.height)};
-}
-
-// One tile's pixels; those no ray of which meets the cut get the background.
-void traceTile(const RayCaster& caster, const PixelRect& meeting, int x0, int y0, int x1, int y1) {
+// One tile's pixels; those no ray of which meets the cut get the background, the others are
+// drawn within their depth tile's bounds when there are some.
+void traceTile(const RayCaster& caster, const PixelRect& meeting, const DepthBounds* bounds,
+               int x0, int y0, int x1, int y1) {
     const int width = caster.f.camera.width;
     for (int y = y0; y < y1; ++y)
         for (int x = x0; x < x1; ++x) {
-            if (meeting.contains(x, y))
-                caster(y * width + x);
-            else
+            if (!meeting.contains(x, y) || (bounds && !bounds->any(x, y)))
                 caster.write(y * width + x, Rgba{});
+            else if (bounds)
+                caster(y * width + x, bounds->near(x, y), bounds->far(x, y));
+            else
+                caster(y * width + x);
         }
 }
 
@@ -296,11 +272,14 @@ RenderStats CpuRenderer::render(FrameContext& frameContext, BrickProvider& provi
                            view.height};
     RayCaster caster{frame};
     PixelRect meeting{0, 0, view.width, view.height};
-    if (options.skipEmpty)
+    DepthBounds bounds;
+    if (options.skipEmpty) {
         meeting = cut.nodes.empty() ? PixelRect{0, 0, 0, 0}
                                     : pixelsMeeting(frame.camera,
                                                     Box{cut.nodes[0].lo, cut.nodes[0].hi},
                                                     plan.spacing);
+        bounds = depthBounds(cut, frame, plan.spacing, mPool);
+    }
     const int tilesX = (view.width + kTile - 1) / kTile, tilesY = (view.height + kTile - 1) / kTile;
     std::atomic<bool> stopped{false};
     mPool.parallelFor(
@@ -314,7 +293,7 @@ RenderStats CpuRenderer::render(FrameContext& frameContext, BrickProvider& provi
             const int tx = int(tile % tilesX) * kTile, ty = int(tile / tilesX) * kTile;
             const int xEnd = std::min(tx + kTile, view.width),
                       yEnd = std::min(ty + kTile, view.height);
-            traceTile(caster, meeting, tx, ty, xEnd, yEnd);
+            traceTile(caster, meeting, options.skipEmpty ? &bounds : nullptr, tx, ty, xEnd, yEnd);
             if (yuv)
                 for (int by = ty / 2; by < (yEnd + 1) / 2; ++by)
                     for (int bx = tx / 2; bx < (xEnd + 1) / 2; ++bx)

@@ -171,11 +171,13 @@ struct VoxelDda {
 struct RayCaster {
     RenderFrame f;
 
-    SVR_HOSTDEV void operator()(int pixel) const {
+    // Pixel `pixel`'s ray, drawn over the ray distances [near, far] only (the host's depth
+    // bounds, depth_bounds.h: nothing is drawn outside them).
+    SVR_HOSTDEV void operator()(int pixel, float near = 0.f, float far = kInfinity) const {
         int x = pixel % f.camera.width, y = pixel / f.camera.width;
         Vec3 o, d;
         f.camera.ray(x, y, o, d);
-        Rgba c = trace(o, d, f.jitter ? pixelJitter(x, y) : 0.5f);
+        Rgba c = trace(o, d, f.jitter ? pixelJitter(x, y) : 0.5f, near, far);
         write(pixel, c);
     }
 
@@ -220,8 +222,10 @@ struct RayCaster {
     }
 
     // The premultiplied colour along one world ray (unit dir), before the background; linear
-    // samples at `sampleOffset` (0..1) of their steps.
-    SVR_HOSTDEV Rgba trace(Vec3 worldOrigin, Vec3 worldDir, float sampleOffset = 0.5f) const {
+    // samples at `sampleOffset` (0..1) of their steps. Leaves are walked over [near, far] only,
+    // each keeping its own segment's sample grid, and uniform leaves whole.
+    SVR_HOSTDEV Rgba trace(Vec3 worldOrigin, Vec3 worldDir, float sampleOffset = 0.5f,
+                           float near = 0.f, float far = kInfinity) const {
         Accumulator acc;
         if (f.nodeCount <= 0) return acc.c;
         IndexRay ray = IndexRay::make(worldOrigin, worldDir, f.invSpacing);
@@ -232,8 +236,9 @@ struct RayCaster {
             const CutNode& n = f.nodes[stack[--sp]];
             float t0 = 0.f, t1 = kInfinity;
             if (!clipToBox(ray, Box{n.lo, n.hi}, t0, t1)) continue;
+            if (t1 < near || t0 > far) continue;
             if (n.leaf) {
-                leaf(n, ray, worldDir, t0, t1, sampleOffset, acc);
+                leaf(n, ray, worldDir, t0, t1, near, far, sampleOffset, acc);
                 if (acc.c.a >= f.terminateAlpha) break;
                 continue;
             }
@@ -262,7 +267,7 @@ struct RayCaster {
     }
 
     SVR_HOSTDEV void leaf(const CutNode& n, const IndexRay& ray, Vec3 dir, float t0, float t1,
-                          float sampleOffset, Accumulator& acc) const {
+                          float near, float far, float sampleOffset, Accumulator& acc) const {
         if (n.slot < 0) {
             const TfEntry& e = f.tf.lookup(float(n.uniformValue));
             put(acc, ambientOnly(e, f.lighting), e.sigma, t1 - t0, float(n.uniformValue));
@@ -281,7 +286,7 @@ struct RayCaster {
         const std::uint8_t* occupied =
             f.occupancy + std::int64_t(n.slot) * std::int64_t(cells * cells * cells);
         VoxelDda walk;
-        walk.init(ray, n, cells, t0, t1, kMacroCell);
+        walk.init(ray, n, cells, maxf(t0, near), minf(t1, far), kMacroCell);
         int c[3];
         float ta, tb, runStart = 0.f, runEnd = 0.f;
         bool run = false;

@@ -1,0 +1,200 @@
+#include "render/depth_bounds.h"
+
+#include <algorithm>
+#include <cmath>
+
+#include "render/macro_cells.h"
+#include "render/ray_caster.h"
+
+namespace svr {
+
+PixelRect pixelsMeeting(const Camera& camera, const Box& box, Vec3 spacing) {
+    const PixelRect all{0, 0, camera.width, camera.height};
+    float xMin = kInfinity, xMax = -kInfinity, yMin = kInfinity, yMax = -kInfinity;
+    for (int corner = 0; corner < 8; ++corner) {
+        Vec3 p((corner & 1 ? box.hi.x : box.lo.x) * spacing.x,
+               (corner & 2 ? box.hi.y : box.lo.y) * spacing.y,
+               (corner & 4 ? box.hi.z : box.lo.z) * spacing.z);
+        float x, y;
+        if (!camera.project(p, x, y)) return all;
+        xMin = std::min(xMin, x);
+        xMax = std::max(xMax, x);
+        yMin = std::min(yMin, y);
+        yMax = std::max(yMax, y);
+    }
+    auto clampTo = [](float v, int hi) { return int(std::min(std::max(v, 0.f), float(hi))); };
+    return PixelRect{clampTo(std::floor(xMin) - 1.f, camera.width),
+                     clampTo(std::floor(yMin) - 1.f, camera.height),
+                     clampTo(std::ceil(xMax) + 2.f, camera.width),
+                     clampTo(std::ceil(yMax) + 2.f, camera.height)};
+}
+
+namespace {
+
+// The camera's projection of boxes, corner sums taken per axis: a box's 8 corners cost 18
+// products instead of 72.
+struct BoxProjector {
+    const Camera& camera;
+    Vec3 spacing;
+    float rightScale, upScale; // 1 / |right|^2 and 1 / |up|^2
+
+    BoxProjector(const Camera& c, Vec3 s)
+        : camera(c), spacing(s), rightScale(1.f / dot(c.right, c.right)),
+          upScale(1.f / dot(c.up, c.up)) {}
+
+    // The pixels whose rays can meet `box`, as pixelsMeeting, and the ray distances [near, far]
+    // its points can have: from the eye (perspective) or from the image plane through it
+    // (orthographic). False when no pixel can meet it.
+    bool project(const Box& box, PixelRect& rect, float& near, float& far) const {
+        const Vec3 lo = box.lo * spacing - camera.eye, hi = box.hi * spacing - camera.eye;
+        float r[2][3], u[2][3], f[2][3];
+        for (int a = 0; a < 3; ++a) {
+            r[0][a] = camera.right[a] * lo[a];
+            r[1][a] = camera.right[a] * hi[a];
+            u[0][a] = camera.up[a] * lo[a];
+            u[1][a] = camera.up[a] * hi[a];
+            f[0][a] = camera.forward[a] * lo[a];
+            f[1][a] = camera.forward[a] * hi[a];
+        }
+        float xMin = kInfinity, xMax = -kInfinity, yMin = kInfinity, yMax = -kInfinity;
+        bool all = false;
+        for (int corner = 0; corner < 8 && !all; ++corner) {
+            const int i = corner & 1, j = (corner >> 1) & 1, k = (corner >> 2) & 1;
+            const float depth = camera.parallel ? 1.f : f[i][0] + f[j][1] + f[k][2];
+            if (!(depth > 1e-3f)) {
+                all = true; // a corner not in front of the eye: any pixel may meet the box
+                break;
+            }
+            const float inv = 1.f / depth;
+            const float x = (r[i][0] + r[j][1] + r[k][2]) * rightScale * inv;
+            const float y = (u[i][0] + u[j][1] + u[k][2]) * upScale * inv;
+            xMin = std::min(xMin, x);
+            xMax = std::max(xMax, x);
+            yMin = std::min(yMin, y);
+            yMax = std::max(yMax, y);
+        }
+        const int width = camera.width, height = camera.height;
+        if (all) {
+            rect = PixelRect{0, 0, width, height};
+        } else {
+            // Camera::project's pixel position, then widened by a pixel on each side.
+            auto px = [&](float v) { return (v + 1.f) * 0.5f * float(width) - 0.5f; };
+            auto py = [&](float v) { return (1.f - v) * 0.5f * float(height) - 0.5f; };
+            auto clampTo = [](float v, int top) { return int(std::min(std::max(v, 0.f), float(top))); };
+            rect = PixelRect{clampTo(std::floor(px(xMin)) - 1.f, width),
+                             clampTo(std::floor(py(yMax)) - 1.f, height),
+                             clampTo(std::ceil(px(xMax)) + 2.f, width),
+                             clampTo(std::ceil(py(yMin)) + 2.f, height)};
+        }
+        if (rect.x0 >= rect.x1 || rect.y0 >= rect.y1) return false;
+        if (camera.parallel) {
+            near = far = 0.f;
+            for (int a = 0; a < 3; ++a) {
+                near += std::min(f[0][a], f[1][a]);
+                far += std::max(f[0][a], f[1][a]);
+            }
+        } else {
+            float nearSq = 0.f, farSq = 0.f;
+            for (int a = 0; a < 3; ++a) {
+                const float gap = std::max({lo[a], 0.f, -hi[a]}); // the eye's distance to the slab
+                const float reach = std::max(std::fabs(lo[a]), std::fabs(hi[a]));
+                nearSq += gap * gap;
+                farSq += reach * reach;
+            }
+            near = std::sqrt(nearSq);
+            far = std::sqrt(farSq);
+        }
+        return true;
+    }
+};
+
+struct Accumulate {
+    const BoxProjector& projector;
+    DepthBounds& bounds;
+
+    void add(const Box& box) {
+        PixelRect r;
+        float near, far;
+        if (!projector.project(box, r, near, far)) return;
+        // The walk's own distances round differently from these: a margin well under a voxel.
+        near -= 1e-3f + 1e-4f * std::fabs(near);
+        far += 1e-3f + 1e-4f * std::fabs(far);
+        for (int ty = r.y0 / kDepthTile; ty <= (r.y1 - 1) / kDepthTile; ++ty)
+            for (int tx = r.x0 / kDepthTile; tx <= (r.x1 - 1) / kDepthTile; ++tx) {
+                const std::size_t i = std::size_t(ty) * std::size_t(bounds.tilesX) + std::size_t(tx);
+                bounds.nearest[i] = std::min(bounds.nearest[i], near);
+                bounds.farthest[i] = std::max(bounds.farthest[i], far);
+            }
+    }
+};
+
+DepthBounds emptyBounds(const Camera& camera) {
+    DepthBounds bounds;
+    bounds.tilesX = (camera.width + kDepthTile - 1) / kDepthTile;
+    bounds.tilesY = (camera.height + kDepthTile - 1) / kDepthTile;
+    const std::size_t tiles = std::size_t(bounds.tilesX) * std::size_t(bounds.tilesY);
+    bounds.nearest.assign(tiles, kInfinity);
+    bounds.farthest.assign(tiles, -kInfinity);
+    return bounds;
+}
+
+// One leaf's boxes: the whole leaf when it is a visible uniform one; else its occupied macro
+// cells that overlap its box (the cells the walk in ray_caster.h visits, VoxelDda::init with
+// the macro cell's scale), each run of them along x as one box.
+void addLeaf(const CutNode& n, const RenderFrame& frame, Accumulate& accumulate) {
+    const Box leafBox{n.lo, n.hi};
+    if (n.slot < 0) {
+        if (frame.tf.lookup(float(n.uniformValue)).sigma > 0.f) accumulate.add(leafBox);
+        return;
+    }
+    const int cells = macroCellsPerEdge(frame.brickEdge);
+    const std::uint8_t* occupied =
+        frame.occupancy + std::size_t(n.slot) * std::size_t(cells) * cells * cells;
+    const float size = n.cellSize * float(kMacroCell);
+    int lo[3], hi[3];
+    for (int a = 0; a < 3; ++a) {
+        lo[a] = std::max(0, int(std::floor((n.lo[a] - n.gridOrigin[a]) / size)));
+        hi[a] = std::min(cells, int(std::ceil((n.hi[a] - n.gridOrigin[a]) / size)));
+    }
+    for (int k = lo[2]; k < hi[2]; ++k)
+        for (int j = lo[1]; j < hi[1]; ++j) {
+            const std::uint8_t* row = occupied + (std::size_t(k) * cells + std::size_t(j)) * cells;
+            for (int i = lo[0]; i < hi[0]; ++i) {
+                if (!row[i]) continue;
+                int end = i + 1;
+                while (end < hi[0] && row[end]) ++end;
+                const Vec3 runLo = n.gridOrigin + Vec3(float(i), float(j), float(k)) * size;
+                const Vec3 runHi = n.gridOrigin + Vec3(float(end), float(j + 1), float(k + 1)) * size;
+                const Box run = intersect(Box{runLo, runHi}, leafBox);
+                if (!run.empty()) accumulate.add(run);
+                i = end;
+            }
+        }
+}
+
+} // namespace
+
+DepthBounds depthBounds(const Cut& cut, const RenderFrame& frame, Vec3 spacing, ThreadPool& pool) {
+    const BoxProjector projector(frame.camera, spacing);
+    std::vector<const CutNode*> leaves;
+    for (const CutNode& n : cut.nodes)
+        if (n.leaf) leaves.push_back(&n);
+    // Each part bounds every parts-th leaf; the parts' ranges are then joined.
+    const std::int64_t parts = std::min<std::int64_t>(pool.size(), std::int64_t(leaves.size()));
+    std::vector<DepthBounds> partial(std::size_t(std::max<std::int64_t>(parts, 1)),
+                                     emptyBounds(frame.camera));
+    pool.parallelFor(parts, [&](std::int64_t part) {
+        Accumulate accumulate{projector, partial[std::size_t(part)]};
+        for (std::size_t i = std::size_t(part); i < leaves.size(); i += std::size_t(parts))
+            addLeaf(*leaves[i], frame, accumulate);
+    }, 1);
+    DepthBounds bounds = std::move(partial[0]);
+    for (std::size_t p = 1; p < partial.size(); ++p)
+        for (std::size_t i = 0; i < bounds.nearest.size(); ++i) {
+            bounds.nearest[i] = std::min(bounds.nearest[i], partial[p].nearest[i]);
+            bounds.farthest[i] = std::max(bounds.farthest[i], partial[p].farthest[i]);
+        }
+    return bounds;
+}
+
+} // namespace svr

@@ -1,0 +1,54 @@
+// Where a frame can draw, per screen tile (host only): empty-space skipping in front of and
+// behind what is visible, before any ray is cast.
+//
+// Everything a ray draws lies in a visible uniform leaf or in an occupied macro cell of a leaf
+// (macro_cells.h), clipped to the leaf's box. Each such box is projected to the pixels whose
+// rays can meet it (the bounding rectangle of its corners' projections, widened by a pixel), and
+// every depth tile under that rectangle widens its ray-distance range [near, far] to cover the
+// box: the distance from the eye to the box's nearest and farthest points (perspective), or
+// their depth along the view direction (orthographic). Runs of occupied cells along x count as
+// one box. A ray then walks its leaves only over
+// its tile's range (ray_caster.h, trace), and a tile no box reaches is background without
+// casting. The skipped stretches hold nothing, so the picture is the one without bounds, up
+// to the float rounding of where a resumed walk puts its faces.
+#pragma once
+
+#include <vector>
+
+#include "core/thread_pool.h"
+#include "render/camera.h"
+#include "render/cut.h"
+#include "render/geometry.h"
+
+namespace svr {
+
+struct RenderFrame;
+
+constexpr int kDepthTile = 8; // pixels per side of a depth tile
+
+// The pixels whose rays can meet `box` (level-0 index space, `spacing` mm per voxel): the
+// bounding rectangle of its corners' projections, one pixel wider on each side; the whole image
+// when a corner is not in front of a perspective eye.
+struct PixelRect {
+    int x0, y0, x1, y1; // x1, y1 exclusive
+    bool contains(int x, int y) const { return x >= x0 && x < x1 && y >= y0 && y < y1; }
+};
+PixelRect pixelsMeeting(const Camera& camera, const Box& box, Vec3 spacing);
+
+struct DepthBounds {
+    int tilesX = 0, tilesY = 0;
+    std::vector<float> nearest, farthest; // per tile (x fastest); nearest > farthest: nothing
+
+    // The ray-distance range of pixel (x, y)'s tile.
+    bool any(int x, int y) const { return nearest[index(x, y)] <= farthest[index(x, y)]; }
+    float near(int x, int y) const { return nearest[index(x, y)]; }
+    float far(int x, int y) const { return farthest[index(x, y)]; }
+    int index(int x, int y) const { return (y / kDepthTile) * tilesX + x / kDepthTile; }
+};
+
+// The bounds of `frame` (its camera, transfer function, brick edge and occupancy table, which
+// must be set) over `cut`, with a margin for the rounding of the walk's own distances; the
+// leaves shared out over `pool`.
+DepthBounds depthBounds(const Cut& cut, const RenderFrame& frame, Vec3 spacing, ThreadPool& pool);
+
+} // namespace svr
