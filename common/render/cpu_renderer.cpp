@@ -27,23 +27,31 @@ struct CpuFrameContext : FrameContext {
     std::uint64_t datasetId = 0;
     std::unordered_map<std::uint64_t, BrickPtr> bricks; // the last frame's payload bricks
     std::unordered_map<std::uint64_t, std::vector<std::uint32_t>> cellRanges; // theirs, by key
+    std::unordered_map<std::uint64_t, std::vector<std::uint8_t>> cellOccupancy; // under occupancyTf
+    TransferFunction occupancyTf;                       // the last frame's
     std::vector<std::uint8_t> occupancy;                // this frame's, per slot and cell
     std::vector<std::uint8_t> scratch;                  // RGBA behind a Yuv420 output
 };
 
 // One tile's pixels; those no ray of which meets the cut get the background, the others are
-// drawn within their depth tile's bounds when there are some.
+// drawn within their depth tile's bounds, from its list of leaves, when there are some.
 void traceTile(const RayCaster& caster, const PixelRect& meeting, const DepthBounds* bounds,
                int x0, int y0, int x1, int y1) {
     const int width = caster.f.camera.width;
     for (int y = y0; y < y1; ++y)
         for (int x = x0; x < x1; ++x) {
-            if (!meeting.contains(x, y) || (bounds && !bounds->any(x, y)))
+            if (!meeting.contains(x, y) || (bounds && !bounds->any(x, y))) {
                 caster.write(y * width + x, Rgba{});
-            else if (bounds)
-                caster(y * width + x, bounds->near(x, y), bounds->far(x, y));
-            else
+            } else if (bounds) {
+                int count = 0;
+                const std::int32_t* leaves = bounds->leavesOf(x, y, count);
+                if (leaves)
+                    caster(y * width + x, bounds->near(x, y), bounds->far(x, y), leaves, count);
+                else
+                    caster(y * width + x, bounds->near(x, y), bounds->far(x, y));
+            } else {
                 caster(y * width + x);
+            }
         }
 }
 
@@ -52,19 +60,29 @@ bool isCancelled(const RenderOptions& options) {
 }
 
 // The cut's cell ranges (kept from earlier frames, computed for new bricks) and their
-// occupancy under this frame's transfer function.
+// occupancy under this frame's transfer function (kept too while the visible values stay).
 void markOccupiedCells(ThreadPool& pool, CpuFrameContext& context, const Cut& cut,
                        const std::vector<BrickPtr>& bricks, const TransferFunction& tf,
                        Method method, int brickEdge) {
     const int margin = method == Method::Linear ? 1 : 0; // a sample reads its trilinear cell
+    if (!tf.sameOpacity(context.occupancyTf)) {
+        context.cellOccupancy.clear();
+        context.occupancyTf = tf;
+    }
     std::unordered_map<std::uint64_t, std::vector<std::uint32_t>> ranges;
-    std::vector<std::vector<std::uint32_t>*> perSlot(cut.slots.size(), nullptr);
+    std::unordered_map<std::uint64_t, std::vector<std::uint8_t>> marks;
+    std::vector<std::vector<std::uint32_t>*> rangesPerSlot(cut.slots.size(), nullptr);
+    std::vector<std::vector<std::uint8_t>*> marksPerSlot(cut.slots.size(), nullptr);
     for (std::size_t i = 0; i < cut.slots.size(); ++i) {
         const std::uint64_t key = cut.slots[i].pack();
         auto found = context.cellRanges.find(key);
         auto& r = ranges[key];
         if (found != context.cellRanges.end()) r.swap(found->second);
-        perSlot[i] = &r;
+        rangesPerSlot[i] = &r;
+        auto marked = context.cellOccupancy.find(key);
+        auto& m = marks[key];
+        if (marked != context.cellOccupancy.end()) m.swap(marked->second);
+        marksPerSlot[i] = &m;
     }
     const std::size_t cells = std::size_t(macroCellsPerEdge(brickEdge));
     const std::size_t perBrick = cells * cells * cells;
@@ -72,13 +90,19 @@ void markOccupiedCells(ThreadPool& pool, CpuFrameContext& context, const Cut& cu
     pool.parallelFor(
         std::int64_t(cut.slots.size()),
         [&](std::int64_t i) {
-            auto& r = *perSlot[std::size_t(i)];
+            auto& r = *rangesPerSlot[std::size_t(i)];
+            auto& m = *marksPerSlot[std::size_t(i)];
             if (r.empty()) r = macroCellRanges(*bricks[std::size_t(i)], margin);
-            if (r.size() == perBrick) // not a uniform brick (the cut draws those as constants)
-                markOccupied(r, tf, context.occupancy.data() + std::size_t(i) * perBrick);
+            if (r.size() != perBrick) return; // a uniform brick (the cut draws it as a constant)
+            if (m.size() != perBrick) {
+                m.resize(perBrick);
+                markOccupied(r, tf, m.data());
+            }
+            std::copy(m.begin(), m.end(), context.occupancy.begin() + std::ptrdiff_t(std::size_t(i) * perBrick));
         },
         4);
     context.cellRanges.swap(ranges);
+    context.cellOccupancy.swap(marks);
 }
 
 } // namespace
@@ -168,6 +192,7 @@ RenderStats CpuRenderer::render(FrameContext& frameContext, BrickProvider& provi
     if (context.datasetId != id) {
         context.bricks.clear();
         context.cellRanges.clear();
+        context.cellOccupancy.clear();
         context.datasetId = id;
     }
     FramePlan plan = planFrame(provider, view, options, cachedStoredRange(provider, view.method));

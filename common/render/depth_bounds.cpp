@@ -111,6 +111,9 @@ struct BoxProjector {
 struct Accumulate {
     const BoxProjector& projector;
     DepthBounds& bounds;
+    std::vector<std::int32_t> lastLeaf;                  // per tile: the last leaf listed
+    std::vector<std::pair<std::int32_t, std::int32_t>> listed; // (tile, leaf)
+    std::int32_t leaf = -1;                              // the leaf whose boxes are added
 
     void add(const Box& box) {
         PixelRect r;
@@ -124,9 +127,57 @@ struct Accumulate {
                 const std::size_t i = std::size_t(ty) * std::size_t(bounds.tilesX) + std::size_t(tx);
                 bounds.nearest[i] = std::min(bounds.nearest[i], near);
                 bounds.farthest[i] = std::max(bounds.farthest[i], far);
+                if (lastLeaf[i] != leaf) {
+                    lastLeaf[i] = leaf;
+                    listed.emplace_back(std::int32_t(i), leaf);
+                }
             }
     }
 };
+
+// Per direction sign mask (bit a: d[a] < 0), each leaf's place in the tree walk's order
+// (ray_caster.h, trace: children in the order `order ^ mask`).
+std::vector<std::int32_t> walkRanks(const Cut& cut) {
+    const std::size_t count = cut.nodes.size();
+    std::vector<std::int32_t> rank(8 * count, -1);
+    if (count == 0) return rank;
+    std::vector<std::int32_t> stack;
+    for (int mask = 0; mask < 8; ++mask) {
+        std::int32_t next = 0;
+        stack.assign(1, 0);
+        while (!stack.empty()) {
+            const std::int32_t index = stack.back();
+            stack.pop_back();
+            const CutNode& n = cut.nodes[std::size_t(index)];
+            if (n.leaf) {
+                rank[std::size_t(mask) * count + std::size_t(index)] = next++;
+                continue;
+            }
+            for (int order = 7; order >= 0; --order)
+                if (n.child[order ^ mask] >= 0) stack.push_back(n.child[order ^ mask]);
+        }
+    }
+    return rank;
+}
+
+// The direction sign mask every ray of the pixel rectangle [x0, x1) x [y0, y1) shares, or -1.
+// A direction is linear in the pixel position before it is normalised, so the corner pixels'
+// rays decide; components near zero count as no sign (the core may take them as zero).
+int sharedSigns(const Camera& camera, int x0, int y0, int x1, int y1) {
+    int mask = -1;
+    for (int corner = 0; corner < 4; ++corner) {
+        Vec3 o, d;
+        camera.ray(corner & 1 ? x1 - 1 : x0, corner & 2 ? y1 - 1 : y0, o, d);
+        int m = 0;
+        for (int a = 0; a < 3; ++a) {
+            if (std::fabs(d[a]) < 1e-6f) return -1;
+            if (d[a] < 0.f) m |= 1 << a;
+        }
+        if (mask >= 0 && m != mask) return -1;
+        mask = m;
+    }
+    return mask;
+}
 
 DepthBounds emptyBounds(const Camera& camera) {
     DepthBounds bounds;
@@ -141,7 +192,9 @@ DepthBounds emptyBounds(const Camera& camera) {
 // One leaf's boxes: the whole leaf when it is a visible uniform one; else its occupied macro
 // cells that overlap its box (the cells the walk in ray_caster.h visits, VoxelDda::init with
 // the macro cell's scale), each run of them along x as one box.
-void addLeaf(const CutNode& n, const RenderFrame& frame, Accumulate& accumulate) {
+void addLeaf(const Cut& cut, std::int32_t index, const RenderFrame& frame, Accumulate& accumulate) {
+    const CutNode& n = cut.nodes[std::size_t(index)];
+    accumulate.leaf = index;
     const Box leafBox{n.lo, n.hi};
     if (n.slot < 0) {
         if (frame.tf.lookup(float(n.uniformValue)).sigma > 0.f) accumulate.add(leafBox);
@@ -176,23 +229,55 @@ void addLeaf(const CutNode& n, const RenderFrame& frame, Accumulate& accumulate)
 
 DepthBounds depthBounds(const Cut& cut, const RenderFrame& frame, Vec3 spacing, ThreadPool& pool) {
     const BoxProjector projector(frame.camera, spacing);
-    std::vector<const CutNode*> leaves;
-    for (const CutNode& n : cut.nodes)
-        if (n.leaf) leaves.push_back(&n);
-    // Each part bounds every parts-th leaf; the parts' ranges are then joined.
-    const std::int64_t parts = std::min<std::int64_t>(pool.size(), std::int64_t(leaves.size()));
-    std::vector<DepthBounds> partial(std::size_t(std::max<std::int64_t>(parts, 1)),
-                                     emptyBounds(frame.camera));
+    std::vector<std::int32_t> leafNodes;
+    for (std::size_t i = 0; i < cut.nodes.size(); ++i)
+        if (cut.nodes[i].leaf) leafNodes.push_back(std::int32_t(i));
+    DepthBounds bounds = emptyBounds(frame.camera);
+    const std::size_t tiles = bounds.nearest.size();
+    // Each part bounds every parts-th leaf; the parts' ranges and lists are then joined.
+    const std::int64_t parts = std::min<std::int64_t>(pool.size(), std::int64_t(leafNodes.size()));
+    std::vector<DepthBounds> partial(std::size_t(std::max<std::int64_t>(parts, 1)), bounds);
+    std::vector<std::vector<std::pair<std::int32_t, std::int32_t>>> listed(partial.size());
     pool.parallelFor(parts, [&](std::int64_t part) {
-        Accumulate accumulate{projector, partial[std::size_t(part)]};
-        for (std::size_t i = std::size_t(part); i < leaves.size(); i += std::size_t(parts))
-            addLeaf(*leaves[i], frame, accumulate);
+        Accumulate accumulate{projector, partial[std::size_t(part)], std::vector<std::int32_t>(tiles, -1), {}};
+        for (std::size_t i = std::size_t(part); i < leafNodes.size(); i += std::size_t(parts))
+            addLeaf(cut, leafNodes[i], frame, accumulate);
+        listed[std::size_t(part)].swap(accumulate.listed);
     }, 1);
-    DepthBounds bounds = std::move(partial[0]);
-    for (std::size_t p = 1; p < partial.size(); ++p)
-        for (std::size_t i = 0; i < bounds.nearest.size(); ++i) {
+    bounds.listStart.assign(tiles + 1, 0);
+    for (std::size_t p = 0; p < partial.size(); ++p) {
+        for (std::size_t i = 0; i < tiles; ++i) {
             bounds.nearest[i] = std::min(bounds.nearest[i], partial[p].nearest[i]);
             bounds.farthest[i] = std::max(bounds.farthest[i], partial[p].farthest[i]);
+        }
+        for (const auto& entry : listed[p]) ++bounds.listStart[std::size_t(entry.first) + 1];
+    }
+    for (std::size_t i = 0; i < tiles; ++i) bounds.listStart[i + 1] += bounds.listStart[i];
+    bounds.leaves.resize(std::size_t(bounds.listStart[tiles]));
+    std::vector<std::int32_t> fill(bounds.listStart.begin(), bounds.listStart.end() - 1);
+    for (const auto& part : listed)
+        for (const auto& entry : part)
+            bounds.leaves[std::size_t(fill[std::size_t(entry.first)]++)] = entry.second;
+
+    // Each tile's list in walk order, where its rays share their direction signs.
+    const std::vector<std::int32_t> rank = walkRanks(cut);
+    const std::size_t nodes = cut.nodes.size();
+    bounds.ordered.assign(tiles, 0);
+    for (int ty = 0; ty < bounds.tilesY; ++ty)
+        for (int tx = 0; tx < bounds.tilesX; ++tx) {
+            const std::size_t i = std::size_t(ty) * std::size_t(bounds.tilesX) + std::size_t(tx);
+            if (bounds.listStart[i] == bounds.listStart[i + 1]) continue;
+            const int mask = sharedSigns(frame.camera, tx * kDepthTile, ty * kDepthTile,
+                                         std::min((tx + 1) * kDepthTile, frame.camera.width),
+                                         std::min((ty + 1) * kDepthTile, frame.camera.height));
+            if (mask < 0) continue;
+            const std::int32_t* order = rank.data() + std::size_t(mask) * nodes;
+            std::sort(bounds.leaves.begin() + bounds.listStart[i],
+                      bounds.leaves.begin() + bounds.listStart[i + 1],
+                      [order](std::int32_t a, std::int32_t b) {
+                          return order[std::size_t(a)] < order[std::size_t(b)];
+                      });
+            bounds.ordered[i] = 1;
         }
     return bounds;
 }

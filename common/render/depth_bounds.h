@@ -13,6 +13,7 @@
 // to the float rounding of where a resumed walk puts its faces.
 #pragma once
 
+#include <cstdint>
 #include <vector>
 
 #include "core/thread_pool.h"
@@ -35,14 +36,26 @@ struct PixelRect {
 };
 PixelRect pixelsMeeting(const Camera& camera, const Box& box, Vec3 spacing);
 
+// Per tile, also the leaves that can draw in it (those with a box under it), in the order the
+// tree walk meets them (ray_caster.h, traceLeaves) when every ray of the tile has the same
+// direction signs; where they differ, or an axis is near zero, the rays walk the tree.
 struct DepthBounds {
     int tilesX = 0, tilesY = 0;
     std::vector<float> nearest, farthest; // per tile (x fastest); nearest > farthest: nothing
+    std::vector<std::int32_t> listStart;  // per tile and one more: where its leaves start
+    std::vector<std::int32_t> leaves;     // node indices, tile after tile
+    std::vector<std::uint8_t> ordered;    // per tile: 1 where its list is in walk order
 
     // The ray-distance range of pixel (x, y)'s tile.
     bool any(int x, int y) const { return nearest[index(x, y)] <= farthest[index(x, y)]; }
     float near(int x, int y) const { return nearest[index(x, y)]; }
     float far(int x, int y) const { return farthest[index(x, y)]; }
+    // Pixel (x, y)'s tile's leaves in walk order, or null where its rays walk the tree.
+    const std::int32_t* leavesOf(int x, int y, int& count) const {
+        const int i = index(x, y);
+        count = listStart[std::size_t(i) + 1] - listStart[std::size_t(i)];
+        return ordered[std::size_t(i)] ? leaves.data() + listStart[std::size_t(i)] : nullptr;
+    }
     int index(int x, int y) const { return (y / kDepthTile) * tilesX + x / kDepthTile; }
 };
 

@@ -18,7 +18,7 @@ namespace svr {
 
 class TransferFunction;
 
-constexpr int kMacroCell = 4;
+constexpr int kMacroCell = 2;
 
 SVR_HOSTDEV inline int macroCellsPerEdge(int brickEdge) { return (brickEdge + kMacroCell - 1) / kMacroCell; }
 

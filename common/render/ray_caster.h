@@ -181,6 +181,17 @@ struct RayCaster {
         write(pixel, c);
     }
 
+    // The same from a list of leaves instead of the tree (traceLeaves).
+    SVR_HOSTDEV void operator()(int pixel, float near, float far, const std::int32_t* leaves,
+                                int leafCount) const {
+        int x = pixel % f.camera.width, y = pixel / f.camera.width;
+        Vec3 o, d;
+        f.camera.ray(x, y, o, d);
+        Rgba c = traceLeaves(o, d, f.jitter ? pixelJitter(x, y) : 0.5f, near, far, leaves,
+                             leafCount);
+        write(pixel, c);
+    }
+
     // A fraction in [0, 1) per pixel, the same on every backend (integer hashing, and a 24-bit
     // integer converts to float exactly): where the pixel's linear samples sit within their
     // steps. Neighbouring pixels sample at unrelated depths, so the bands that equal depths
@@ -246,6 +257,25 @@ struct RayCaster {
                 int c = n.child[order ^ ray.signMask];
                 if (c >= 0 && sp < kTraversalStack) stack[sp++] = c;
             }
+        }
+        if (f.blend == BlendMode::Maximum) return maximumColour(acc);
+        return acc.c;
+    }
+
+    // trace() over `leaves` (node indices) instead of the tree: a list that holds every leaf
+    // the ray can draw from, in the order the tree walk meets them for the ray's direction signs
+    // (the host's depth tiles, depth_bounds.h). The leaves are drawn as trace() draws them.
+    SVR_HOSTDEV Rgba traceLeaves(Vec3 worldOrigin, Vec3 worldDir, float sampleOffset, float near,
+                                 float far, const std::int32_t* leaves, int leafCount) const {
+        Accumulator acc;
+        IndexRay ray = IndexRay::make(worldOrigin, worldDir, f.invSpacing);
+        for (int i = 0; i < leafCount; ++i) {
+            const CutNode& n = f.nodes[leaves[i]];
+            float t0 = 0.f, t1 = kInfinity;
+            if (!clipToBox(ray, Box{n.lo, n.hi}, t0, t1)) continue;
+            if (t1 < near || t0 > far) continue;
+            leaf(n, ray, worldDir, t0, t1, near, far, sampleOffset, acc);
+            if (acc.c.a >= f.terminateAlpha) break;
         }
         if (f.blend == BlendMode::Maximum) return maximumColour(acc);
         return acc.c;

@@ -177,6 +177,10 @@ public:
     }
     // Whether any stored value in [minValue, maxValue] has non-zero opacity. O(1).
     bool anyOpaque(std::uint16_t minValue, std::uint16_t maxValue) const;
+    // Whether anyOpaque answers every question as `other`'s does (the same visible values).
+    bool sameOpacity(const TransferFunction& other) const {
+        return mLo == other.mLo && mScale == other.mScale && mOpaquePrefix == other.mOpaquePrefix;
+    }
     const std::vector<TfEntry>& entries() const { return mEntries; }
     const std::vector<TfEntry>& integral() const { return mIntegral; } // entries() + 1 sums
 

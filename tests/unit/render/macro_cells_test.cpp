@@ -31,13 +31,14 @@ std::uint16_t cellMax(const std::vector<std::uint32_t>& r, int cells, int ci, in
 }
 
 TEST(MacroCells, RangesCoverTheCellAndItsMargin) {
-    Brick b = valueBrick(8, 1);
-    b.values[at(b, 4, 1, 1)] = 200; // the first voxel of cell (1, 0, 0)
+    const int k = kMacroCell;
+    Brick b = valueBrick(2 * k, 1); // 2 x 2 x 2 cells
+    b.values[at(b, k, 0, 0)] = 200; // the first voxel of cell (1, 0, 0)
     for (int margin : {0, 1}) {
         auto r = macroCellRanges(b, margin);
         ASSERT_EQ(r.size(), 8u);
         EXPECT_EQ(cellMax(r, 2, 1, 0, 0), 200);
-        // Cell (0, 0, 0) reads voxel 4 only through its margin.
+        // Cell (0, 0, 0) reads that voxel only through its margin.
         EXPECT_EQ(cellMax(r, 2, 0, 0, 0), margin ? 200 : 10) << "margin " << margin;
         EXPECT_EQ(cellMax(r, 2, 0, 1, 0), 10);
         EXPECT_EQ(std::uint16_t(r[1] & 0xffff), 10);
@@ -45,16 +46,22 @@ TEST(MacroCells, RangesCoverTheCellAndItsMargin) {
     b.values[at(b, -1, 0, 0)] = 300; // in the apron: only the margin of cell (0, 0, 0) sees it
     EXPECT_EQ(cellMax(macroCellRanges(b, 1), 2, 0, 0, 0), 300);
     EXPECT_EQ(cellMax(macroCellRanges(b, 0), 2, 0, 0, 0), 10);
+    // The margin reaches one voxel and no further.
+    Brick c = valueBrick(2 * k, 1);
+    c.values[at(c, k + 1, 0, 0)] = 400;
+    EXPECT_EQ(cellMax(macroCellRanges(c, 1), 2, 0, 0, 0), 10);
+    EXPECT_EQ(cellMax(macroCellRanges(c, 1), 2, 1, 0, 0), 400);
 }
 
 TEST(MacroCells, SplitRangesHoldBothSides) {
     Brick b;
-    b.edge = 6; // not a multiple of the cell: the last cell is partial
+    const int e = 2 * kMacroCell - 1; // not a multiple of the cell: the last cell is partial
+    b.edge = e;
     b.split.assign(b.voxelCount(), makeUniformVoxel(5));
-    b.split[std::size_t((5 * 6 + 5) * 6 + 5)] = makeSplitVoxel(7, 900, Vec3(0, 0, 1), 0.f);
+    b.split[std::size_t(((e - 1) * e + e - 1) * e + e - 1)] = makeSplitVoxel(3, 900, Vec3(0, 0, 1), 0.f);
     auto r = macroCellRanges(b, 0);
     ASSERT_EQ(r.size(), 8u);
-    EXPECT_EQ(r[7], 5u | (900u << 16));
+    EXPECT_EQ(r[7], 3u | (900u << 16)); // both sides below and above the others
     EXPECT_EQ(r[0], 5u | (5u << 16));
     Brick uniform;
     uniform.uniform = true;
