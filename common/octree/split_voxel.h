@@ -63,7 +63,8 @@ SVR_HOSTDEV inline void encodeOctahedral(Vec3 n, int bits, std::uint32_t& qu, st
     qv = quantizeSigned(v, bits);
 }
 
-SVR_HOSTDEV inline Vec3 decodeOctahedral(std::uint32_t qu, std::uint32_t qv, int bits) {
+// The decoded normal's direction, not yet of unit length (|n|_1 = 1).
+SVR_HOSTDEV inline Vec3 decodeOctahedralDirection(std::uint32_t qu, std::uint32_t qv, int bits) {
     float u = dequantizeSigned(qu, bits);
     float v = dequantizeSigned(qv, bits);
     Vec3 n(u, v, 1.f - fabsf(u) - fabsf(v));
@@ -73,7 +74,11 @@ SVR_HOSTDEV inline Vec3 decodeOctahedral(std::uint32_t qu, std::uint32_t qv, int
         n.x = ox;
         n.y = oy;
     }
-    return normalize(n);
+    return n;
+}
+
+SVR_HOSTDEV inline Vec3 decodeOctahedral(std::uint32_t qu, std::uint32_t qv, int bits) {
+    return normalize(decodeOctahedralDirection(qu, qv, bits));
 }
 
 // Packs a unit normal and an offset into the 32-bit plane word.
@@ -85,9 +90,15 @@ SVR_HOSTDEV inline std::uint32_t encodePlane(Vec3 n, float d) {
     return (qu << (kOctBits + kOffsetBits)) | (qv << kOffsetBits) | qd;
 }
 
+// The plane's normal, and its direction only (decodeOctahedralDirection) for a caller that
+// scales it anyway.
+SVR_HOSTDEV inline Vec3 decodePlaneDirection(std::uint32_t plane) {
+    return decodeOctahedralDirection((plane >> (kOctBits + kOffsetBits)) & ((1u << kOctBits) - 1),
+                                     (plane >> kOffsetBits) & ((1u << kOctBits) - 1), kOctBits);
+}
+
 SVR_HOSTDEV inline Vec3 decodePlaneNormal(std::uint32_t plane) {
-    return decodeOctahedral((plane >> (kOctBits + kOffsetBits)) & ((1u << kOctBits) - 1),
-                            (plane >> kOffsetBits) & ((1u << kOctBits) - 1), kOctBits);
+    return normalize(decodePlaneDirection(plane));
 }
 
 // A uniform voxel has no plane; its word may carry a shading normal instead (the store's
@@ -102,8 +113,12 @@ SVR_HOSTDEV inline std::uint32_t encodeUniformNormal(Vec3 n) {
     return word == 0u ? 0xffffffffu : word;
 }
 
+SVR_HOSTDEV inline Vec3 decodeUniformDirection(std::uint32_t word) {
+    return decodeOctahedralDirection(word >> 16, word & 0xffffu, 16);
+}
+
 SVR_HOSTDEV inline Vec3 decodeUniformNormal(std::uint32_t word) {
-    return decodeOctahedral(word >> 16, word & 0xffffu, 16);
+    return normalize(decodeUniformDirection(word));
 }
 
 SVR_HOSTDEV inline float decodePlaneOffset(std::uint32_t plane) {

@@ -376,8 +376,7 @@ struct RayCaster {
     SVR_HOSTDEV Vec3 uniformColour(const TfEntry& e, std::uint32_t plane, Vec3 dir) const {
         if (plane == 0u || !(e.sigma > 0.f) || f.blend == BlendMode::Maximum)
             return ambientOnly(e, f.lighting);
-        const Vec3 normal = faceViewer(normalize(decodeUniformNormal(plane) * f.invSpacing), dir);
-        return shade(e, lightTerms(normal, dir, f.lighting));
+        return shade(e, lightTermsAlong(decodeUniformDirection(plane) * f.invSpacing, dir, f.lighting));
     }
 
     // One split voxel over [ta, tb]. The plane { p : dot(nv, p - c) = d } lives in the voxel's
@@ -392,24 +391,25 @@ struct RayCaster {
         // between them (an impulsive transfer function's shell between two clear materials).
         const bool clearSides = !(ef.sigma > 0.f) && !(eb.sigma > 0.f);
         if (clearSides && !(band && f.tf.visibleBetween(float(v.front), float(v.back)))) return;
-        Vec3 nv = decodePlaneNormal(v.plane);
-        float offset = decodePlaneOffset(v.plane);
-        float inv = 1.f / n.cellSize;
+        // nv along the unit normal; `scale` makes its products the unit normal's, per voxel.
+        const Vec3 nv = decodePlaneDirection(v.plane);
+        const float offset = decodePlaneOffset(v.plane);
+        const float inv = 1.f / n.cellSize, scale = inv / length(nv);
         Vec3 centre = n.gridOrigin +
                       Vec3(float(cell[0]) + 0.5f, float(cell[1]) + 0.5f, float(cell[2]) + 0.5f) *
                           n.cellSize;
-        float nd = dot(nv, ray.d) * inv;                       // per mm
-        float side0 = dot(nv, ray.at(ta) - centre) * inv - offset; // > 0: on the F side
+        float nd = dot(nv, ray.d) * scale;                       // per mm
+        float side0 = dot(nv, ray.at(ta) - centre) * scale - offset; // > 0: on the F side
         Vec3 cf, cb; // unlit for the maximum, which draws no light
         LightTerms light{};
         if (f.blend == BlendMode::Composite) {
-            light = lightTerms(faceViewer(normalize(nv * f.invSpacing), dir), dir, f.lighting);
+            light = lightTermsAlong(nv * f.invSpacing, dir, f.lighting);
             cf = shade(ef, light);
             cb = shade(eb, light);
         }
         const float vf = float(v.front), vb = float(v.back);
         if (fabsf(nd) < 1e-12f) { // parallel to the plane: the side of the segment's middle
-            float mid = dot(nv, ray.at(0.5f * (ta + tb)) - centre) * inv - offset;
+            float mid = dot(nv, ray.at(0.5f * (ta + tb)) - centre) * scale - offset;
             // Within the edge band the ray keeps one value of it, its distance from the plane
             // (in this level's voxels; the band's half-width is splitEdgeHalf level-0 voxels).
             const float halfBand = f.splitEdgeHalf * inv;
@@ -467,12 +467,12 @@ struct RayCaster {
         return float(voxels[voxelIndex(i, j, k)]);
     }
 
-    // World-space shading normal from an index-space gradient; false when degenerate.
-    SVR_HOSTDEV bool gradientNormal(Vec3 g, Vec3 dir, Vec3& normal) const {
+    // The light for the surface an index-space gradient shows; false when it is degenerate.
+    SVR_HOSTDEV bool gradientLight(Vec3 g, Vec3 dir, LightTerms& light) const {
         Vec3 w = g * f.invSpacing;
         float l = length(w);
         if (!(l > 1e-6f)) return false;
-        normal = faceViewer(w / l, dir);
+        light = lightTermsFor(fabsf(dot(w, dir)) / l, f.lighting);
         return true;
     }
 
@@ -494,9 +494,8 @@ struct RayCaster {
             Vec3 g(value(voxels, c[0] + 1, c[1], c[2]) - value(voxels, c[0] - 1, c[1], c[2]),
                    value(voxels, c[0], c[1] + 1, c[2]) - value(voxels, c[0], c[1] - 1, c[2]),
                    value(voxels, c[0], c[1], c[2] + 1) - value(voxels, c[0], c[1], c[2] - 1));
-            Vec3 normal;
-            Vec3 color = gradientNormal(g, dir, normal) ? shade(e, normal, dir, f.lighting)
-                                                        : ambientOnly(e, f.lighting);
+            LightTerms light;
+            Vec3 color = gradientLight(g, dir, light) ? shade(e, light) : ambientOnly(e, f.lighting);
             acc.add(color, e.sigma, tb - ta);
             if (acc.c.a >= f.terminateAlpha) return;
         }
@@ -580,9 +579,8 @@ struct RayCaster {
                 continue;
             }
             if (!preintegrate) g = gradient();
-            Vec3 normal;
-            Vec3 color = gradientNormal(g, dir, normal) ? shade(e, normal, dir, f.lighting)
-                                                        : ambientOnly(e, f.lighting);
+            LightTerms light;
+            Vec3 color = gradientLight(g, dir, light) ? shade(e, light) : ambientOnly(e, f.lighting);
             acc.add(color, e.sigma, dt);
             if (acc.c.a >= f.terminateAlpha) return;
         }

@@ -49,11 +49,22 @@ struct LightTerms {
     float spec; // specular, added to every channel
 };
 
-SVR_HOSTDEV inline LightTerms lightTerms(Vec3 normal, Vec3 dir, const Lighting& l) {
-    float nl = -dot(normal, dir);
+// The terms for n.l = `nl`.
+SVR_HOSTDEV inline LightTerms lightTermsFor(float nl, const Lighting& l) {
     nl = nl > 0.f ? nl : 0.f; // fmaxf(0, nl), NaN to 0 included
     float spec = nl > 0.f ? l.specular * specularPower(nl, l.shininess) : 0.f;
     return LightTerms{l.ambient + l.diffuse * nl, spec};
+}
+
+SVR_HOSTDEV inline LightTerms lightTerms(Vec3 normal, Vec3 dir, const Lighting& l) {
+    return lightTermsFor(-dot(normal, dir), l);
+}
+
+// The terms for a surface whose normal lies along `n` (any length, either way round): those of
+// the unit normal turned to the viewer, without forming it, n.l = |n.dir| / |n|. A zero `n`
+// gets the ambient term only.
+SVR_HOSTDEV inline LightTerms lightTermsAlong(Vec3 n, Vec3 dir, const Lighting& l) {
+    return lightTermsFor(fabsf(dot(n, dir)) / length(n), l);
 }
 
 SVR_HOSTDEV inline Vec3 shade(const TfEntry& e, LightTerms t) {
