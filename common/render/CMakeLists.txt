@@ -22,6 +22,7 @@ add_library(svr_render STATIC
     macro_cells.cpp
     patient_view.cpp
     presets.cpp
+    specular_table.cpp
     renderer.cpp
     transfer_function.cpp
     view_json.cpp

@@ -11,6 +11,7 @@
 #include "render/frame_plan.h"
 #include "render/macro_cells.h"
 #include "render/ray_caster.h"
+#include "render/specular_table.h"
 #include "render/yuv.h"
 
 namespace svr {
@@ -31,7 +32,9 @@ struct CpuFrameContext : FrameContext {
     TransferFunction occupancyTf;                       // the last frame's
     std::vector<std::uint8_t> occupancy;                // this frame's, per slot and cell
     std::vector<std::uint8_t> scratch;                  // RGBA behind a Yuv420 output
+    std::vector<float> specular;                        // this frame's SpecularTable
 };
+
 
 // One tile's pixels; those no ray of which meets the cut get the background, the others are
 // drawn within their depth tile's bounds, from its list of leaves, when there are some.
@@ -286,6 +289,9 @@ RenderStats CpuRenderer::render(FrameContext& frameContext, BrickProvider& provi
     const std::size_t pixels = std::size_t(view.width) * std::size_t(view.height);
     if (yuv && context.scratch.size() < pixels * 4) context.scratch.resize(pixels * 4);
     RenderFrame frame = frameTemplate(plan, view, geometry.brickEdge, apron < 0 ? 0 : apron);
+    fillSpecularTable(frame.lighting, context.specular);
+    if (!context.specular.empty())
+        frame.specular = SpecularTable{context.specular.data(), int(context.specular.size())};
     frame.nodes = cut.nodes.data();
     frame.nodeCount = int(cut.nodes.size());
     frame.splitBricks = splitTable.data();

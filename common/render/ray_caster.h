@@ -54,6 +54,7 @@ struct RenderFrame {
     Camera camera;
     TransferFunctionView tf;
     Lighting lighting;
+    SpecularTable specular; // host: the lighting's specular term as a table (shading.h)
     Method method = Method::Split;
     BlendMode blend = BlendMode::Composite;
     const CutNode* nodes = nullptr;
@@ -376,7 +377,8 @@ struct RayCaster {
     SVR_HOSTDEV Vec3 uniformColour(const TfEntry& e, std::uint32_t plane, Vec3 dir) const {
         if (plane == 0u || !(e.sigma > 0.f) || f.blend == BlendMode::Maximum)
             return ambientOnly(e, f.lighting);
-        return shade(e, lightTermsAlong(decodeUniformDirection(plane) * f.invSpacing, dir, f.lighting));
+        return shade(e, lightTermsAlong(decodeUniformDirection(plane) * f.invSpacing, dir, f.lighting,
+                                        f.specular));
     }
 
     // One split voxel over [ta, tb]. The plane { p : dot(nv, p - c) = d } lives in the voxel's
@@ -403,7 +405,7 @@ struct RayCaster {
         Vec3 cf, cb; // unlit for the maximum, which draws no light
         LightTerms light{};
         if (f.blend == BlendMode::Composite) {
-            light = lightTermsAlong(nv * f.invSpacing, dir, f.lighting);
+            light = lightTermsAlong(nv * f.invSpacing, dir, f.lighting, f.specular);
             cf = shade(ef, light);
             cb = shade(eb, light);
         }
@@ -472,7 +474,7 @@ struct RayCaster {
         Vec3 w = g * f.invSpacing;
         float l = length(w);
         if (!(l > 1e-6f)) return false;
-        light = lightTermsFor(fabsf(dot(w, dir)) / l, f.lighting);
+        light = lightTermsFor(fabsf(dot(w, dir)) / l, f.lighting, f.specular);
         return true;
     }
 

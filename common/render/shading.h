@@ -49,10 +49,26 @@ struct LightTerms {
     float spec; // specular, added to every channel
 };
 
+// specular * nl^shininess at nl = i / (size - 1), i = 0 .. size - 1, read linearly
+// interpolated instead of raising to the power (the CPU backend builds one per frame, fine
+// enough that it stays within 2e-5 of the power; null: the power).
+struct SpecularTable {
+    const float* values = nullptr;
+    int size = 0;
+};
+
 // The terms for n.l = `nl`.
-SVR_HOSTDEV inline LightTerms lightTermsFor(float nl, const Lighting& l) {
+SVR_HOSTDEV inline LightTerms lightTermsFor(float nl, const Lighting& l, SpecularTable table = {}) {
     nl = nl > 0.f ? nl : 0.f; // fmaxf(0, nl), NaN to 0 included
-    float spec = nl > 0.f ? l.specular * specularPower(nl, l.shininess) : 0.f;
+    float spec;
+    if (table.values) {
+        const float x = nl * float(table.size - 1);
+        int i = int(x);
+        i = i < table.size - 2 ? i : table.size - 2;
+        spec = table.values[i] + (table.values[i + 1] - table.values[i]) * (x - float(i));
+    } else {
+        spec = nl > 0.f ? l.specular * specularPower(nl, l.shininess) : 0.f;
+    }
     return LightTerms{l.ambient + l.diffuse * nl, spec};
 }
 
@@ -63,8 +79,9 @@ SVR_HOSTDEV inline LightTerms lightTerms(Vec3 normal, Vec3 dir, const Lighting& 
 // The terms for a surface whose normal lies along `n` (any length, either way round): those of
 // the unit normal turned to the viewer, without forming it, n.l = |n.dir| / |n|. A zero `n`
 // gets the ambient term only.
-SVR_HOSTDEV inline LightTerms lightTermsAlong(Vec3 n, Vec3 dir, const Lighting& l) {
-    return lightTermsFor(fabsf(dot(n, dir)) / length(n), l);
+SVR_HOSTDEV inline LightTerms lightTermsAlong(Vec3 n, Vec3 dir, const Lighting& l,
+                                              SpecularTable table = {}) {
+    return lightTermsFor(fabsf(dot(n, dir)) / length(n), l, table);
 }
 
 SVR_HOSTDEV inline Vec3 shade(const TfEntry& e, LightTerms t) {

@@ -8,6 +8,7 @@
 
 #include "render/macro_cells.h"
 #include "render/shading.h"
+#include "render/specular_table.h"
 #include "render/transfer_function.h"
 
 namespace svr {
@@ -105,6 +106,27 @@ TEST(HostArithmetic, IntegerSpecularPowerMatchesPowf) {
             EXPECT_NEAR(specularPower(nl, shininess), std::pow(nl, shininess),
                         1e-6f * std::pow(nl, shininess) + 1e-30f)
                 << nl << "^" << shininess;
+}
+
+TEST(HostArithmetic, SpecularTableMatchesThePower) {
+    std::vector<float> table;
+    for (float shininess : {2.f, 7.f, 32.f, 100.f, 12.5f, 1000.f}) {
+        Lighting l;
+        l.shininess = shininess;
+        fillSpecularTable(l, table);
+        ASSERT_GE(table.size(), 2u) << shininess;
+        const SpecularTable t{table.data(), int(table.size())};
+        for (double nl = 0.0; nl <= 1.0; nl += 1.0 / 4099.0) {
+            const float want = l.specular * float(std::pow(nl, double(shininess)));
+            EXPECT_NEAR(lightTermsFor(float(nl), l, t).spec, want, 2.5e-5f) << nl << "^" << shininess;
+        }
+        EXPECT_NEAR(lightTermsFor(1.f, l, t).spec, l.specular, 1e-6f);
+        EXPECT_EQ(lightTermsFor(0.f, l, t).spec, 0.f);
+    }
+    Lighting rough; // below 2 the power's curvature is unbounded near 0: no table
+    rough.shininess = 1.5f;
+    fillSpecularTable(rough, table);
+    EXPECT_TRUE(table.empty());
 }
 
 } // namespace
