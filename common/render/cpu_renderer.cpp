@@ -4,6 +4,7 @@
 #include <atomic>
 #include <chrono>
 #include <cmath>
+#include <cstring>
 
 #include "core/error.h"
 #include "render/cut.h"
@@ -41,10 +42,14 @@ struct CpuFrameContext : FrameContext {
 void traceTile(const RayCaster& caster, const PixelRect& meeting, const DepthBounds* bounds,
                int x0, int y0, int x1, int y1) {
     const int width = caster.f.camera.width;
+    std::uint8_t background[4]; // what write(pixel, Rgba{}) stores, the same for every pixel
+    caster.toRgba8(Rgba{}, background);
     for (int y = y0; y < y1; ++y)
         for (int x = x0; x < x1; ++x) {
             if (!meeting.contains(x, y) || (bounds && !bounds->any(x, y))) {
-                caster.write(y * width + x, Rgba{});
+                const std::int64_t pixel = std::int64_t(y) * width + x;
+                if (caster.f.rgba8) std::memcpy(caster.f.rgba8 + 4 * pixel, background, 4);
+                if (caster.f.rgbaF) std::fill_n(caster.f.rgbaF + 4 * pixel, 4, 0.f);
             } else if (bounds) {
                 int count = 0;
                 const std::int32_t* leaves = bounds->leavesOf(x, y, count);

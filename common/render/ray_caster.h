@@ -215,18 +215,20 @@ struct RayCaster {
             p[2] = c.b;
             p[3] = c.a;
         }
-        if (f.rgba8) {
-            float rest = (1.f - c.a) * f.background.a;
-            float a = c.a + rest;
-            float r = c.r + rest * f.background.r, g = c.g + rest * f.background.g,
-                  b = c.b + rest * f.background.b;
-            float inv = a > 0.f ? 1.f / a : 0.f;
-            std::uint8_t* p = f.rgba8 + 4 * std::int64_t(pixel);
-            p[0] = toByte(r * inv);
-            p[1] = toByte(g * inv);
-            p[2] = toByte(b * inv);
-            p[3] = toByte(a);
-        }
+        if (f.rgba8) toRgba8(c, f.rgba8 + 4 * std::int64_t(pixel));
+    }
+
+    // `c` composited over the background, straight alpha, 8 bits a channel.
+    SVR_HOSTDEV void toRgba8(Rgba c, std::uint8_t* p) const {
+        float rest = (1.f - c.a) * f.background.a;
+        float a = c.a + rest;
+        float r = c.r + rest * f.background.r, g = c.g + rest * f.background.g,
+              b = c.b + rest * f.background.b;
+        float inv = a > 0.f ? 1.f / a : 0.f;
+        p[0] = toByte(r * inv);
+        p[1] = toByte(g * inv);
+        p[2] = toByte(b * inv);
+        p[3] = toByte(a);
     }
 
     SVR_HOSTDEV static std::uint8_t toByte(float v) {
