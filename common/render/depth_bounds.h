@@ -25,7 +25,7 @@ namespace svr {
 
 struct RenderFrame;
 
-constexpr int kDepthTile = 8; // pixels per side of a depth tile
+constexpr int kDepthTile = 4; // pixels per side of a depth tile
 
 // The pixels whose rays can meet `box` (level-0 index space, `spacing` mm per voxel): the
 // bounding rectangle of its corners' projections, one pixel wider on each side; the whole image
