@@ -56,36 +56,55 @@ struct BoxProjector {
             f[0][a] = camera.forward[a] * lo[a];
             f[1][a] = camera.forward[a] * hi[a];
         }
-        float xMin = kInfinity, xMax = -kInfinity, yMin = kInfinity, yMax = -kInfinity;
-        bool all = false;
-        for (int corner = 0; corner < 8 && !all; ++corner) {
+        // Per corner its sums along right, up and forward (depth); perspective keeps the part
+        // of the box more than kNearPlane in front of the eye: its corners there and where its
+        // edges cross that plane (a ray meets nothing of it closer than that to the eye, but for
+        // a sliver under kNearPlane long).
+        constexpr float kNearPlane = 1e-3f;
+        float rs[8], us[8], fs[8];
+        bool anyFront = camera.parallel, anyBehind = false;
+        for (int corner = 0; corner < 8; ++corner) {
             const int i = corner & 1, j = (corner >> 1) & 1, k = (corner >> 2) & 1;
-            const float depth = camera.parallel ? 1.f : f[i][0] + f[j][1] + f[k][2];
-            if (!(depth > 1e-3f)) {
-                all = true; // a corner not in front of the eye: any pixel may meet the box
-                break;
-            }
+            rs[corner] = r[i][0] + r[j][1] + r[k][2];
+            us[corner] = u[i][0] + u[j][1] + u[k][2];
+            fs[corner] = f[i][0] + f[j][1] + f[k][2];
+            if (camera.parallel) continue;
+            if (fs[corner] > kNearPlane)
+                anyFront = true;
+            else
+                anyBehind = true;
+        }
+        if (!anyFront) return false; // behind the eye: no ray meets it
+        float xMin = kInfinity, xMax = -kInfinity, yMin = kInfinity, yMax = -kInfinity;
+        auto addPoint = [&](float right, float up, float depth) {
             const float inv = 1.f / depth;
-            const float x = (r[i][0] + r[j][1] + r[k][2]) * rightScale * inv;
-            const float y = (u[i][0] + u[j][1] + u[k][2]) * upScale * inv;
+            const float x = right * rightScale * inv, y = up * upScale * inv;
             xMin = std::min(xMin, x);
             xMax = std::max(xMax, x);
             yMin = std::min(yMin, y);
             yMax = std::max(yMax, y);
-        }
+        };
+        for (int corner = 0; corner < 8; ++corner)
+            if (camera.parallel || fs[corner] > kNearPlane)
+                addPoint(rs[corner], us[corner], camera.parallel ? 1.f : fs[corner]);
+        if (anyBehind)
+            for (int a = 0; a < 8; ++a)
+                for (int bit = 1; bit < 8; bit <<= 1) {
+                    if (a & bit) continue;
+                    const int b = a | bit; // the edge from corner a to corner b
+                    if ((fs[a] > kNearPlane) == (fs[b] > kNearPlane)) continue;
+                    const float t = (kNearPlane - fs[a]) / (fs[b] - fs[a]);
+                    addPoint(rs[a] + t * (rs[b] - rs[a]), us[a] + t * (us[b] - us[a]), kNearPlane);
+                }
         const int width = camera.width, height = camera.height;
-        if (all) {
-            rect = PixelRect{0, 0, width, height};
-        } else {
-            // Camera::project's pixel position, then widened by a pixel on each side.
-            auto px = [&](float v) { return (v + 1.f) * 0.5f * float(width) - 0.5f; };
-            auto py = [&](float v) { return (1.f - v) * 0.5f * float(height) - 0.5f; };
-            auto clampTo = [](float v, int top) { return int(std::min(std::max(v, 0.f), float(top))); };
-            rect = PixelRect{clampTo(std::floor(px(xMin)) - 1.f, width),
-                             clampTo(std::floor(py(yMax)) - 1.f, height),
-                             clampTo(std::ceil(px(xMax)) + 2.f, width),
-                             clampTo(std::ceil(py(yMin)) + 2.f, height)};
-        }
+        // Camera::project's pixel position, then widened by a pixel on each side.
+        auto px = [&](float v) { return (v + 1.f) * 0.5f * float(width) - 0.5f; };
+        auto py = [&](float v) { return (1.f - v) * 0.5f * float(height) - 0.5f; };
+        auto clampTo = [](float v, int top) { return int(std::min(std::max(v, 0.f), float(top))); };
+        rect = PixelRect{clampTo(std::floor(px(xMin)) - 1.f, width),
+                         clampTo(std::floor(py(yMax)) - 1.f, height),
+                         clampTo(std::ceil(px(xMax)) + 2.f, width),
+                         clampTo(std::ceil(py(yMin)) + 2.f, height)};
         if (rect.x0 >= rect.x1 || rect.y0 >= rect.y1) return false;
         if (camera.parallel) {
             near = far = 0.f;
@@ -234,8 +253,12 @@ DepthBounds depthBounds(const Cut& cut, const RenderFrame& frame, Vec3 spacing, 
         if (cut.nodes[i].leaf) leafNodes.push_back(std::int32_t(i));
     DepthBounds bounds = emptyBounds(frame.camera);
     const std::size_t tiles = bounds.nearest.size();
-    // Each part bounds every parts-th leaf; the parts' ranges and lists are then joined.
-    const std::int64_t parts = std::min<std::int64_t>(pool.size(), std::int64_t(leafNodes.size()));
+    // Each part bounds every parts-th leaf; the parts' ranges and lists are then joined. A part
+    // holds a whole image of tiles, so a few of them are enough (a large pool would spend more on
+    // clearing and joining them than it shares).
+    constexpr std::int64_t kMaxParts = 4;
+    const std::int64_t parts =
+        std::min<std::int64_t>({std::int64_t(pool.size()), std::int64_t(leafNodes.size()), kMaxParts});
     std::vector<DepthBounds> partial(std::size_t(std::max<std::int64_t>(parts, 1)), bounds);
     std::vector<std::vector<std::pair<std::int32_t, std::int32_t>>> listed(partial.size());
     pool.parallelFor(parts, [&](std::int64_t part) {
@@ -263,13 +286,19 @@ DepthBounds depthBounds(const Cut& cut, const RenderFrame& frame, Vec3 spacing, 
     const std::vector<std::int32_t> rank = walkRanks(cut);
     const std::size_t nodes = cut.nodes.size();
     bounds.ordered.assign(tiles, 0);
+    // Orthographic rays share one direction: its signs exactly as the core takes them.
+    const int parallelSigns =
+        IndexRay::make(frame.camera.eye, frame.camera.forward, frame.invSpacing).signMask;
     for (int ty = 0; ty < bounds.tilesY; ++ty)
         for (int tx = 0; tx < bounds.tilesX; ++tx) {
             const std::size_t i = std::size_t(ty) * std::size_t(bounds.tilesX) + std::size_t(tx);
             if (bounds.listStart[i] == bounds.listStart[i + 1]) continue;
-            const int mask = sharedSigns(frame.camera, tx * kDepthTile, ty * kDepthTile,
-                                         std::min((tx + 1) * kDepthTile, frame.camera.width),
-                                         std::min((ty + 1) * kDepthTile, frame.camera.height));
+            const int mask =
+                frame.camera.parallel
+                    ? parallelSigns
+                    : sharedSigns(frame.camera, tx * kDepthTile, ty * kDepthTile,
+                                  std::min((tx + 1) * kDepthTile, frame.camera.width),
+                                  std::min((ty + 1) * kDepthTile, frame.camera.height));
             if (mask < 0) continue;
             const std::int32_t* order = rank.data() + std::size_t(mask) * nodes;
             std::sort(bounds.leaves.begin() + bounds.listStart[i],

@@ -19,14 +19,15 @@
 // Constant segments are integrated exactly (shading.h); composited rays stop at alpha >= 0.99.
 // Maximum intensity projection (BlendMode::Maximum): every place that would composite a segment
 // takes its value instead (split: the sides of the plane the segment crosses; linear: each
-// sample), values the transfer function makes transparent not counted; the pixel is the largest
-// value's colour with the opacity the transfer function gives it per unit length, unshaded.
+// sample), values the transfer function makes transparent and slivers (put) not counted; the
+// pixel is the largest value's colour with the opacity the transfer function gives it per unit
+// length, unshaded.
 // Empty space inside a brick: with an occupancy table (macro_cells.h) a leaf is first walked in
 // macro cells of kMacroCell voxels, and only the stretches through occupied cells are drawn,
 // consecutive ones as one stretch. Linear keeps the leaf's own sample grid, so a stretch takes
 // exactly the samples that fall in it; the picture is the one without the table up to the float
-// rounding of where a resumed voxel walk puts its faces (under 1e-3, a quarter of 1/255). Host
-// only: the CUDA backend passes no table.
+// rounding of where a resumed voxel walk puts its faces (docs/ARCHITECTURE.md, "Empty space on
+// the CPU"). Host only: the CUDA backend passes no table.
 //
 // Output: rgba8 gets the colour composited over the background with straight alpha; rgbaF
 // (optional) gets the premultiplied accumulation before the background, for evaluation.
@@ -291,12 +292,16 @@ struct RayCaster {
         return Rgba{e.r * a, e.g * a, e.b * a, a};
     }
 
-    // One constant segment: composited, or its value taken for the maximum.
+    // One constant segment: composited, or its value taken for the maximum. A segment under
+    // kSliver of the smallest voxel side does not count for the maximum: float rounding makes and
+    // unmakes such slivers where a ray passes a voxel's edge, and one would count its whole value.
+    static constexpr float kSliver = 1e-4f;
     SVR_HOSTDEV void put(Accumulator& acc, Vec3 color, float sigma, float dt, float value) const {
-        if (f.blend == BlendMode::Maximum)
-            acc.take(value, sigma, dt);
-        else
+        if (f.blend == BlendMode::Maximum) {
+            if (dt > kSliver * f.minSpacing) acc.take(value, sigma, dt);
+        } else {
             acc.add(color, sigma, dt);
+        }
     }
 
     SVR_HOSTDEV void leaf(const CutNode& n, const IndexRay& ray, Vec3 dir, float t0, float t1,
@@ -334,7 +339,9 @@ struct RayCaster {
                 run = false;
             }
         }
-        if (run) span(n, ray, dir, t0, t1, runStart, runEnd, sampleOffset, acc);
+        // A run still open holds the leaf's last cells: to the walk's end, not to the last face
+        // its summed steps put there (which can fall a rounding short of the leaf's exit).
+        if (run) span(n, ray, dir, t0, t1, runStart, walk.tEnd, sampleOffset, acc);
 #endif
     }
 
@@ -492,7 +499,7 @@ struct RayCaster {
             const TfEntry& e = f.tf.lookup(v);
             if (!(e.sigma > 0.f)) continue;
             if (f.blend == BlendMode::Maximum) {
-                acc.take(v, e.sigma, tb - ta);
+                put(acc, Vec3(), e.sigma, tb - ta, v);
                 continue;
             }
             Vec3 g(value(voxels, c[0] + 1, c[1], c[2]) - value(voxels, c[0] - 1, c[1], c[2]),

@@ -62,7 +62,7 @@ SVR_HOSTDEV inline LightTerms lightTermsFor(float nl, const Lighting& l, Specula
     nl = nl > 0.f ? nl : 0.f; // fmaxf(0, nl), NaN to 0 included
     float spec;
     if (table.values) {
-        const float x = nl * float(table.size - 1);
+        const float x = (nl < 1.f ? nl : 1.f) * float(table.size - 1); // n.l may round past 1
         int i = int(x);
         i = i < table.size - 2 ? i : table.size - 2;
         spec = table.values[i] + (table.values[i + 1] - table.values[i]) * (x - float(i));

@@ -5,6 +5,7 @@
 #include <gtest/gtest.h>
 
 #include <cmath>
+#include <limits>
 
 #include "render/macro_cells.h"
 #include "render/shading.h"
@@ -118,10 +119,16 @@ TEST(HostArithmetic, SpecularTableMatchesThePower) {
         const SpecularTable t{table.data(), int(table.size())};
         for (double nl = 0.0; nl <= 1.0; nl += 1.0 / 4099.0) {
             const float want = l.specular * float(std::pow(nl, double(shininess)));
-            EXPECT_NEAR(lightTermsFor(float(nl), l, t).spec, want, 2.5e-5f) << nl << "^" << shininess;
+            // 2e-5 of interpolation, and the float table's own rounding
+            EXPECT_NEAR(lightTermsFor(float(nl), l, t).spec, want, 2e-5f + 1e-6f) << nl << "^" << shininess;
         }
         EXPECT_NEAR(lightTermsFor(1.f, l, t).spec, l.specular, 1e-6f);
         EXPECT_EQ(lightTermsFor(0.f, l, t).spec, 0.f);
+        // n.l a rounding past 1, infinite (a normal whose length underflowed) or NaN: the
+        // table's ends, never past them.
+        EXPECT_NEAR(lightTermsFor(1.0000001f, l, t).spec, l.specular, 1e-6f);
+        EXPECT_NEAR(lightTermsFor(std::numeric_limits<float>::infinity(), l, t).spec, l.specular, 1e-6f);
+        EXPECT_EQ(lightTermsFor(std::numeric_limits<float>::quiet_NaN(), l, t).spec, 0.f);
     }
     Lighting rough; // below 2 the power's curvature is unbounded near 0: no table
     rough.shininess = 1.5f;

@@ -94,7 +94,8 @@ TEST(Renderer, EmptySpaceSkippingChangesNothing) {
 }
 
 // Sparse features in bricks that are mostly transparent: a shell thick enough to survive the
-// coarse levels, single bright voxels on macro-cell borders (every 4th index, and one before),
+// coarse levels, single bright voxels on macro-cell borders (indices 0 and 3 modulo 4, first and
+// last voxels of cells),
 // split voxels with planes on level 1.
 MemoryVolume sparse(int n) {
     MemoryVolume v;
@@ -159,6 +160,42 @@ TEST(Renderer, EmptyCellsAndPixelsChangeNothing) {
                     EXPECT_GT(alpha, 1.f) << toString(m) << " case " << (&c - cases)
                                           << ": the view must see something";
                 }
+}
+
+// One context through transfer functions that change what is visible (the occupancy it keeps per
+// brick must follow), at an image size whose depth tiles are partial at the right and bottom.
+TEST(Renderer, SkippingFollowsOpacityChangesInOneContext) {
+    const int n = 64;
+    MemoryProvider p(sparse(n));
+    CpuRenderer r(2);
+    auto skipping = r.makeContext();
+    View v = sphereView(n);
+    v.width = 47;
+    v.height = 33;
+    v.tolerance = 0.f; // level 0, where the single bright voxels are
+    const std::vector<std::vector<OpacityPoint>> opacities = {
+        {OpacityPoint{0, 0}, OpacityPoint{120, 0}, OpacityPoint{150, 0.4f}, OpacityPoint{255, 0.9f}},
+        {OpacityPoint{0, 0}, OpacityPoint{160, 0}, OpacityPoint{190, 0.9f}, OpacityPoint{255, 0.9f}},
+        {OpacityPoint{0, 0.05f}, OpacityPoint{255, 0.9f}}, // everything visible
+        {OpacityPoint{0, 0}, OpacityPoint{120, 0}, OpacityPoint{150, 0.4f}, OpacityPoint{255, 0.9f}}};
+    for (Method m : {Method::Split, Method::Nearest, Method::Linear}) {
+        v.method = m;
+        for (std::size_t t = 0; t < opacities.size(); ++t) {
+            v.transferFunction.opacities = opacities[t];
+            RenderOptions skip, noSkip;
+            skip.floatImage = noSkip.floatImage = true;
+            noSkip.skipEmpty = false;
+            RenderResult a = r.renderImage(*skipping, p, v, skip), b = r.render(p, v, noSkip);
+            ASSERT_EQ(a.image.rgbaF.size(), b.image.rgbaF.size());
+            float alpha = 0.f;
+            for (std::size_t i = 0; i < a.image.rgbaF.size(); ++i) {
+                ASSERT_NEAR(a.image.rgbaF[i], b.image.rgbaF[i], kSkipTolerance)
+                    << toString(m) << " transfer function " << t << " pixel " << i / 4;
+                alpha += i % 4 == 3 ? a.image.rgbaF[i] : 0.f;
+            }
+            EXPECT_GT(alpha, 1.f) << toString(m) << " transfer function " << t;
+        }
+    }
 }
 
 TEST(Renderer, StatsDescribeTheFrame) {
