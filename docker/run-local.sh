@@ -107,10 +107,22 @@ for attempt in 1 2 3 4 5; do
     "$nginx_bin" -p "$work" -c "$work/nginx.conf" -e stderr -g 'daemon off;' \
         >"$work/nginx-access.log" 2>"$work/nginx.log" &
     nginx_pid=$!
+    # Up when both ports answer and nginx reported no bind failure: it keeps the ports it did
+    # bind while it retries a taken one (and then gives up), and a taken port answers for
+    # whoever holds it.
     up=""
     for _ in $(seq 1 50); do
         kill -0 "$nginx_pid" 2>/dev/null || break
-        if (exec 3<>"/dev/tcp/127.0.0.1/$http") 2>/dev/null; then up=1; break; fi
+        if grep -q 'bind() to' "$work/nginx.log" 2>/dev/null; then
+            kill "$nginx_pid" 2>/dev/null || true
+            break
+        fi
+        if (exec 3<>"/dev/tcp/127.0.0.1/$http") 2>/dev/null &&
+            (exec 3<>"/dev/tcp/127.0.0.1/$https") 2>/dev/null &&
+            ! grep -q 'bind() to' "$work/nginx.log" 2>/dev/null; then
+            up=1
+            break
+        fi
         sleep 0.1
     done
     if [ -n "$up" ]; then break; fi
