@@ -37,28 +37,28 @@ struct CpuFrameContext : FrameContext {
 };
 
 
-// One tile's pixels; those no ray of which meets the cut get the background, the others are
-// drawn within their depth tile's bounds, from its list of leaves, when there are some.
-void traceTile(const RayCaster& caster, const PixelRect& meeting, const DepthBounds* bounds,
-               int x0, int y0, int x1, int y1) {
+// One tile's pixels; those no ray of which can draw anything (by the depth tiles, when there are
+// some) get the background, the others are drawn within their tile's bounds, from its list of
+// leaves where it has one.
+void traceTile(const RayCaster& caster, const DepthBounds* bounds, int x0, int y0, int x1, int y1) {
     const int width = caster.f.camera.width;
     std::uint8_t background[4]; // what write(pixel, Rgba{}) stores, the same for every pixel
     caster.toRgba8(Rgba{}, background);
     for (int y = y0; y < y1; ++y)
         for (int x = x0; x < x1; ++x) {
-            if (!meeting.contains(x, y) || (bounds && !bounds->any(x, y))) {
+            if (!bounds) {
+                caster(y * width + x);
+            } else if (!bounds->any(x, y)) {
                 const std::int64_t pixel = std::int64_t(y) * width + x;
                 if (caster.f.rgba8) std::memcpy(caster.f.rgba8 + 4 * pixel, background, 4);
                 if (caster.f.rgbaF) std::fill_n(caster.f.rgbaF + 4 * pixel, 4, 0.f);
-            } else if (bounds) {
+            } else {
                 int count = 0;
                 const std::int32_t* leaves = bounds->leavesOf(x, y, count);
                 if (leaves)
                     caster(y * width + x, bounds->near(x, y), bounds->far(x, y), leaves, count);
                 else
                     caster(y * width + x, bounds->near(x, y), bounds->far(x, y));
-            } else {
-                caster(y * width + x);
             }
         }
 }
@@ -307,15 +307,8 @@ RenderStats CpuRenderer::render(FrameContext& frameContext, BrickProvider& provi
     const YuvPlanes planes{output.planes[0], output.planes[1], output.planes[2], view.width,
                            view.height};
     RayCaster caster{frame};
-    PixelRect meeting{0, 0, view.width, view.height};
     DepthBounds bounds;
-    if (options.skipEmpty) {
-        meeting = cut.nodes.empty() ? PixelRect{0, 0, 0, 0}
-                                    : pixelsMeeting(frame.camera,
-                                                    Box{cut.nodes[0].lo, cut.nodes[0].hi},
-                                                    plan.spacing);
-        bounds = depthBounds(cut, frame, plan.spacing, mPool);
-    }
+    if (options.skipEmpty) bounds = depthBounds(cut, frame, plan.spacing, mPool);
     const int tilesX = (view.width + kTile - 1) / kTile, tilesY = (view.height + kTile - 1) / kTile;
     std::atomic<bool> stopped{false};
     mPool.parallelFor(
@@ -329,7 +322,7 @@ RenderStats CpuRenderer::render(FrameContext& frameContext, BrickProvider& provi
             const int tx = int(tile % tilesX) * kTile, ty = int(tile / tilesX) * kTile;
             const int xEnd = std::min(tx + kTile, view.width),
                       yEnd = std::min(ty + kTile, view.height);
-            traceTile(caster, meeting, options.skipEmpty ? &bounds : nullptr, tx, ty, xEnd, yEnd);
+            traceTile(caster, options.skipEmpty ? &bounds : nullptr, tx, ty, xEnd, yEnd);
             if (yuv)
                 for (int by = ty / 2; by < (yEnd + 1) / 2; ++by)
                     for (int bx = tx / 2; bx < (xEnd + 1) / 2; ++bx)

@@ -8,27 +8,6 @@
 
 namespace svr {
 
-PixelRect pixelsMeeting(const Camera& camera, const Box& box, Vec3 spacing) {
-    const PixelRect all{0, 0, camera.width, camera.height};
-    float xMin = kInfinity, xMax = -kInfinity, yMin = kInfinity, yMax = -kInfinity;
-    for (int corner = 0; corner < 8; ++corner) {
-        Vec3 p((corner & 1 ? box.hi.x : box.lo.x) * spacing.x,
-               (corner & 2 ? box.hi.y : box.lo.y) * spacing.y,
-               (corner & 4 ? box.hi.z : box.lo.z) * spacing.z);
-        float x, y;
-        if (!camera.project(p, x, y)) return all;
-        xMin = std::min(xMin, x);
-        xMax = std::max(xMax, x);
-        yMin = std::min(yMin, y);
-        yMax = std::max(yMax, y);
-    }
-    auto clampTo = [](float v, int hi) { return int(std::min(std::max(v, 0.f), float(hi))); };
-    return PixelRect{clampTo(std::floor(xMin) - 1.f, camera.width),
-                     clampTo(std::floor(yMin) - 1.f, camera.height),
-                     clampTo(std::ceil(xMax) + 2.f, camera.width),
-                     clampTo(std::ceil(yMax) + 2.f, camera.height)};
-}
-
 namespace {
 
 // The camera's projection of boxes, corner sums taken per axis: a box's 8 corners cost 18
@@ -42,7 +21,8 @@ struct BoxProjector {
         : camera(c), spacing(s), rightScale(1.f / dot(c.right, c.right)),
           upScale(1.f / dot(c.up, c.up)) {}
 
-    // The pixels whose rays can meet `box`, as pixelsMeeting, and the ray distances [near, far]
+    // The pixels whose rays can meet `box` (the bounding rectangle of the projection, a pixel
+    // wider on each side), and the ray distances [near, far]
     // its points can have: from the eye (perspective) or from the image plane through it
     // (orthographic). False when no pixel can meet it.
     bool project(const Box& box, PixelRect& rect, float& near, float& far) const {

@@ -27,18 +27,11 @@ struct RenderFrame;
 
 constexpr int kDepthTile = 4; // pixels per side of a depth tile
 
-// The pixels whose rays can meet `box` (level-0 index space, `spacing` mm per voxel): the
-// bounding rectangle of its corners' projections, one pixel wider on each side; the whole image
-// when a corner is not in front of a perspective eye.
+// Pixels [x0, x1) x [y0, y1).
 struct PixelRect {
-    int x0, y0, x1, y1; // x1, y1 exclusive
-    bool contains(int x, int y) const { return x >= x0 && x < x1 && y >= y0 && y < y1; }
+    int x0, y0, x1, y1;
 };
-PixelRect pixelsMeeting(const Camera& camera, const Box& box, Vec3 spacing);
 
-// Per tile, also the leaves that can draw in it (those with a box under it), in the order the
-// tree walk meets them (ray_caster.h, traceLeaves) when every ray of the tile has the same
-// direction signs; where they differ, or an axis is near zero, the rays walk the tree.
 struct DepthBounds {
     int tilesX = 0, tilesY = 0;
     std::vector<float> nearest, farthest; // per tile (x fastest); nearest > farthest: nothing
