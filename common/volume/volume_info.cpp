@@ -33,7 +33,12 @@ const char* toString(VoxelType type) {
     case VoxelType::Int8: return "int8";
     case VoxelType::UInt16: return "uint16";
     case VoxelType::Int16: return "int16";
+    case VoxelType::UInt32: return "uint32";
+    case VoxelType::Int32: return "int32";
+    case VoxelType::UInt64: return "uint64";
+    case VoxelType::Int64: return "int64";
     case VoxelType::Float32: return "float32";
+    case VoxelType::Float64: return "float64";
     }
     return "?";
 }
@@ -48,7 +53,12 @@ int bytesPerVoxel(VoxelType type) {
     case VoxelType::Int8: return 1;
     case VoxelType::UInt16:
     case VoxelType::Int16: return 2;
+    case VoxelType::UInt32:
+    case VoxelType::Int32:
     case VoxelType::Float32: return 4;
+    case VoxelType::UInt64:
+    case VoxelType::Int64:
+    case VoxelType::Float64: return 8;
     }
     return 0;
 }
@@ -60,8 +70,14 @@ VoxelType parseVoxelType(const std::string& text) {
     if (t == "int8" || t == "i8" || t == "char" || t == "signed char" || t == "int8_t") return VoxelType::Int8;
     if (t == "uint16" || t == "u16" || t == "ushort" || t == "unsigned short" || t == "uint16_t") return VoxelType::UInt16;
     if (t == "int16" || t == "i16" || t == "short" || t == "signed short" || t == "int16_t") return VoxelType::Int16;
+    if (t == "uint32" || t == "u32" || t == "uint" || t == "unsigned int" || t == "uint32_t") return VoxelType::UInt32;
+    if (t == "int32" || t == "i32" || t == "int" || t == "signed int" || t == "int32_t") return VoxelType::Int32;
+    if (t == "uint64" || t == "u64" || t == "ulonglong" || t == "unsigned long long" || t == "uint64_t") return VoxelType::UInt64;
+    if (t == "int64" || t == "i64" || t == "longlong" || t == "long long" || t == "int64_t") return VoxelType::Int64;
     if (t == "float32" || t == "f32" || t == "float") return VoxelType::Float32;
-    throw Error("unknown voxel type '" + text + "' (use uint8, int8, uint16, int16 or float32)");
+    if (t == "float64" || t == "f64" || t == "double") return VoxelType::Float64;
+    throw Error("unknown voxel type '" + text +
+                "' (use uint8, int8, uint16, int16, uint32, int32, uint64, int64, float32 or float64)");
 }
 
 VolumeKind parseVolumeKind(const std::string& text) {

@@ -4,9 +4,11 @@
 // Stored values. Inside svr every voxel is a uint16 "stored value" (8-bit data uses 0..255):
 //   uint8  -> v            int8  -> v + 128        (storedBits 8)
 //   uint16 -> v            int16 -> v + 32768      (storedBits 16)
-//   float  -> round((v - min) / (max - min) * 65535)  (storedBits 16, min/max from a pre-pass)
-// and `mapping` turns a stored value back into real units: real = slope * stored + intercept
-// (the file's rescale slope/intercept folded in). Labels are stored as their integer value.
+//   32- and 64-bit integers -> v - min when max - min <= 65535 (exact), else as floats
+//   float32, float64 -> round((v - min) / (max - min) * 65535)  (storedBits 16)
+// (min/max from a pre-pass over the file), and `mapping` turns a stored value back into real
+// units: real = slope * stored + intercept (the file's rescale slope/intercept folded in).
+// Labels of any integer type (or integral floats) are stored as their value, 0..65535.
 //
 // Coordinates: x is fastest in memory, then y, then z; voxel (i,j,k) has its centre at
 // ((i+0.5)*sx, (j+0.5)*sy, (k+0.5)*sz) in millimetres in the volume's own frame, so the volume
@@ -21,7 +23,8 @@
 
 namespace svr {
 
-enum class VoxelType { UInt8, Int8, UInt16, Int16, Float32 };
+// The voxel types a file may hold (the database keeps the source's type for display).
+enum class VoxelType { UInt8, Int8, UInt16, Int16, UInt32, Int32, UInt64, Int64, Float32, Float64 };
 enum class ByteOrder { Little, Big };
 enum class VolumeKind { Scalar, Label };
 
@@ -29,7 +32,8 @@ const char* toString(VoxelType type);
 const char* toString(ByteOrder order);
 const char* toString(VolumeKind kind);
 int bytesPerVoxel(VoxelType type);
-// Parses "uint8", "int16", ... (also "u8", "short", "float"); throws svr::Error otherwise.
+// Parses "uint8", "int16", ... (also "u8", "short", "float", "double"); throws svr::Error
+// otherwise.
 VoxelType parseVoxelType(const std::string& text);
 VolumeKind parseVolumeKind(const std::string& text);
 

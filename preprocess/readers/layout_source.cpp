@@ -17,44 +17,8 @@
 
 namespace svr {
 
-const char* toString(FileType type) {
-    switch (type) {
-    case FileType::UInt8:
-        return "uint8";
-    case FileType::Int8:
-        return "int8";
-    case FileType::UInt16:
-        return "uint16";
-    case FileType::Int16:
-        return "int16";
-    case FileType::UInt32:
-        return "uint32";
-    case FileType::Int32:
-        return "int32";
-    case FileType::Float32:
-        return "float32";
-    }
-    return "?";
-}
-
 const char* toString(Encoding encoding) {
     return encoding == Encoding::Raw ? "raw" : "gzip";
-}
-
-int bytesPerVoxel(FileType type) {
-    switch (type) {
-    case FileType::UInt8:
-    case FileType::Int8:
-        return 1;
-    case FileType::UInt16:
-    case FileType::Int16:
-        return 2;
-    case FileType::UInt32:
-    case FileType::Int32:
-    case FileType::Float32:
-        return 4;
-    }
-    return 1;
 }
 
 namespace {
@@ -164,6 +128,16 @@ private:
     unsigned char mScratch[1 << 16];
 };
 
+// Whether a voxel value is a label svr can store: an integer in 0..65535 (NaN is not).
+template <typename T> bool isLabel(T v) {
+    if constexpr (std::is_floating_point_v<T>)
+        return v >= 0 && v <= 65535 && v == std::floor(v);
+    else if constexpr (std::is_signed_v<T>)
+        return v >= 0 && (sizeof(T) <= 2 || v <= 65535);
+    else
+        return sizeof(T) <= 2 || v <= 65535;
+}
+
 template <typename T> inline T load(const unsigned char* p, bool swap) {
     T v;
     if constexpr (sizeof(T) == 1) {
@@ -173,11 +147,17 @@ template <typename T> inline T load(const unsigned char* p, bool swap) {
         std::memcpy(&u, p, 2);
         if (swap) u = __builtin_bswap16(u);
         std::memcpy(&v, &u, 2);
-    } else {
+    } else if constexpr (sizeof(T) == 4) {
         std::uint32_t u;
         std::memcpy(&u, p, 4);
         if (swap) u = __builtin_bswap32(u);
         std::memcpy(&v, &u, 4);
+    } else {
+        static_assert(sizeof(T) == 8, "voxels of 1, 2, 4 or 8 bytes");
+        std::uint64_t u;
+        std::memcpy(&u, p, 8);
+        if (swap) u = __builtin_bswap64(u);
+        std::memcpy(&v, &u, 8);
     }
     return v;
 }
@@ -188,7 +168,7 @@ public:
         checkLayout();
         mInfo = buildInfo();
         mStream = std::make_unique<VoxelStream>(mLayout);
-        if (mLayout.type == FileType::Float32) floatPrePass();
+        if (needsRange()) rangePrePass();
         mInfo.mapping = buildMapping();
         validate(mInfo, mLayout.path);
     }
@@ -203,7 +183,7 @@ public:
                                               std::to_string(mInfo.dims[2]) + ")");
         std::uint64_t first = std::uint64_t(z0 * mInfo.sliceVoxels());
         std::uint64_t total = std::uint64_t(count * mInfo.sliceVoxels());
-        if (mLayout.type == FileType::UInt16 || mLayout.type == FileType::Int16)
+        if (mLayout.type == VoxelType::UInt16 || mLayout.type == VoxelType::Int16)
             return readWide(first, std::size_t(total), out);
         forEachChunk(first, total,
                      [&](const unsigned char* bytes, std::uint64_t index, std::size_t n) {
@@ -218,7 +198,7 @@ public:
         if ((mLayout.order == ByteOrder::Little) != kHostLittle)
             for (std::size_t k = 0; k < total; ++k)
                 out[k] = __builtin_bswap16(out[k]);
-        if (mLayout.type == FileType::UInt16) return;
+        if (mLayout.type == VoxelType::UInt16) return;
         if (mInfo.kind == VolumeKind::Scalar) {
             for (std::size_t k = 0; k < total; ++k)
                 out[k] ^= 0x8000u;
@@ -243,11 +223,6 @@ private:
             mLayout.fileSlope == 0)
             throw fileError(mLayout.path,
                             "rescale slope/intercept must be finite with a non-zero slope");
-        const bool label = mLayout.info.kind == VolumeKind::Label;
-        if (!label && (mLayout.type == FileType::UInt32 || mLayout.type == FileType::Int32))
-            throw fileError(mLayout.path,
-                            std::string(toString(mLayout.type)) +
-                                " voxels are supported for label volumes only (try --kind label)");
         const std::uint64_t fileSize = regularFileSize(mLayout.dataPath);
         const std::uint64_t need = mLayout.dataBytes();
         if (mLayout.dataOffset > fileSize)
@@ -278,34 +253,24 @@ private:
 
     VolumeInfo buildInfo() const {
         VolumeInfo info = mLayout.info;
-        const bool label = info.kind == VolumeKind::Label;
-        switch (mLayout.type) {
-        case FileType::UInt8:
-            info.sourceType = VoxelType::UInt8;
-            break;
-        case FileType::Int8:
-            info.sourceType = VoxelType::Int8;
-            break;
-        case FileType::UInt16:
-            info.sourceType = VoxelType::UInt16;
-            break;
-        case FileType::Int16:
-            info.sourceType = VoxelType::Int16;
-            break;
-        case FileType::Float32:
-            info.sourceType = VoxelType::Float32;
-            break;
-        // VoxelType has no 32-bit integers; such label volumes hold uint16 labels once read.
-        case FileType::UInt32:
-        case FileType::Int32:
-            info.sourceType = VoxelType::UInt16;
-            break;
-        }
+        info.sourceType = mLayout.type;
         info.sourceOrder = mLayout.order;
         info.storedBits = bytesPerVoxel(mLayout.type) == 1 ? 8 : 16;
-        if (label) info.mapping.unit.clear();
+        if (info.kind == VolumeKind::Label) info.mapping.unit.clear();
         return info;
     }
+
+    bool isFloat() const {
+        return mLayout.type == VoxelType::Float32 || mLayout.type == VoxelType::Float64;
+    }
+    // Types wider than the stored 16 bits: scalars are mapped by their range, so it must be
+    // known before the first value is stored; float labels are checked for integers first.
+    bool needsRange() const {
+        if (mInfo.kind == VolumeKind::Label) return isFloat();
+        return bytesPerVoxel(mLayout.type) > 2;
+    }
+    // Integers whose range spans at most 65536 values are stored exactly, as v - min.
+    bool exactIntegers() const { return !isFloat() && mMax - mMin <= 65535.0L; }
 
     ValueMapping buildMapping() const {
         ValueMapping m;
@@ -314,49 +279,56 @@ private:
         const double s = mLayout.fileSlope, i = mLayout.fileIntercept;
         m.slope = s;
         m.intercept = i;
-        switch (mLayout.type) {
-        case FileType::Int8:
-            m.intercept = i - 128.0 * s;
-            break;
-        case FileType::Int16:
-            m.intercept = i - 32768.0 * s;
-            break;
-        case FileType::Float32:
+        if (mLayout.type == VoxelType::Int8) m.intercept = i - 128.0 * s;
+        if (mLayout.type == VoxelType::Int16) m.intercept = i - 32768.0 * s;
+        if (needsRange()) {
             m.intercept = s * double(mMin) + i;
-            if (mMax > mMin) m.slope = s * (double(mMax) - double(mMin)) / 65535.0;
-            break;
-        default:
-            break;
+            if (!exactIntegers() && mMax > mMin) m.slope = s * double(mMax - mMin) / 65535.0;
         }
         return m;
     }
 
-    // Float data needs its range before the first stored value can be computed; float labels must
-    // be integers, which this pass checks too.
-    void floatPrePass() {
-        bool any = false;
-        float lo = 0, hi = 0;
+    // The range of the finite values (wide scalars; long double holds every 64-bit integer
+    // exactly), and for float labels that every value is an integer label.
+    template <typename T>
+    void rangeOf(bool swap) {
         const bool label = mInfo.kind == VolumeKind::Label;
-        const bool swap = (mLayout.order == ByteOrder::Little) != kHostLittle;
+        bool any = false;
+        long double lo = 0, hi = 0;
         forEachChunk(0, std::uint64_t(mInfo.voxelCount()),
                      [&](const unsigned char* bytes, std::uint64_t index, std::size_t n) {
                          for (std::size_t k = 0; k < n; ++k) {
-                             float v = load<float>(bytes + 4 * k, swap);
+                             const T v = load<T>(bytes + sizeof(T) * k, swap);
                              if (label) {
-                                 if (!(v >= 0 && v <= 65535 && v == std::floor(v)))
-                                     badLabel(v, index + k);
+                                 if (!isLabel(v)) badLabel(double(v), index + k);
                                  continue;
                              }
-                             if (!std::isfinite(v)) continue;
-                             if (!any) lo = hi = v;
+                             if constexpr (std::is_floating_point_v<T>) {
+                                 if (!std::isfinite(v)) continue;
+                             }
+                             const long double x = v;
+                             if (!any) lo = hi = x;
                              any = true;
-                             lo = std::min(lo, v);
-                             hi = std::max(hi, v);
+                             lo = x < lo ? x : lo;
+                             hi = x > hi ? x : hi;
                          }
                      });
         mMin = lo;
         mMax = hi;
-        mFloatScale = hi > lo ? 65535.0 / (double(hi) - double(lo)) : 0.0;
+    }
+
+    void rangePrePass() {
+        const bool swap = (mLayout.order == ByteOrder::Little) != kHostLittle;
+        switch (mLayout.type) {
+        case VoxelType::UInt32: rangeOf<std::uint32_t>(swap); break;
+        case VoxelType::Int32: rangeOf<std::int32_t>(swap); break;
+        case VoxelType::UInt64: rangeOf<std::uint64_t>(swap); break;
+        case VoxelType::Int64: rangeOf<std::int64_t>(swap); break;
+        case VoxelType::Float32: rangeOf<float>(swap); break;
+        case VoxelType::Float64: rangeOf<double>(swap); break;
+        default: break;
+        }
+        mScale = mMax > mMin ? 65535.0 / double(mMax - mMin) : 0.0;
     }
 
     template <typename Fn>
@@ -390,64 +362,63 @@ private:
             out[k] = map(load<T>(bytes + sizeof(T) * k, swap), index + k);
     }
 
+    // A wide scalar by its range: exactly (v - min) for integers that fit, else scaled to
+    // 0..65535 with NaN and -inf at 0 and +inf at 65535.
+    template <typename T>
+    void convertWide(const unsigned char* bytes, std::uint64_t index, std::size_t n,
+                     std::uint16_t* out) {
+        if (exactIntegers()) {
+            const T lo = T(mMin);
+            convertAs<T>(bytes, index, n, out,
+                         [lo](T v, std::uint64_t) { return std::uint16_t(v - lo); });
+            return;
+        }
+        const double lo = double(mMin), scale = mScale;
+        convertAs<T>(bytes, index, n, out, [lo, scale](T v, std::uint64_t) {
+            double s = std::round((double(v) - lo) * scale);
+            if (!(s > 0)) return std::uint16_t(0);
+            return s >= 65535.0 ? std::uint16_t(65535) : std::uint16_t(s);
+        });
+    }
+
+    // A label: an integer in 0..65535, whatever the type that holds it.
+    template <typename T>
+    void convertLabel(const unsigned char* bytes, std::uint64_t index, std::size_t n,
+                      std::uint16_t* out) {
+        convertAs<T>(bytes, index, n, out, [this](T v, std::uint64_t at) {
+            if (!isLabel(v)) badLabel(double(v), at);
+            return std::uint16_t(v);
+        });
+    }
+
+    template <typename T>
+    void convertTyped(const unsigned char* bytes, std::uint64_t index, std::size_t n,
+                      std::uint16_t* out) {
+        if (mInfo.kind == VolumeKind::Label) return convertLabel<T>(bytes, index, n, out);
+        if constexpr (sizeof(T) > 2) {
+            convertWide<T>(bytes, index, n, out);
+        } else if constexpr (std::is_signed_v<T>) { // the sign bit flipped: + 128, + 32768
+            constexpr int kShift = sizeof(T) == 1 ? 128 : 32768;
+            convertAs<T>(bytes, index, n, out,
+                         [](T v, std::uint64_t) { return std::uint16_t(int(v) + kShift); });
+        } else {
+            convertAs<T>(bytes, index, n, out, [](T v, std::uint64_t) { return std::uint16_t(v); });
+        }
+    }
+
     void convert(const unsigned char* bytes, std::uint64_t index, std::size_t n,
                  std::uint16_t* out) {
-        const bool label = mInfo.kind == VolumeKind::Label;
-        auto checked = [this](auto v, std::uint64_t at) -> std::uint16_t {
-            if constexpr (std::is_signed_v<decltype(v)>) {
-                if (v < 0) badLabel(double(v), at);
-            }
-            if constexpr (sizeof(v) > 2) {
-                if (v > 65535) badLabel(double(v), at);
-            }
-            return std::uint16_t(v);
-        };
         switch (mLayout.type) {
-        case FileType::UInt8:
-            convertAs<std::uint8_t>(bytes, index, n, out,
-                                    [](std::uint8_t v, std::uint64_t) { return v; });
-            break;
-        case FileType::UInt16:
-            convertAs<std::uint16_t>(bytes, index, n, out,
-                                     [](std::uint16_t v, std::uint64_t) { return v; });
-            break;
-        case FileType::Int8:
-            if (label)
-                convertAs<std::int8_t>(bytes, index, n, out, checked);
-            else
-                convertAs<std::int8_t>(bytes, index, n, out, [](std::int8_t v, std::uint64_t) {
-                    return std::uint16_t(v + 128);
-                });
-            break;
-        case FileType::Int16:
-            if (label)
-                convertAs<std::int16_t>(bytes, index, n, out, checked);
-            else
-                convertAs<std::int16_t>(bytes, index, n, out, [](std::int16_t v, std::uint64_t) {
-                    return std::uint16_t(v + 32768);
-                });
-            break;
-        case FileType::UInt32:
-            convertAs<std::uint32_t>(bytes, index, n, out, checked);
-            break;
-        case FileType::Int32:
-            convertAs<std::int32_t>(bytes, index, n, out, checked);
-            break;
-        case FileType::Float32:
-            if (label) {
-                convertAs<float>(bytes, index, n, out, [this](float v, std::uint64_t at) {
-                    if (!(v >= 0 && v <= 65535 && v == std::floor(v))) badLabel(double(v), at);
-                    return std::uint16_t(v);
-                });
-            } else {
-                const double lo = mMin, scale = mFloatScale;
-                convertAs<float>(bytes, index, n, out, [lo, scale](float v, std::uint64_t) {
-                    double s = std::round((double(v) - lo) * scale);
-                    if (!(s > 0)) return std::uint16_t(0); // NaN and -inf too
-                    return s >= 65535.0 ? std::uint16_t(65535) : std::uint16_t(s);
-                });
-            }
-            break;
+        case VoxelType::UInt8: return convertTyped<std::uint8_t>(bytes, index, n, out);
+        case VoxelType::Int8: return convertTyped<std::int8_t>(bytes, index, n, out);
+        case VoxelType::UInt16: return convertTyped<std::uint16_t>(bytes, index, n, out);
+        case VoxelType::Int16: return convertTyped<std::int16_t>(bytes, index, n, out);
+        case VoxelType::UInt32: return convertTyped<std::uint32_t>(bytes, index, n, out);
+        case VoxelType::Int32: return convertTyped<std::int32_t>(bytes, index, n, out);
+        case VoxelType::UInt64: return convertTyped<std::uint64_t>(bytes, index, n, out);
+        case VoxelType::Int64: return convertTyped<std::int64_t>(bytes, index, n, out);
+        case VoxelType::Float32: return convertTyped<float>(bytes, index, n, out);
+        case VoxelType::Float64: return convertTyped<double>(bytes, index, n, out);
         }
     }
 
@@ -456,8 +427,8 @@ private:
     std::unique_ptr<VoxelStream> mStream;
     std::vector<unsigned char> mChunk;
     std::uint64_t mSourceBytes = 0;
-    float mMin = 0, mMax = 0;
-    double mFloatScale = 0;
+    long double mMin = 0, mMax = 0; // wide scalars: the range of the finite values
+    double mScale = 0;              // stored units per value, when not exact
 };
 
 } // namespace

@@ -47,33 +47,41 @@ std::int32_t sizeofHdr(std::string_view bytes, bool swap) {
     return HeaderBytes(bytes, swap).i32(0);
 }
 
-FileType niftiType(int datatype, const std::string& path) {
+VoxelType niftiType(int datatype, const std::string& path) {
     switch (datatype) {
     case 2:
-        return FileType::UInt8;
+        return VoxelType::UInt8;
     case 256:
-        return FileType::Int8;
+        return VoxelType::Int8;
     case 4:
-        return FileType::Int16;
+        return VoxelType::Int16;
     case 512:
-        return FileType::UInt16;
+        return VoxelType::UInt16;
     case 8:
-        return FileType::Int32;
+        return VoxelType::Int32;
     case 768:
-        return FileType::UInt32;
+        return VoxelType::UInt32;
+    case 1024:
+        return VoxelType::Int64;
+    case 1280:
+        return VoxelType::UInt64;
     case 16:
-        return FileType::Float32;
+        return VoxelType::Float32;
+    case 64:
+        return VoxelType::Float64;
     default:
         break;
     }
-    const char* name = datatype == 64     ? " (float64)"
+    const char* name = datatype == 32     ? " (complex64)"
                        : datatype == 128  ? " (RGB)"
-                       : datatype == 1024 ? " (int64)"
+                       : datatype == 1536 ? " (float128)"
+                       : datatype == 1792 ? " (complex128)"
+                       : datatype == 2048 ? " (complex256)"
+                       : datatype == 2304 ? " (RGBA)"
                                           : "";
-    throw fileError(
-        path,
-        "NIfTI datatype " + std::to_string(datatype) + name +
-            " is not supported (uint8, int8, int16, uint16, float32; int32/uint32 for labels)");
+    throw fileError(path, "NIfTI datatype " + std::to_string(datatype) + name +
+                              " is not supported (one scalar per voxel: 8-, 16-, 32- and 64-bit "
+                              "integers, float32, float64)");
 }
 
 double length(const std::array<double, 3>& v) {

@@ -23,7 +23,7 @@ namespace svr {
 struct NiftiHeader {
     ByteOrder order = ByteOrder::Little;
     bool pair = false; // ni1: voxels in the sibling .img file
-    FileType type = FileType::UInt8;
+    VoxelType type = VoxelType::UInt8;
     std::array<std::int64_t, 3> dims{{0, 0, 0}};
     std::array<double, 3> spacing{{1.0, 1.0, 1.0}}; // mm
     // Left-posterior-superior, as NRRD and DICOM (NIfTI's RAS is converted).

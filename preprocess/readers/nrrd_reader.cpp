@@ -121,42 +121,58 @@ private:
     const std::string& mPath;
 };
 
-FileType nrrdType(const std::string& raw, const Parser& p) {
+VoxelType nrrdType(const std::string& raw, const Parser& p) {
     std::string t;
     for (char c : lowerCase(raw))
         if (c != ' ' || (!t.empty() && t.back() != ' ')) t += c;
-    static const std::map<std::string, FileType> types = {{"uchar", FileType::UInt8},
-                                                          {"unsigned char", FileType::UInt8},
-                                                          {"uint8", FileType::UInt8},
-                                                          {"uint8_t", FileType::UInt8},
-                                                          {"signed char", FileType::Int8},
-                                                          {"int8", FileType::Int8},
-                                                          {"int8_t", FileType::Int8},
-                                                          {"short", FileType::Int16},
-                                                          {"short int", FileType::Int16},
-                                                          {"signed short", FileType::Int16},
-                                                          {"signed short int", FileType::Int16},
-                                                          {"int16", FileType::Int16},
-                                                          {"int16_t", FileType::Int16},
-                                                          {"ushort", FileType::UInt16},
-                                                          {"unsigned short", FileType::UInt16},
-                                                          {"unsigned short int", FileType::UInt16},
-                                                          {"uint16", FileType::UInt16},
-                                                          {"uint16_t", FileType::UInt16},
-                                                          {"int", FileType::Int32},
-                                                          {"signed int", FileType::Int32},
-                                                          {"int32", FileType::Int32},
-                                                          {"int32_t", FileType::Int32},
-                                                          {"uint", FileType::UInt32},
-                                                          {"unsigned int", FileType::UInt32},
-                                                          {"uint32", FileType::UInt32},
-                                                          {"uint32_t", FileType::UInt32},
-                                                          {"float", FileType::Float32},
-                                                          {"float32", FileType::Float32}};
+    // The type names of the NRRD format's definition, each with its synonyms.
+    static const std::map<std::string, VoxelType> types = {
+        {"uchar", VoxelType::UInt8},
+        {"unsigned char", VoxelType::UInt8},
+        {"uint8", VoxelType::UInt8},
+        {"uint8_t", VoxelType::UInt8},
+        {"signed char", VoxelType::Int8},
+        {"int8", VoxelType::Int8},
+        {"int8_t", VoxelType::Int8},
+        {"short", VoxelType::Int16},
+        {"short int", VoxelType::Int16},
+        {"signed short", VoxelType::Int16},
+        {"signed short int", VoxelType::Int16},
+        {"int16", VoxelType::Int16},
+        {"int16_t", VoxelType::Int16},
+        {"ushort", VoxelType::UInt16},
+        {"unsigned short", VoxelType::UInt16},
+        {"unsigned short int", VoxelType::UInt16},
+        {"uint16", VoxelType::UInt16},
+        {"uint16_t", VoxelType::UInt16},
+        {"int", VoxelType::Int32},
+        {"signed int", VoxelType::Int32},
+        {"int32", VoxelType::Int32},
+        {"int32_t", VoxelType::Int32},
+        {"uint", VoxelType::UInt32},
+        {"unsigned int", VoxelType::UInt32},
+        {"uint32", VoxelType::UInt32},
+        {"uint32_t", VoxelType::UInt32},
+        {"longlong", VoxelType::Int64},
+        {"long long", VoxelType::Int64},
+        {"long long int", VoxelType::Int64},
+        {"signed long long", VoxelType::Int64},
+        {"signed long long int", VoxelType::Int64},
+        {"int64", VoxelType::Int64},
+        {"int64_t", VoxelType::Int64},
+        {"ulonglong", VoxelType::UInt64},
+        {"unsigned long long", VoxelType::UInt64},
+        {"unsigned long long int", VoxelType::UInt64},
+        {"uint64", VoxelType::UInt64},
+        {"uint64_t", VoxelType::UInt64},
+        {"float", VoxelType::Float32},
+        {"float32", VoxelType::Float32},
+        {"double", VoxelType::Float64},
+        {"float64", VoxelType::Float64}};
     auto it = types.find(t);
     if (it == types.end())
         p.fail("voxel type '" + raw +
-               "' is not supported (uint8, int8, uint16, int16, float; int32/uint32 for labels)");
+               "' is not supported (8-, 16-, 32- and 64-bit integers, float and double)");
     return it->second;
 }
 

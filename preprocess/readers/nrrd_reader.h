@@ -13,7 +13,7 @@ namespace svr {
 
 struct NrrdHeader {
     int version = 0; // the digit of NRRD000x
-    FileType type = FileType::UInt8;
+    VoxelType type = VoxelType::UInt8;
     std::array<std::int64_t, 3> dims{{0, 0, 0}};
     std::array<double, 3> spacing{{1.0, 1.0, 1.0}};
     std::array<std::array<double, 3>, 3> directions{{{{1, 0, 0}}, {{0, 1, 0}}, {{0, 0, 1}}}};

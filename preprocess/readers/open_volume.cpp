@@ -10,22 +10,6 @@
 namespace svr {
 namespace {
 
-FileType fileType(VoxelType type) {
-    switch (type) {
-    case VoxelType::UInt8:
-        return FileType::UInt8;
-    case VoxelType::Int8:
-        return FileType::Int8;
-    case VoxelType::UInt16:
-        return FileType::UInt16;
-    case VoxelType::Int16:
-        return FileType::Int16;
-    case VoxelType::Float32:
-        return FileType::Float32;
-    }
-    return FileType::UInt8;
-}
-
 std::string stemOf(const std::string& path) {
     auto slash = path.find_last_of('/');
     std::string name = path.substr(slash == std::string::npos ? 0 : slash + 1);
@@ -38,7 +22,7 @@ VoxelLayout rawLayout(const std::string& path, const OpenOptions& options) {
     layout.path = path;
     layout.format = "raw";
     layout.dataPath = path;
-    layout.type = fileType(options.rawType);
+    layout.type = options.rawType;
     layout.order = options.rawOrder;
     layout.info.dims = options.rawDims;
     layout.info.spacing = options.rawSpacing;
@@ -107,7 +91,8 @@ VolumeSourcePtr openVolume(const std::string& path, const OpenOptions& options) 
 
 const char* const kOpenOptionsHelp =
     "  --raw-dims WxHxD       read FILE as headerless voxels of these dimensions\n"
-    "  --raw-type T           uint8 | int8 | uint16 | int16 | float32 (default uint8)\n"
+    "  --raw-type T           uint8 | int8 | uint16 | int16 | uint32 | int32 | uint64 | int64 |\n"
+    "                         float32 | float64 (default uint8)\n"
     "  --raw-endian E         little | big (default little)\n"
     "  --raw-spacing X,Y,Z    voxel size in mm (default 1,1,1)\n"
     "  --raw-offset N         bytes to skip before the voxels (default 0)\n"

@@ -15,13 +15,9 @@
 
 namespace svr {
 
-// Types a file may hold. 32-bit integers are accepted for label volumes only.
-enum class FileType { UInt8, Int8, UInt16, Int16, UInt32, Int32, Float32 };
 enum class Encoding { Raw, Gzip };
 
-const char* toString(FileType type);
 const char* toString(Encoding encoding);
-int bytesPerVoxel(FileType type);
 
 struct VoxelLayout {
     std::string path;     // the file the user named (errors name it)
@@ -30,7 +26,7 @@ struct VoxelLayout {
     std::uint64_t dataOffset = 0;
     std::uint64_t streamSkip = 0; // gzip only: decompressed bytes before the voxels
     Encoding encoding = Encoding::Raw;
-    FileType type = FileType::UInt8;
+    VoxelType type = VoxelType::UInt8;
     ByteOrder order = ByteOrder::Little;
     // real = fileSlope * fileValue + fileIntercept (NRRD svr_rescale_*, NIfTI scl_slope/inter).
     // An NRRD written by svr holds stored values, so its slope/intercept are already folded.

@@ -98,16 +98,21 @@ TEST(BadInput, HeadersThatLieAboutTheSize) {
 
 TEST(BadInput, UnknownTypes) {
     test::TempFolder dir;
-    test::writeFile(dir.file("double.nrrd"), "NRRD0004\ntype: double\ndimension: 3\nsizes: 1 1 1\n"
-                                             "endian: little\nencoding: raw\n\n12345678");
-    expectError(dir.file("double.nrrd"), "double.nrrd", "double");
+    test::writeFile(dir.file("block.nrrd"), "NRRD0004\ntype: block\nblock size: 8\ndimension: 3\n"
+                                            "sizes: 1 1 1\nencoding: raw\n\n12345678");
+    expectError(dir.file("block.nrrd"), "block.nrrd", "block");
     test::writeFile(dir.file("banana.nrrd"),
                     "NRRD0004\ntype: banana\ndimension: 3\nsizes: 1 1 1\nencoding: raw\n\nx");
     expectError(dir.file("banana.nrrd"), "banana.nrrd", "banana");
     test::NiftiSpec s;
-    s.datatype = 64; // float64
-    test::writeFile(dir.file("f64.nii"), test::niftiHeader(s) + std::string(8, '\0'));
-    expectError(dir.file("f64.nii"), "f64.nii", "datatype");
+    s.datatype = 128; // RGB24: three values per voxel
+    s.bitpix = 24;
+    test::writeFile(dir.file("rgb.nii"), test::niftiHeader(s) + std::string(3, '\0'));
+    expectError(dir.file("rgb.nii"), "rgb.nii", "datatype 128 (RGB)");
+    s.datatype = 1792; // complex128
+    s.bitpix = 128;
+    test::writeFile(dir.file("c128.nii"), test::niftiHeader(s) + std::string(16, '\0'));
+    expectError(dir.file("c128.nii"), "c128.nii", "datatype 1792 (complex128)");
     test::writeFile(dir.file("bz2.nrrd"),
                     "NRRD0004\ntype: uint8\ndimension: 3\nsizes: 1 1 1\nencoding: bz2\n\nx");
     expectError(dir.file("bz2.nrrd"), "bz2.nrrd", "bz2");

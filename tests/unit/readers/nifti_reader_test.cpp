@@ -2,6 +2,7 @@
 // vox_offset, qform/sform orientation, .hdr/.img pairs, and MRIcron label siblings.
 #include <gtest/gtest.h>
 
+#include <algorithm>
 #include <cmath>
 
 #include "core/error.h"
@@ -99,6 +100,28 @@ TEST(NiftiReader, Float32) {
     for (float x : v)
         want.push_back(std::uint16_t(std::lround((double(x) - lo) / (hi - lo) * 65535)));
     checkDatatype<float>(16, v, want);
+}
+
+TEST(NiftiReader, Float64) {
+    std::vector<double> v(N);
+    std::vector<std::uint16_t> want;
+    for (std::int64_t i = 0; i < N; ++i)
+        v[std::size_t(i)] = std::cos(double(i)) * 1e5;
+    const double lo = *std::min_element(v.begin(), v.end()),
+                 hi = *std::max_element(v.begin(), v.end());
+    for (double x : v)
+        want.push_back(std::uint16_t(std::lround((x - lo) / (hi - lo) * 65535)));
+    checkDatatype<double>(64, v, want);
+}
+
+TEST(NiftiReader, Int64ScalarsOfANarrowRangeAreStoredExactly) {
+    std::vector<std::int64_t> v(N);
+    std::vector<std::uint16_t> want;
+    for (std::int64_t i = 0; i < N; ++i) {
+        v[std::size_t(i)] = i % 5 == 0 ? 0 : 1000 + i % 3;
+        want.push_back(std::uint16_t(v[std::size_t(i)]));
+    }
+    checkDatatype<std::int64_t>(1024, v, want); // a scalar: 0..1002 stored exactly
 }
 
 TEST(NiftiReader, SlopeAndInterceptAreHonoured) {

@@ -85,7 +85,11 @@ TEST(NrrdReader, EveryTypeSpelling) {
         {"short int", VoxelType::Int16},       {"signed short", VoxelType::Int16},
         {"int16", VoxelType::Int16},           {"ushort", VoxelType::UInt16},
         {"unsigned short", VoxelType::UInt16}, {"uint16", VoxelType::UInt16},
-        {"float", VoxelType::Float32}};
+        {"int", VoxelType::Int32},             {"unsigned int", VoxelType::UInt32},
+        {"longlong", VoxelType::Int64},        {"signed long long int", VoxelType::Int64},
+        {"ulonglong", VoxelType::UInt64},      {"unsigned long long", VoxelType::UInt64},
+        {"uint64_t", VoxelType::UInt64},       {"float", VoxelType::Float32},
+        {"double", VoxelType::Float64}};
     for (const Case& c : cases) {
         SCOPED_TRACE(c.spelling);
         NrrdHeader h = parseNrrdHeader(header(c.spelling, "little", "raw") + "\n", "x.nrrd");
@@ -211,10 +215,13 @@ TEST(NrrdReader, Int32LabelsWithinRangeAreAccepted) {
     auto got = readAll(*openVolume(path));
     for (std::int64_t i = 0; i < N; ++i)
         EXPECT_EQ(got[std::size_t(i)], std::uint16_t(v[std::size_t(i)]));
-    // As a scalar volume the same file is refused: int32 scalars have no stored mapping.
+    // As a scalar volume the same file spans 0..59500: stored exactly, as v - 0.
     OpenOptions scalar;
     scalar.kind = VolumeKind::Scalar;
-    EXPECT_THROW(openVolume(path, scalar), Error);
+    auto source = openVolume(path, scalar);
+    EXPECT_EQ(source->info().sourceType, VoxelType::Int32);
+    EXPECT_EQ(readAll(*source), got);
+    EXPECT_DOUBLE_EQ(source->info().mapping.toReal(59500), 59500.0);
 }
 
 TEST(NrrdReader, WindowsLineEndingsAreAccepted) {

@@ -1,6 +1,7 @@
 // Raw input: every voxel type, both byte orders, plain and gzip files, offsets, slab sizes.
 #include <gtest/gtest.h>
 
+#include <algorithm>
 #include <cmath>
 
 #include "core/error.h"
@@ -103,6 +104,100 @@ TEST(RawReader, Float32UsesMinMaxOfAPrePass) {
     auto source = openVolume(dir.file("f.raw"), rawOptions(VoxelType::Float32, ByteOrder::Big));
     EXPECT_NEAR(source->info().mapping.toReal(0), lo, 1e-9);
     EXPECT_NEAR(source->info().mapping.toReal(65535), hi, 1e-6);
+}
+
+TEST(RawReader, Float64UsesMinMaxOfAPrePass) {
+    auto v = sampleValues<double>(-1e6, 2.5e7);
+    v[3] = std::nan("");        // NaN is stored as the minimum
+    v[4] = -HUGE_VAL;           // and so is -inf; +inf as the maximum; neither sets the range
+    v[5] = HUGE_VAL;
+    double lo = INFINITY, hi = -INFINITY;
+    for (double x : v)
+        if (std::isfinite(x)) lo = std::min(lo, x), hi = std::max(hi, x);
+    std::vector<std::uint16_t> expected;
+    for (double x : v)
+        expected.push_back(std::isnan(x) || x < lo ? 0 : x > hi ? 65535
+                           : std::uint16_t(std::lround((x - lo) / (hi - lo) * 65535.0)));
+    checkType(VoxelType::Float64, v, expected, 16);
+    test::TempFolder dir;
+    test::writeFile(dir.file("d.raw"), encode(v, true));
+    auto source = openVolume(dir.file("d.raw"), rawOptions(VoxelType::Float64, ByteOrder::Big));
+    EXPECT_NEAR(source->info().mapping.toReal(0), lo, 1e-6);
+    EXPECT_NEAR(source->info().mapping.toReal(65535), hi, 1e-3);
+}
+
+// Integers wider than 16 bits whose values span at most 65536 keep every value: stored as
+// v - min, mapped back exactly.
+template <typename T>
+void checkExactWide(VoxelType type, T lo) {
+    std::vector<T> v(N); // lo .. lo + 65535, in integers (a double cannot hold 2^64 - 1)
+    for (std::int64_t i = 0; i < N; ++i)
+        v[std::size_t(i)] = T(lo + T((i * 37) % N * 65535 / (N - 1)));
+    const T min = *std::min_element(v.begin(), v.end());
+    EXPECT_EQ(*std::max_element(v.begin(), v.end()) - min, T(65535));
+    std::vector<std::uint16_t> expected;
+    for (T x : v)
+        expected.push_back(std::uint16_t(x - min));
+    checkType(type, v, expected, 16);
+    test::TempFolder dir;
+    test::writeFile(dir.file("w.raw"), encode(v, false));
+    auto source = openVolume(dir.file("w.raw"), rawOptions(type, ByteOrder::Little));
+    for (std::size_t i : {0u, 7u, 100u})
+        EXPECT_DOUBLE_EQ(source->info().mapping.toReal(expected[i]), double(v[i])) << i;
+}
+
+TEST(RawReader, WideIntegersOfA16BitRangeAreStoredExactly) {
+    checkExactWide<std::int32_t>(VoxelType::Int32, -1024);
+    checkExactWide<std::uint32_t>(VoxelType::UInt32, 4000000000u);
+    checkExactWide<std::int64_t>(VoxelType::Int64, -5000000000000);
+    checkExactWide<std::uint64_t>(VoxelType::UInt64, 18446744073709486080u); // 2^64 - 65536
+}
+
+TEST(RawReader, WideIntegersOfAWiderRangeAreScaledOverIt) {
+    auto v = sampleValues<std::int32_t>(-2e9, 2e9);
+    const double lo = *std::min_element(v.begin(), v.end()),
+                 hi = *std::max_element(v.begin(), v.end());
+    std::vector<std::uint16_t> expected;
+    for (std::int32_t x : v)
+        expected.push_back(std::uint16_t(std::lround((double(x) - lo) / (hi - lo) * 65535.0)));
+    checkType(VoxelType::Int32, v, expected, 16);
+    test::TempFolder dir;
+    test::writeFile(dir.file("s.raw"), encode(v, false));
+    auto source = openVolume(dir.file("s.raw"), rawOptions(VoxelType::Int32, ByteOrder::Little));
+    EXPECT_NEAR(source->info().mapping.toReal(0), lo, 1e-3);
+    EXPECT_NEAR(source->info().mapping.toReal(65535), hi, 1e-3);
+}
+
+TEST(RawReader, LabelsOfEveryWideTypeAreKeptAndOutOfRangeOnesRefused) {
+    test::TempFolder dir;
+    auto check = [&](auto zero, VoxelType type) {
+        using T = decltype(zero);
+        SCOPED_TRACE(toString(type));
+        std::vector<T> v(N);
+        for (std::int64_t i = 0; i < N; ++i)
+            v[std::size_t(i)] = T(i % 7 * 9000);
+        OpenOptions o = rawOptions(type, ByteOrder::Big);
+        o.kind = VolumeKind::Label;
+        test::writeFile(dir.file("l.raw"), encode(v, true));
+        auto got = readAll(*openVolume(dir.file("l.raw"), o));
+        for (std::int64_t i = 0; i < N; ++i)
+            ASSERT_EQ(got[std::size_t(i)], std::uint16_t(i % 7 * 9000)) << i;
+        v[11] = T(65536);
+        test::writeFile(dir.file("l.raw"), encode(v, true));
+        try {
+            readAll(*openVolume(dir.file("l.raw"), o));
+            ADD_FAILURE() << "label 65536 accepted";
+        } catch (const Error& e) {
+            EXPECT_NE(std::string(e.what()).find("label value 65536 at voxel (4,1,0)"),
+                      std::string::npos)
+                << e.what();
+        }
+    };
+    check(std::uint32_t(), VoxelType::UInt32);
+    check(std::int32_t(), VoxelType::Int32);
+    check(std::uint64_t(), VoxelType::UInt64);
+    check(std::int64_t(), VoxelType::Int64);
+    check(double(), VoxelType::Float64);
 }
 
 TEST(RawReader, OffsetSkipsAHeaderAndSlabSizesAgree) {
