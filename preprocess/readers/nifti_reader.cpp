@@ -188,20 +188,22 @@ NiftiHeader parseNiftiHeader(std::string_view bytes, const std::string& path) {
                         "not a NIfTI-1 file (no n+1/ni1 magic; Analyze 7.5 is not supported)");
 
     const int rank = b.i16(40);
-    if (rank < 3 || rank > 7)
+    if (rank < 2 || rank > 7)
         throw fileError(path, "NIfTI dim[0] is " + std::to_string(rank) +
-                                  " (a volume needs 3, or more with size-1 axes)");
+                                  " (a volume has 2 to 7 dimensions)");
     for (int a = 0; a < 3; ++a) {
-        h.dims[a] = b.i16(42 + 2 * std::size_t(a));
+        h.dims[a] = a < rank ? b.i16(42 + 2 * std::size_t(a)) : 1; // a 2-D image: one slice
         if (h.dims[a] < 1)
             throw fileError(path, "NIfTI dim[" + std::to_string(a + 1) + "] is " +
                                       std::to_string(h.dims[a]));
     }
-    for (int a = 4; a <= rank; ++a)
-        if (b.i16(40 + 2 * std::size_t(a)) != 1)
-            throw fileError(path, "NIfTI dim[" + std::to_string(a) + "] is " +
-                                      std::to_string(b.i16(40 + 2 * std::size_t(a))) +
-                                      " (only single 3-D volumes are supported)");
+    // dim[4..7] (time, then anything): the file holds that many 3-D volumes, in order.
+    for (int a = 4; a <= rank; ++a) {
+        const std::int64_t n = b.i16(40 + 2 * std::size_t(a));
+        if (n < 1)
+            throw fileError(path, "NIfTI dim[" + std::to_string(a) + "] is " + std::to_string(n));
+        h.frames *= n;
+    }
     h.type = niftiType(b.i16(70), path);
     h.intentCode = b.i16(68);
 

@@ -25,6 +25,7 @@ struct NiftiHeader {
     bool pair = false; // ni1: voxels in the sibling .img file
     VoxelType type = VoxelType::UInt8;
     std::array<std::int64_t, 3> dims{{0, 0, 0}};
+    std::int64_t frames = 1; // 3-D volumes in the file (a 4-D series)
     std::array<double, 3> spacing{{1.0, 1.0, 1.0}}; // mm
     // Left-posterior-superior, as NRRD and DICOM (NIfTI's RAS is converted).
     std::array<std::array<double, 3>, 3> directions{{{{1, 0, 0}}, {{0, 1, 0}}, {{0, 0, 1}}}};

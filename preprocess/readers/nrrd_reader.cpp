@@ -339,9 +339,9 @@ void readLines(std::string_view text, NrrdHeader& h, Fields& fields, const Parse
 // Dims, spacing, directions and origin.
 void parseGeometry(const Fields& f, NrrdHeader& h, const Parser& p) {
     const std::int64_t dimension = p.integer(f.get("dimension"), "dimension");
-    if (dimension != 3 && dimension != 4)
+    if (dimension < 2 || dimension > 4)
         p.fail("dimension " + std::to_string(dimension) +
-               " is not supported (3, or 4 with one size-1 axis)");
+               " is not supported (2: one slice, 3: a volume, 4: a series of volumes)");
     std::vector<std::string> sizes = words(f.get("sizes"));
     if (std::int64_t(sizes.size()) != dimension)
         p.fail("'sizes' has " + std::to_string(sizes.size()) + " values for dimension " +
@@ -351,22 +351,29 @@ void parseGeometry(const Fields& f, NrrdHeader& h, const Parser& p) {
         size.push_back(p.integer(s, "sizes"));
         if (size.back() < 1) p.fail("'sizes' must be positive, got " + s);
     }
-    // The three spatial axes among the file's axes.
+    // The spatial axes among the file's axes: 4-D data has a size-1 first axis, or a last axis
+    // of volumes (time, a list); several values per voxel (a first axis of RGB colours, vectors)
+    // is not one scalar.
     std::size_t first = 0;
+    const std::size_t spatial = dimension == 2 ? 2 : 3;
     if (dimension == 4) {
-        if (size[0] == 1)
+        std::vector<std::string> kinds = f.has("kinds") ? words(f.get("kinds")) : std::vector<std::string>{};
+        if (size[0] == 1) {
             first = 1;
-        else if (size[3] != 1)
-            p.fail("4-dimensional data is supported only with a size-1 first or last axis");
+        } else if (!kinds.empty() && kinds[0] != "domain" && kinds[0] != "space") {
+            p.fail(std::to_string(size[0]) + " values per voxel (kinds: " + kinds[0] +
+                   ") are not supported: svr renders one scalar per voxel");
+        } else {
+            h.frames = size[3];
+        }
     }
     for (std::size_t a = 0; a < 3; ++a)
-        h.dims[a] = size[first + a];
-
+        h.dims[a] = a < spatial ? size[first + a] : 1;
     if (f.has("spacings")) {
         std::vector<std::string> sp = words(f.get("spacings"));
         if (std::int64_t(sp.size()) != dimension)
             p.fail("'spacings' needs " + std::to_string(dimension) + " values");
-        for (std::size_t a = 0; a < 3; ++a) {
+        for (std::size_t a = 0; a < spatial; ++a) {
             double v = p.number(sp[first + a], "spacings");
             if (std::isnan(v)) v = 1.0; // unknown
             if (!std::isfinite(v) || v == 0) p.fail("'spacings' must be finite and non-zero");
@@ -377,7 +384,7 @@ void parseGeometry(const Fields& f, NrrdHeader& h, const Parser& p) {
         std::vector<std::string> dirs = p.vectorList(f.get("space directions"), "space directions");
         if (std::int64_t(dirs.size()) != dimension)
             p.fail("'space directions' needs " + std::to_string(dimension) + " entries");
-        for (std::size_t a = 0; a < 3; ++a) {
+        for (std::size_t a = 0; a < spatial; ++a) {
             const std::string& d = dirs[first + a];
             if (d == "none") p.fail("'space directions' is none for a spatial axis");
             std::array<double, 3> v = p.vector3(d, "space directions");
@@ -387,6 +394,16 @@ void parseGeometry(const Fields& f, NrrdHeader& h, const Parser& p) {
             h.spacing[a] = norm;
             for (std::size_t k = 0; k < 3; ++k)
                 h.directions[a][k] = v[k] / norm;
+        }
+        if (spatial == 2) { // the slice's normal, right-handed
+            const auto& u = h.directions[0];
+            const auto& w = h.directions[1];
+            std::array<double, 3> n{{u[1] * w[2] - u[2] * w[1], u[2] * w[0] - u[0] * w[2],
+                                     u[0] * w[1] - u[1] * w[0]}};
+            const double norm = std::sqrt(n[0] * n[0] + n[1] * n[1] + n[2] * n[2]);
+            if (!(norm > 1e-9)) p.fail("'space directions' of the two axes are parallel");
+            for (std::size_t k = 0; k < 3; ++k)
+                h.directions[2][k] = n[k] / norm;
         }
     }
     if (f.has("space origin")) h.origin = p.vector3(f.get("space origin"), "space origin");
@@ -477,15 +494,15 @@ VoxelLayout nrrdLayout(const std::string& path) {
         layout.dataPath = confinedDataPath(path, h.dataFile);
     }
     if (h.byteSkip == -1) {
-        // The voxels are the last bytes of the data file.
+        // The voxels (every volume of a series) are the last bytes of the data file.
         std::uint64_t dataSize = regularFileSize(layout.dataPath);
         VolumeInfo probe = layout.info;
         validate(probe, path);
-        if (layout.dataBytes() > dataSize - start)
-            throw fileError(path, "data file is smaller than the " +
-                                      std::to_string(layout.dataBytes()) +
+        const std::uint64_t all = layout.dataBytes() * std::uint64_t(layout.frames);
+        if (all / std::uint64_t(layout.frames) != layout.dataBytes() || all > dataSize - start)
+            throw fileError(path, "data file is smaller than the " + std::to_string(all) +
                                       " bytes of voxel data the header describes");
-        layout.dataOffset = dataSize - layout.dataBytes();
+        layout.dataOffset = dataSize - all;
     } else if (h.encoding == Encoding::Raw) {
         layout.dataOffset = start + std::uint64_t(h.byteSkip);
     } else {

@@ -15,6 +15,7 @@ struct NrrdHeader {
     int version = 0; // the digit of NRRD000x
     VoxelType type = VoxelType::UInt8;
     std::array<std::int64_t, 3> dims{{0, 0, 0}};
+    std::int64_t frames = 1; // 3-D volumes in the file (a 4-D series)
     std::array<double, 3> spacing{{1.0, 1.0, 1.0}};
     std::array<std::array<double, 3>, 3> directions{{{{1, 0, 0}}, {{0, 1, 0}}, {{0, 0, 1}}}};
     std::array<double, 3> origin{{0.0, 0.0, 0.0}};

@@ -1,5 +1,8 @@
 #include "readers/open_volume.h"
 
+#include <algorithm>
+#include <cstdint>
+
 #include "core/args.h"
 #include "core/error.h"
 #include "readers/file_io.h"
@@ -54,6 +57,31 @@ Format sniff(const std::string& path) {
     return Format::Unknown;
 }
 
+// Points the layout at volume `frame` of a 4-D series (the volumes lie one after another).
+void selectFrame(VoxelLayout& layout, std::optional<std::int64_t> frame) {
+    const std::int64_t frames = layout.frames;
+    if (frames < 1 || std::uint64_t(frames) > UINT64_MAX / std::max<std::uint64_t>(1, layout.dataBytes()))
+        throw fileError(layout.path, "the header describes " + std::to_string(frames) +
+                                         " volumes, more data than a file can hold");
+    if (frames > 1 && !frame)
+        throw fileError(layout.path, "holds " + std::to_string(frames) +
+                                         " volumes (a 4-D series); pick one with --frame N (0.." +
+                                         std::to_string(frames - 1) + ")");
+    const std::int64_t f = frame.value_or(0);
+    if (f < 0 || f >= frames)
+        throw fileError(layout.path,
+                        "--frame " + std::to_string(f) + " is out of range: " +
+                            (frames == 1 ? std::string("the file holds one volume (frame 0)")
+                                         : "the file holds frames 0.." + std::to_string(frames - 1)));
+    const std::uint64_t skip = layout.dataBytes() * std::uint64_t(f);
+    if (layout.encoding == Encoding::Gzip)
+        layout.streamSkip += skip;
+    else
+        layout.dataOffset += skip;
+    if (frames > 1) layout.info.name += " [frame " + std::to_string(f) + "]";
+    layout.frames = 1;
+}
+
 } // namespace
 
 VoxelLayout probeVolume(const std::string& path, const OpenOptions& options) {
@@ -82,6 +110,7 @@ VoxelLayout probeVolume(const std::string& path, const OpenOptions& options) {
     }
     if (!options.unit.empty()) layout.info.mapping.unit = options.unit;
     if (layout.info.name.empty()) layout.info.name = stemOf(path);
+    selectFrame(layout, options.frame);
     return layout;
 }
 
@@ -97,11 +126,12 @@ const char* const kOpenOptionsHelp =
     "  --raw-spacing X,Y,Z    voxel size in mm (default 1,1,1)\n"
     "  --raw-offset N         bytes to skip before the voxels (default 0)\n"
     "  --kind K               scalar | label: override what the file says\n"
-    "  --unit U               unit of the real values (HU, ...)\n";
+    "  --unit U               unit of the real values (HU, ...)\n"
+    "  --frame N              the volume to read from a 4-D series (0 first)\n";
 
 const std::set<std::string>& openOptionNames() {
     static const std::set<std::string> names = {
-        "raw-dims", "raw-type", "raw-endian", "raw-spacing", "raw-offset", "kind", "unit"};
+        "raw-dims", "raw-type", "raw-endian", "raw-spacing", "raw-offset", "kind", "unit", "frame"};
     return names;
 }
 
@@ -109,6 +139,7 @@ OpenOptions openOptionsFromArgs(const Args& args) {
     OpenOptions o;
     if (auto kind = args.optionalStr("kind")) o.kind = parseVolumeKind(*kind);
     o.unit = args.str("unit", "");
+    if (args.has("frame")) o.frame = args.integer("frame", 0);
     const bool anyRaw = args.has("raw-type") || args.has("raw-endian") || args.has("raw-spacing") ||
                         args.has("raw-offset");
     if (!args.has("raw-dims")) {

@@ -26,6 +26,9 @@ struct OpenOptions {
     ByteOrder rawOrder = ByteOrder::Little;
     std::array<double, 3> rawSpacing{{1.0, 1.0, 1.0}};
     std::uint64_t rawOffset = 0;
+    // Which 3-D volume of a 4-D series to read, from 0; a series needs it, a single volume
+    // takes none (or 0).
+    std::optional<std::int64_t> frame;
 
     bool isRaw() const { return rawDims[0] > 0 || rawDims[1] > 0 || rawDims[2] > 0; }
 };
@@ -38,7 +41,8 @@ VoxelLayout probeVolume(const std::string& path, const OpenOptions& options = {}
 VolumeSourcePtr openVolume(const std::string& path, const OpenOptions& options = {});
 
 // The options --raw-dims WxHxD --raw-type T --raw-endian little|big --raw-spacing X,Y,Z
-// --raw-offset N --kind scalar|label --unit U, as every tool that reads volumes spells them.
+// --raw-offset N --kind scalar|label --unit U --frame N, as every tool that reads volumes
+// spells them.
 OpenOptions openOptionsFromArgs(const Args& args);
 const std::set<std::string>& openOptionNames();
 extern const char* const kOpenOptionsHelp;

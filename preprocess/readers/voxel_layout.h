@@ -32,6 +32,9 @@ struct VoxelLayout {
     // An NRRD written by svr holds stored values, so its slope/intercept are already folded.
     double fileSlope = 1.0;
     double fileIntercept = 0.0;
+    // 3-D volumes the file holds one after another (a 4-D series: NIfTI dim[4..7], an NRRD's
+    // last axis); the layout addresses one of them (probeVolume's OpenOptions::frame).
+    std::int64_t frames = 1;
     // dims, spacing, origin, directions, kind, labels, name and unit; the source fills in
     // sourceType, sourceOrder, storedBits and the folded mapping.
     VolumeInfo info;
@@ -51,6 +54,7 @@ VoxelLayout layoutFromHeader(const Header& h, const std::string& path, const cha
     layout.order = h.order;
     layout.fileSlope = h.slope;
     layout.fileIntercept = h.intercept;
+    layout.frames = h.frames;
     layout.info.dims = h.dims;
     layout.info.spacing = h.spacing;
     layout.info.directions = h.directions;

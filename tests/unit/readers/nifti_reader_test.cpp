@@ -213,10 +213,59 @@ TEST(NiftiReader, FourthDimensionOfOneIsAccepted) {
     s.dims[4] = 1;
     test::writeFile(dir.file("t1.nii"), test::niftiHeader(s) + std::string(std::size_t(N), '\x02'));
     EXPECT_EQ(openVolume(dir.file("t1.nii"))->info().dims[2], D);
+}
+
+// A series (fMRI, a time-resolved CT): dim[4] volumes one after another; --frame picks one.
+TEST(NiftiReader, ASeriesNeedsAFrameAndReadsThatVolume) {
+    test::TempFolder dir;
+    test::NiftiSpec s = spec(512, 16, true);
+    s.dims[0] = 5;
     s.dims[4] = 2;
-    test::writeFile(dir.file("t2.nii"),
-                    test::niftiHeader(s) + std::string(std::size_t(N) * 2, '\x02'));
-    EXPECT_THROW(openVolume(dir.file("t2.nii")), Error);
+    s.dims[5] = 2; // four volumes in all
+    std::vector<std::uint16_t> v(std::size_t(N) * 4);
+    for (std::size_t i = 0; i < v.size(); ++i)
+        v[i] = std::uint16_t(i * 97 % 65536);
+    const std::string bytes = test::niftiHeader(s) + encode(v, true);
+    test::writeFile(dir.file("series.nii"), bytes);
+    test::writeFile(dir.file("series.nii.gz"), test::gzip(bytes));
+    for (const char* name : {"series.nii", "series.nii.gz"}) {
+        SCOPED_TRACE(name);
+        try {
+            openVolume(dir.file(name));
+            ADD_FAILURE() << "a series opened without --frame";
+        } catch (const Error& e) {
+            EXPECT_NE(std::string(e.what()).find("holds 4 volumes (a 4-D series); pick one with "
+                                                 "--frame N (0..3)"),
+                      std::string::npos)
+                << e.what();
+        }
+        for (std::int64_t f : {0, 3, 1}) {
+            OpenOptions o;
+            o.frame = f;
+            auto source = openVolume(dir.file(name), o);
+            EXPECT_EQ(source->info().dims, (std::array<std::int64_t, 3>{{W, H, D}}));
+            EXPECT_EQ(readAll(*source), std::vector<std::uint16_t>(v.begin() + f * N,
+                                                                   v.begin() + (f + 1) * N))
+                << "frame " << f;
+        }
+        OpenOptions past;
+        past.frame = 4;
+        EXPECT_THROW(openVolume(dir.file(name), past), Error);
+    }
+}
+
+TEST(NiftiReader, ATwoDimensionalImageIsOneSlice) {
+    test::TempFolder dir;
+    test::NiftiSpec s = spec(2, 8, false);
+    s.dims[0] = 2;
+    s.dims[3] = 0; // unused at rank 2
+    std::vector<std::uint8_t> v(std::size_t(W * H));
+    for (std::size_t i = 0; i < v.size(); ++i)
+        v[i] = std::uint8_t(i * 11);
+    test::writeFile(dir.file("slice.nii"), test::niftiHeader(s) + encode(v, false));
+    auto source = openVolume(dir.file("slice.nii"));
+    EXPECT_EQ(source->info().dims, (std::array<std::int64_t, 3>{{W, H, 1}}));
+    EXPECT_EQ(readAll(*source), std::vector<std::uint16_t>(v.begin(), v.end()));
 }
 
 TEST(NiftiReader, MricronSiblingsMakeALabelAtlas) {

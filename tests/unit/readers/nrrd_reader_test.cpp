@@ -1,5 +1,6 @@
 // NRRD: attached and detached, raw and gzip, both byte orders, every type spelling, spacing from
-// spacings or space directions, 4-D with a size-1 axis, byte skip, svr_* keys.
+// spacings or space directions, 2-D images, 4-D with a size-1 axis or a series, byte skip,
+// svr_* keys.
 #include <gtest/gtest.h>
 
 #include <cmath>
@@ -222,6 +223,76 @@ TEST(NrrdReader, Int32LabelsWithinRangeAreAccepted) {
     EXPECT_EQ(source->info().sourceType, VoxelType::Int32);
     EXPECT_EQ(readAll(*source), got);
     EXPECT_DOUBLE_EQ(source->info().mapping.toReal(59500), 59500.0);
+}
+
+// A last axis of volumes (time, a list): --frame picks one, attached or detached, raw or gzip,
+// and with 'byte skip: -1' (the whole series at the file's end).
+TEST(NrrdReader, ASeriesAlongTheLastAxisNeedsAFrameAndReadsThatVolume) {
+    test::TempFolder dir;
+    std::vector<std::int16_t> v(std::size_t(N) * 3);
+    for (std::size_t i = 0; i < v.size(); ++i)
+        v[i] = std::int16_t(i * 211 % 50000 - 25000);
+    const std::string fields =
+        "NRRD0004\ntype: short\ndimension: 4\nsizes: 6 4 5 3\nendian: big\n"
+        "kinds: domain domain domain time\n"
+        "space directions: (0.5,0,0) (0,1,0) (0,0,2.5) none\n";
+    const std::string data = encode(v, true);
+    test::writeFile(dir.file("raw.nrrd"), fields + "encoding: raw\n\n" + data);
+    test::writeFile(dir.file("gz.nrrd"), fields + "encoding: gzip\n\n" + test::gzip(data));
+    test::writeFile(dir.file("tail.raw"), std::string(77, 'x') + data);
+    test::writeFile(dir.file("tail.nhdr"),
+                    fields + "encoding: raw\nbyte skip: -1\ndata file: tail.raw\n");
+    for (const char* name : {"raw.nrrd", "gz.nrrd", "tail.nhdr"}) {
+        SCOPED_TRACE(name);
+        EXPECT_THROW(openVolume(dir.file(name)), Error);
+        for (std::int64_t f : {2, 0, 1}) {
+            OpenOptions o;
+            o.frame = f;
+            auto source = openVolume(dir.file(name), o);
+            EXPECT_EQ(source->info().dims, (std::array<std::int64_t, 3>{{W, H, D}}));
+            EXPECT_EQ(source->info().spacing, (std::array<double, 3>{{0.5, 1.0, 2.5}}));
+            EXPECT_EQ(readAll(*source),
+                      storedInt16(std::vector<std::int16_t>(v.begin() + f * N,
+                                                            v.begin() + (f + 1) * N)))
+                << "frame " << f;
+        }
+    }
+}
+
+TEST(NrrdReader, SeveralValuesPerVoxelAreRefusedNamingTheirKind) {
+    test::TempFolder dir;
+    test::writeFile(dir.file("rgb.nrrd"),
+                    "NRRD0004\ntype: uint8\ndimension: 4\nsizes: 3 6 4 5\n"
+                    "kinds: RGB-color domain domain domain\nencoding: raw\n\n" +
+                        std::string(std::size_t(N) * 3, '\0'));
+    try {
+        openVolume(dir.file("rgb.nrrd"));
+        ADD_FAILURE() << "RGB opened";
+    } catch (const Error& e) {
+        EXPECT_NE(std::string(e.what()).find("3 values per voxel (kinds: RGB-color)"),
+                  std::string::npos)
+            << e.what();
+    }
+}
+
+// A 2-D image is a volume of one slice, its normal the cross product of its two directions.
+TEST(NrrdReader, ATwoDimensionalImageIsOneSlice) {
+    test::TempFolder dir;
+    std::vector<std::uint8_t> v(std::size_t(W * H));
+    for (std::size_t i = 0; i < v.size(); ++i)
+        v[i] = std::uint8_t(i * 5);
+    test::writeFile(dir.file("slice.nrrd"),
+                    "NRRD0004\ntype: uint8\ndimension: 2\nsizes: 6 4\n"
+                    "space: left-posterior-superior\nspace directions: (0.5,0,0) (0,0,0.25)\n"
+                    "encoding: raw\n\n" +
+                        encode(v, false));
+    auto source = openVolume(dir.file("slice.nrrd"));
+    const VolumeInfo& info = source->info();
+    EXPECT_EQ(info.dims, (std::array<std::int64_t, 3>{{W, H, 1}}));
+    EXPECT_DOUBLE_EQ(info.spacing[0], 0.5);
+    EXPECT_DOUBLE_EQ(info.spacing[1], 0.25);
+    EXPECT_EQ(info.directions[2], (std::array<double, 3>{{0.0, -1.0, 0.0}})); // x × z = -y
+    EXPECT_EQ(readAll(*source), std::vector<std::uint16_t>(v.begin(), v.end()));
 }
 
 TEST(NrrdReader, WindowsLineEndingsAreAccepted) {
