@@ -28,8 +28,13 @@ constexpr int kTile = 16; // even, so a tile holds whole 2x2 chroma blocks
 struct CpuFrameContext : FrameContext {
     std::uint64_t datasetId = 0;
     std::unordered_map<std::uint64_t, BrickPtr> bricks; // the last frame's payload bricks
-    std::unordered_map<std::uint64_t, std::vector<std::uint32_t>> cellRanges; // theirs, by key
-    std::unordered_map<std::uint64_t, std::vector<std::uint8_t>> cellOccupancy; // under occupancyTf
+    // The macro cells of the last frame's bricks, by key: their value ranges and which of them
+    // occupancyTf leaves visible (empty until asked for under it).
+    struct MacroCells {
+        std::vector<std::uint32_t> ranges;
+        std::vector<std::uint8_t> occupied;
+    };
+    std::unordered_map<std::uint64_t, MacroCells> macroCells;
     TransferFunction occupancyTf;                       // the last frame's
     std::vector<std::uint8_t> occupancy;                // this frame's, per slot and cell
     std::vector<std::uint8_t> scratch;                  // RGBA behind a Yuv420 output
@@ -74,23 +79,17 @@ void markOccupiedCells(ThreadPool& pool, CpuFrameContext& context, const Cut& cu
                        Method method, int brickEdge) {
     const int margin = method == Method::Linear ? 1 : 0; // a sample reads its trilinear cell
     if (!tf.sameOpacity(context.occupancyTf)) {
-        context.cellOccupancy.clear();
+        for (auto& entry : context.macroCells) entry.second.occupied.clear();
         context.occupancyTf = tf;
     }
-    std::unordered_map<std::uint64_t, std::vector<std::uint32_t>> ranges;
-    std::unordered_map<std::uint64_t, std::vector<std::uint8_t>> marks;
-    std::vector<std::vector<std::uint32_t>*> rangesPerSlot(cut.slots.size(), nullptr);
-    std::vector<std::vector<std::uint8_t>*> marksPerSlot(cut.slots.size(), nullptr);
+    std::unordered_map<std::uint64_t, CpuFrameContext::MacroCells> kept;
+    std::vector<CpuFrameContext::MacroCells*> perSlot(cut.slots.size(), nullptr);
     for (std::size_t i = 0; i < cut.slots.size(); ++i) {
         const std::uint64_t key = cut.slots[i].pack();
-        auto found = context.cellRanges.find(key);
-        auto& r = ranges[key];
-        if (found != context.cellRanges.end()) r.swap(found->second);
-        rangesPerSlot[i] = &r;
-        auto marked = context.cellOccupancy.find(key);
-        auto& m = marks[key];
-        if (marked != context.cellOccupancy.end()) m.swap(marked->second);
-        marksPerSlot[i] = &m;
+        auto& cells = kept[key];
+        auto found = context.macroCells.find(key);
+        if (found != context.macroCells.end()) std::swap(cells, found->second);
+        perSlot[i] = &cells;
     }
     const std::size_t cells = std::size_t(macroCellsPerEdge(brickEdge));
     const std::size_t perBrick = cells * cells * cells;
@@ -98,8 +97,8 @@ void markOccupiedCells(ThreadPool& pool, CpuFrameContext& context, const Cut& cu
     pool.parallelFor(
         std::int64_t(cut.slots.size()),
         [&](std::int64_t i) {
-            auto& r = *rangesPerSlot[std::size_t(i)];
-            auto& m = *marksPerSlot[std::size_t(i)];
+            auto& r = perSlot[std::size_t(i)]->ranges;
+            auto& m = perSlot[std::size_t(i)]->occupied;
             if (r.empty()) r = macroCellRanges(*bricks[std::size_t(i)], margin);
             if (r.size() != perBrick) return; // a uniform brick (the cut draws it as a constant)
             if (m.size() != perBrick) {
@@ -109,8 +108,7 @@ void markOccupiedCells(ThreadPool& pool, CpuFrameContext& context, const Cut& cu
             std::copy(m.begin(), m.end(), context.occupancy.begin() + std::ptrdiff_t(std::size_t(i) * perBrick));
         },
         4);
-    context.cellRanges.swap(ranges);
-    context.cellOccupancy.swap(marks);
+    context.macroCells.swap(kept);
 }
 
 } // namespace
@@ -199,8 +197,7 @@ RenderStats CpuRenderer::render(FrameContext& frameContext, BrickProvider& provi
     const std::uint64_t id = provider.datasetId();
     if (context.datasetId != id) {
         context.bricks.clear();
-        context.cellRanges.clear();
-        context.cellOccupancy.clear();
+        context.macroCells.clear();
         context.datasetId = id;
     }
     FramePlan plan = planFrame(provider, view, options, cachedStoredRange(provider, view.method));

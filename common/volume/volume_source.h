@@ -5,6 +5,7 @@
 
 #include <cstdint>
 #include <memory>
+#include <optional>
 
 #include "volume/volume_info.h"
 
@@ -25,6 +26,13 @@ public:
 
     // Bytes the source occupies in its original form (for MB/s and ratios).
     virtual std::uint64_t sourceBytes() const = 0;
+
+    // The smallest and largest stored value, when the source knows them without a pass over
+    // its voxels (a type it maps over its range after a pre-pass of its own); empty otherwise.
+    struct StoredRange {
+        std::uint32_t lo = 0, hi = 0;
+    };
+    virtual std::optional<StoredRange> storedRange() const { return std::nullopt; }
 };
 
 using VolumeSourcePtr = std::unique_ptr<VolumeSource>;

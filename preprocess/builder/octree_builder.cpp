@@ -560,9 +560,15 @@ BuildReport buildDataset(VolumeSource& source, const std::string& outputDir, con
             throw Error("--threshold must be a positive number");
         fit.threshold = *options.threshold;
     } else if (!fit.label && info.storedBits == 16) {
-        VolumeStats pre = computeStats(source, options.showProgress); // the range sets the threshold
-        preMin = pre.minStored;
-        preMax = pre.maxStored;
+        // The range sets the threshold: from the source when it knows it, else a pass.
+        if (auto known = source.storedRange()) {
+            preMin = known->lo;
+            preMax = known->hi;
+        } else {
+            VolumeStats pre = computeStats(source, options.showProgress);
+            preMin = pre.minStored;
+            preMax = pre.maxStored;
+        }
         fit.threshold = defaultThreshold(info, preMin, preMax);
     } else {
         fit.threshold = defaultThreshold(info, preMin, preMax);

@@ -212,6 +212,14 @@ public:
 
     std::uint64_t sourceBytes() const override { return mSourceBytes; }
 
+    // A scalar mapped over its range: its minimum is stored as 0, its maximum as max - min
+    // (exact integers) or 65535.
+    std::optional<StoredRange> storedRange() const override {
+        if (!needsRange() || mInfo.kind == VolumeKind::Label) return std::nullopt;
+        if (!(mMax > mMin)) return StoredRange{0, 0};
+        return StoredRange{0, exactIntegers() ? std::uint32_t(mMax - mMin) : 65535u};
+    }
+
 private:
     // Everything a header may lie about is checked here, before the caller allocates slabs.
     void checkLayout() {

@@ -6,6 +6,7 @@
 
 #include "core/error.h"
 #include "readers/open_volume.h"
+#include "volume/volume_stats.h"
 #include "test_files.h"
 
 namespace svr {
@@ -92,38 +93,40 @@ TEST(RawReader, Int16IsShiftedBy32768AndMappedBack) {
     EXPECT_DOUBLE_EQ(source->info().mapping.toReal(expected[3]), double(v[3]));
 }
 
-TEST(RawReader, Float32UsesMinMaxOfAPrePass) {
-    auto v = sampleValues<float>(-3.5, 1000.25);
-    const double lo = -3.5, hi = 1000.25;
+// A type stored by its range [lo, hi] (the finite values'): each value at round((v - lo) /
+// (hi - lo) * 65535), NaN and -inf at 0, +inf at 65535, and the mapping back to lo and hi.
+template <typename T>
+void checkScaledOverRange(VoxelType type, const std::vector<T>& v, double lo, double hi,
+                          double tolerance) {
     std::vector<std::uint16_t> expected;
-    for (float x : v)
-        expected.push_back(std::uint16_t(std::lround((double(x) - lo) / (hi - lo) * 65535.0)));
-    checkType(VoxelType::Float32, v, expected, 16);
+    for (T t : v) {
+        const double x = double(t);
+        expected.push_back(std::isnan(x) || x < lo ? 0
+                           : x > hi                ? 65535
+                                  : std::uint16_t(std::lround((x - lo) / (hi - lo) * 65535.0)));
+    }
+    checkType(type, v, expected, 16);
     test::TempFolder dir;
-    test::writeFile(dir.file("f.raw"), encode(v, true));
-    auto source = openVolume(dir.file("f.raw"), rawOptions(VoxelType::Float32, ByteOrder::Big));
-    EXPECT_NEAR(source->info().mapping.toReal(0), lo, 1e-9);
-    EXPECT_NEAR(source->info().mapping.toReal(65535), hi, 1e-6);
+    test::writeFile(dir.file("s.raw"), encode(v, true));
+    auto source = openVolume(dir.file("s.raw"), rawOptions(type, ByteOrder::Big));
+    EXPECT_NEAR(source->info().mapping.toReal(0), lo, tolerance);
+    EXPECT_NEAR(source->info().mapping.toReal(65535), hi, tolerance);
 }
 
-TEST(RawReader, Float64UsesMinMaxOfAPrePass) {
+TEST(RawReader, Float32UsesMinMaxOfAPrePass) {
+    checkScaledOverRange(VoxelType::Float32, sampleValues<float>(-3.5, 1000.25), -3.5, 1000.25,
+                         1e-6);
+}
+
+TEST(RawReader, Float64UsesMinMaxOfTheFiniteValues) {
     auto v = sampleValues<double>(-1e6, 2.5e7);
-    v[3] = std::nan("");        // NaN is stored as the minimum
-    v[4] = -HUGE_VAL;           // and so is -inf; +inf as the maximum; neither sets the range
+    v[3] = std::nan("");
+    v[4] = -HUGE_VAL;
     v[5] = HUGE_VAL;
     double lo = INFINITY, hi = -INFINITY;
     for (double x : v)
         if (std::isfinite(x)) lo = std::min(lo, x), hi = std::max(hi, x);
-    std::vector<std::uint16_t> expected;
-    for (double x : v)
-        expected.push_back(std::isnan(x) || x < lo ? 0 : x > hi ? 65535
-                           : std::uint16_t(std::lround((x - lo) / (hi - lo) * 65535.0)));
-    checkType(VoxelType::Float64, v, expected, 16);
-    test::TempFolder dir;
-    test::writeFile(dir.file("d.raw"), encode(v, true));
-    auto source = openVolume(dir.file("d.raw"), rawOptions(VoxelType::Float64, ByteOrder::Big));
-    EXPECT_NEAR(source->info().mapping.toReal(0), lo, 1e-6);
-    EXPECT_NEAR(source->info().mapping.toReal(65535), hi, 1e-3);
+    checkScaledOverRange(VoxelType::Float64, v, lo, hi, 1e-3);
 }
 
 // Integers wider than 16 bits whose values span at most 65536 keep every value: stored as
@@ -155,17 +158,30 @@ TEST(RawReader, WideIntegersOfA16BitRangeAreStoredExactly) {
 
 TEST(RawReader, WideIntegersOfAWiderRangeAreScaledOverIt) {
     auto v = sampleValues<std::int32_t>(-2e9, 2e9);
-    const double lo = *std::min_element(v.begin(), v.end()),
-                 hi = *std::max_element(v.begin(), v.end());
-    std::vector<std::uint16_t> expected;
-    for (std::int32_t x : v)
-        expected.push_back(std::uint16_t(std::lround((double(x) - lo) / (hi - lo) * 65535.0)));
-    checkType(VoxelType::Int32, v, expected, 16);
+    checkScaledOverRange(VoxelType::Int32, v, *std::min_element(v.begin(), v.end()),
+                         *std::max_element(v.begin(), v.end()), 1e-3);
+}
+
+// The builder takes a mapped type's stored range from the source instead of a pass of its own:
+// it must be the range the voxels have.
+TEST(RawReader, AMappedTypeKnowsTheStoredRangeItsVoxelsHave) {
     test::TempFolder dir;
-    test::writeFile(dir.file("s.raw"), encode(v, false));
-    auto source = openVolume(dir.file("s.raw"), rawOptions(VoxelType::Int32, ByteOrder::Little));
-    EXPECT_NEAR(source->info().mapping.toReal(0), lo, 1e-3);
-    EXPECT_NEAR(source->info().mapping.toReal(65535), hi, 1e-3);
+    auto check = [&](const auto& v, VoxelType type, bool known) {
+        SCOPED_TRACE(toString(type));
+        test::writeFile(dir.file("r.raw"), encode(v, false));
+        auto source = openVolume(dir.file("r.raw"), rawOptions(type, ByteOrder::Little));
+        const auto range = source->storedRange();
+        ASSERT_EQ(range.has_value(), known);
+        if (!known) return;
+        const VolumeStats stats = computeStats(*source, false);
+        EXPECT_EQ(range->lo, stats.minStored);
+        EXPECT_EQ(range->hi, stats.maxStored);
+    };
+    check(sampleValues<float>(-3.5, 1000.25), VoxelType::Float32, true);
+    check(sampleValues<double>(7, 7), VoxelType::Float64, true); // constant: 0..0
+    check(sampleValues<std::int32_t>(-1000, 3000), VoxelType::Int32, true);
+    check(sampleValues<std::uint64_t>(0, 1e12), VoxelType::UInt64, true);
+    check(sampleValues<std::int16_t>(-1000, 3000), VoxelType::Int16, false); // needs a pass
 }
 
 TEST(RawReader, LabelsOfEveryWideTypeAreKeptAndOutOfRangeOnesRefused) {
