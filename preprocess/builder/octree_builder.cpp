@@ -648,6 +648,7 @@ BuildReport buildDataset(VolumeSource& source, const std::string& outputDir, con
         {"secondsBeforeCommit", seconds},
         {"sourceBytes", sourceVoxelBytes},
     };
+    if (options.frame) meta.build["frame"] = *options.frame;
     auto commitStart = std::chrono::steady_clock::now();
     writer.commit(meta);
     report.commitSeconds = std::chrono::duration<double>(std::chrono::steady_clock::now() - commitStart).count();

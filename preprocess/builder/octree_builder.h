@@ -22,6 +22,7 @@ struct BuildOptions {
     bool overwrite = false;
     bool showProgress = true;
     std::string sourceName;          // recorded in the metadata
+    std::optional<std::int64_t> frame; // the volume of a series it was (recorded too)
 };
 
 struct BuildReport {

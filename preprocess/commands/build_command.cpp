@@ -71,6 +71,7 @@ int buildCommand(int argc, const char* const* argv) {
     options.overwrite = parsed.flag("overwrite");
     options.showProgress = !parsed.flag("quiet");
     options.sourceName = input;
+    if (parsed.has("frame")) options.frame = parsed.integer("frame", 0);
 
     // The builder allocates and frees slices and bricks of a few hundred KB all the time; with
     // glibc's defaults freed memory went back to the kernel and every reuse faulted its pages in

@@ -16,10 +16,12 @@ namespace svr::preprocess {
 namespace {
 
 
-nlohmann::json accuracyJson(BrickStore& store, const std::string& sourcePath, const Args& args) {
+nlohmann::json accuracyJson(BrickStore& store, const std::string& sourcePath, const Args& args,
+                            std::optional<std::int64_t> builtFrame) {
     // The source read as the dataset was built from it: a build told --kind label reads an
-    // int16 file as labels, which the file alone would read as scalars (offset by 32768).
-    VolumeSourcePtr source = openInput(sourcePath, args, store.volume().kind);
+    // int16 file as labels, which the file alone would read as scalars (offset by 32768); the
+    // volume of a series it was built from.
+    VolumeSourcePtr source = openInput(sourcePath, args, store.volume().kind, builtFrame);
     if (source->info().kind != store.volume().kind)
         throw Error(sourcePath + " is a " + toString(source->info().kind) +
                     " volume but the dataset holds a " + toString(store.volume().kind) +
@@ -78,7 +80,10 @@ int datasetInfo(const std::string& dir, const Args& args) {
         std::string source = args.str("source", meta.build.value("source", std::string()));
         if (source.empty())
             throw Error(dir + ": --accuracy needs the original volume (--source FILE)");
-        j["accuracy"] = accuracyJson(*store, source, args);
+        std::optional<std::int64_t> frame;
+        if (meta.build.contains("frame") && meta.build["frame"].is_number_integer())
+            frame = meta.build["frame"].get<std::int64_t>();
+        j["accuracy"] = accuracyJson(*store, source, args, frame);
     }
     if (args.flag("summary")) {
         const VolumeInfo& v = meta.volume;

@@ -6,10 +6,12 @@
 namespace svr::preprocess {
 
 VolumeSourcePtr openInput(const std::string& input, const Args& args,
-                          std::optional<VolumeKind> kindIfUnsaid) {
+                          std::optional<VolumeKind> kindIfUnsaid,
+                          std::optional<std::int64_t> frameIfUnsaid) {
     if (isPhantomSpec(input)) return makePhantomFromSpec(input);
     OpenOptions options = openOptionsFromArgs(args);
     if (!options.kind) options.kind = kindIfUnsaid;
+    if (!options.frame) options.frame = frameIfUnsaid;
     return openVolume(input, options);
 }
 

@@ -11,9 +11,11 @@
 
 namespace svr::preprocess {
 
-// kindIfUnsaid: the kind to read a file as when --kind is not given (instead of its header's).
+// kindIfUnsaid: the kind to read a file as when --kind is not given (instead of its header's);
+// frameIfUnsaid: the volume of a series to read when --frame is not given.
 VolumeSourcePtr openInput(const std::string& input, const Args& args,
-                          std::optional<VolumeKind> kindIfUnsaid = std::nullopt);
+                          std::optional<VolumeKind> kindIfUnsaid = std::nullopt,
+                          std::optional<std::int64_t> frameIfUnsaid = std::nullopt);
 const std::set<std::string>& inputOptionNames();
 
 } // namespace svr::preprocess

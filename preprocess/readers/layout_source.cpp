@@ -205,7 +205,7 @@ public:
             return;
         }
         for (std::size_t k = 0; k < total; ++k)
-            if (out[k] & 0x8000u) badLabel(double(std::int16_t(out[k])), first + k);
+            if (out[k] & 0x8000u) badLabel(std::int16_t(out[k]), first + k);
     }
 
     void rewind() override {} // positions are explicit: the stream reopens itself to go back
@@ -251,7 +251,8 @@ private:
         if (!hasGzipMagic(mLayout.dataPath, mLayout.dataOffset))
             throw fileError(mLayout.dataPath, "encoding is gzip but the data is not a gzip stream");
         const std::uint64_t compressed = fileSize - mLayout.dataOffset;
-        if (need + mLayout.streamSkip > compressed * kMaxDeflateRatio + 1024)
+        if (mLayout.streamSkip > UINT64_MAX - need ||
+            need + mLayout.streamSkip > compressed * kMaxDeflateRatio + 1024)
             throw fileError(mLayout.dataPath, "header says " + std::to_string(need) +
                                                   " bytes of voxel data but a gzip stream of " +
                                                   std::to_string(compressed) +
@@ -290,8 +291,17 @@ private:
         if (mLayout.type == VoxelType::Int8) m.intercept = i - 128.0 * s;
         if (mLayout.type == VoxelType::Int16) m.intercept = i - 32768.0 * s;
         if (needsRange()) {
-            m.intercept = s * double(mMin) + i;
-            if (!exactIntegers() && mMax > mMin) m.slope = s * double(mMax - mMin) / 65535.0;
+            m.intercept = double(s * mMin + i);
+            if (!exactIntegers() && mMax > mMin) m.slope = double(s * (mMax - mMin) / 65535.0L);
+            // A range beyond what doubles map (denormal steps, or wider than the largest double).
+            if (!(m.slope != 0.0 && std::isfinite(m.slope) && std::isfinite(m.toReal(0)) &&
+                  std::isfinite(m.toReal(65535)))) {
+                char text[96];
+                std::snprintf(text, sizeof text, "%.9Lg..%.9Lg", mMin, mMax);
+                throw fileError(mLayout.path, std::string("the values span ") + text +
+                                                  ", a range that 16-bit steps cannot map back "
+                                                  "to finite real values");
+            }
         }
         return m;
     }
@@ -308,7 +318,7 @@ private:
                          for (std::size_t k = 0; k < n; ++k) {
                              const T v = load<T>(bytes + sizeof(T) * k, swap);
                              if (label) {
-                                 if (!isLabel(v)) badLabel(double(v), index + k);
+                                 if (!isLabel(v)) badLabel(v, index + k);
                                  continue;
                              }
                              if constexpr (std::is_floating_point_v<T>) {
@@ -336,7 +346,8 @@ private:
         case VoxelType::Float64: rangeOf<double>(swap); break;
         default: break;
         }
-        mScale = mMax > mMin ? 65535.0 / double(mMax - mMin) : 0.0;
+        mScale = mMax > mMin ? 65535.0 / (double(mMax) - double(mMin)) : 0.0;
+        mScaleWide = mMax > mMin ? 65535.0L / (mMax - mMin) : 0.0L;
     }
 
     template <typename Fn>
@@ -351,13 +362,24 @@ private:
         }
     }
 
-    [[noreturn]] void badLabel(double value, std::uint64_t index) const {
+    // A voxel value as an error shows it: integers exactly, floats to their precision.
+    template <typename T>
+    static std::string valueText(T v) {
+        if constexpr (std::is_integral_v<T>) {
+            return std::to_string(v);
+        } else {
+            char text[64];
+            std::snprintf(text, sizeof text, sizeof(T) == 8 ? "%.17g" : "%.9g", double(v));
+            return text;
+        }
+    }
+
+    template <typename T>
+    [[noreturn]] void badLabel(T value, std::uint64_t index) const {
         const std::uint64_t sx = std::uint64_t(mInfo.dims[0]),
                             sxy = std::uint64_t(mInfo.sliceVoxels());
-        char text[64];
-        std::snprintf(text, sizeof text, "%.9g", value);
         throw fileError(mLayout.path,
-                        std::string("label value ") + text + " at voxel (" +
+                        "label value " + valueText(value) + " at voxel (" +
                             std::to_string(index % sx) + "," + std::to_string(index % sxy / sx) +
                             "," + std::to_string(index / sxy) + ") is not an integer in 0..65535");
     }
@@ -371,7 +393,8 @@ private:
     }
 
     // A wide scalar by its range: exactly (v - min) for integers that fit, else scaled to
-    // 0..65535 with NaN and -inf at 0 and +inf at 65535.
+    // 0..65535 with NaN and -inf at 0 and +inf at 65535. 64-bit types subtract in long double,
+    // which holds every 64-bit integer and the difference of any two doubles.
     template <typename T>
     void convertWide(const unsigned char* bytes, std::uint64_t index, std::size_t n,
                      std::uint16_t* out) {
@@ -381,11 +404,15 @@ private:
                          [lo](T v, std::uint64_t) { return std::uint16_t(v - lo); });
             return;
         }
-        const double lo = double(mMin), scale = mScale;
+        using Real = std::conditional_t<sizeof(T) == 8, long double, double>;
+        const Real lo = Real(mMin), scale = sizeof(T) == 8 ? Real(mScaleWide) : Real(mScale);
         convertAs<T>(bytes, index, n, out, [lo, scale](T v, std::uint64_t) {
-            double s = std::round((double(v) - lo) * scale);
-            if (!(s > 0)) return std::uint16_t(0);
-            return s >= 65535.0 ? std::uint16_t(65535) : std::uint16_t(s);
+            if constexpr (std::is_floating_point_v<T>) {
+                if (v == std::numeric_limits<T>::infinity()) return std::uint16_t(65535);
+            }
+            const Real s = std::round((Real(v) - lo) * scale);
+            if (!(s > 0)) return std::uint16_t(0); // NaN and -inf too
+            return s >= Real(65535) ? std::uint16_t(65535) : std::uint16_t(s);
         });
     }
 
@@ -394,7 +421,7 @@ private:
     void convertLabel(const unsigned char* bytes, std::uint64_t index, std::size_t n,
                       std::uint16_t* out) {
         convertAs<T>(bytes, index, n, out, [this](T v, std::uint64_t at) {
-            if (!isLabel(v)) badLabel(double(v), at);
+            if (!isLabel(v)) badLabel(v, at);
             return std::uint16_t(v);
         });
     }
@@ -436,7 +463,8 @@ private:
     std::vector<unsigned char> mChunk;
     std::uint64_t mSourceBytes = 0;
     long double mMin = 0, mMax = 0; // wide scalars: the range of the finite values
-    double mScale = 0;              // stored units per value, when not exact
+    double mScale = 0;              // stored units per value, when not exact (32-bit types)
+    long double mScaleWide = 0;     // the same for 64-bit types
 };
 
 } // namespace

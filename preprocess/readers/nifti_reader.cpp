@@ -89,10 +89,15 @@ double length(const std::array<double, 3>& v) {
 }
 
 // Columns of a RAS matrix become unit directions in LPS; false when a column is degenerate.
+// A single slice (a 2-D image) may leave its third column zero: it is then the right-handed
+// normal of the first two.
 bool setDirections(NiftiHeader& h, const double m[3][3]) {
     std::array<std::array<double, 3>, 3> dirs{};
     for (int a = 0; a < 3; ++a) {
         std::array<double, 3> col{{m[0][a], m[1][a], m[2][a]}};
+        if (a == 2 && h.dims[2] == 1 && !(length(col) > 0))
+            col = {{m[1][0] * m[2][1] - m[2][0] * m[1][1], m[2][0] * m[0][1] - m[0][0] * m[2][1],
+                    m[0][0] * m[1][1] - m[1][0] * m[0][1]}};
         double n = length(col);
         if (!(n > 0) || !std::isfinite(n)) return false;
         dirs[a] = {{0.0 - col[0] / n + 0.0, 0.0 - col[1] / n + 0.0, col[2] / n + 0.0}}; // no -0
@@ -211,6 +216,7 @@ NiftiHeader parseNiftiHeader(std::string_view bytes, const std::string& path) {
     const int units = static_cast<unsigned char>(bytes[123]) & 7;
     const double toMm = units == 1 ? 1000.0 : units == 3 ? 0.001 : 1.0;
     for (int a = 0; a < 3; ++a) {
+        if (a >= rank) break; // a 2-D image's pixdim[3] is unused: its slice keeps 1 mm
         double v = std::fabs(double(b.f32(80 + 4 * std::size_t(a)))) * toMm;
         if (!std::isfinite(v) || v <= 0)
             throw fileError(path, "NIfTI pixdim[" + std::to_string(a + 1) +

@@ -351,21 +351,29 @@ void parseGeometry(const Fields& f, NrrdHeader& h, const Parser& p) {
         size.push_back(p.integer(s, "sizes"));
         if (size.back() < 1) p.fail("'sizes' must be positive, got " + s);
     }
+    // Several values per voxel (an axis of RGB colours, vectors, matrices: any kind but the
+    // domain kinds, a list or a stub) are not one scalar, on whichever axis they lie.
+    if (f.has("kinds")) {
+        const std::vector<std::string> kinds = words(f.get("kinds"));
+        if (std::int64_t(kinds.size()) != dimension)
+            p.fail("'kinds' has " + std::to_string(kinds.size()) + " values for dimension " +
+                   std::to_string(dimension));
+        static const std::set<std::string> oneValue = {"domain", "space", "time", "list",
+                                                       "stub",   "scalar", "???",  "none"};
+        for (std::size_t a = 0; a < kinds.size(); ++a)
+            if (size[a] > 1 && !oneValue.count(lowerCase(kinds[a])))
+                p.fail(std::to_string(size[a]) + " values per voxel (kinds: " + kinds[a] +
+                       ") are not supported: svr renders one scalar per voxel");
+    }
     // The spatial axes among the file's axes: 4-D data has a size-1 first axis, or a last axis
-    // of volumes (time, a list); several values per voxel (a first axis of RGB colours, vectors)
-    // is not one scalar.
+    // of volumes (time, a list).
     std::size_t first = 0;
     const std::size_t spatial = dimension == 2 ? 2 : 3;
     if (dimension == 4) {
-        std::vector<std::string> kinds = f.has("kinds") ? words(f.get("kinds")) : std::vector<std::string>{};
-        if (size[0] == 1) {
+        if (size[0] == 1)
             first = 1;
-        } else if (!kinds.empty() && kinds[0] != "domain" && kinds[0] != "space") {
-            p.fail(std::to_string(size[0]) + " values per voxel (kinds: " + kinds[0] +
-                   ") are not supported: svr renders one scalar per voxel");
-        } else {
+        else
             h.frames = size[3];
-        }
     }
     for (std::size_t a = 0; a < 3; ++a)
         h.dims[a] = a < spatial ? size[first + a] : 1;

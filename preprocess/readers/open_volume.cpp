@@ -74,10 +74,12 @@ void selectFrame(VoxelLayout& layout, std::optional<std::int64_t> frame) {
                             (frames == 1 ? std::string("the file holds one volume (frame 0)")
                                          : "the file holds frames 0.." + std::to_string(frames - 1)));
     const std::uint64_t skip = layout.dataBytes() * std::uint64_t(f);
-    if (layout.encoding == Encoding::Gzip)
-        layout.streamSkip += skip;
-    else
-        layout.dataOffset += skip;
+    std::uint64_t& start = layout.encoding == Encoding::Gzip ? layout.streamSkip : layout.dataOffset;
+    if (skip > UINT64_MAX - layout.dataBytes() - start)
+        throw fileError(layout.path, "--frame " + std::to_string(f) +
+                                         " lies beyond the end of any file (" +
+                                         std::to_string(layout.dataBytes()) + " bytes a frame)");
+    start += skip;
     if (frames > 1) layout.info.name += " [frame " + std::to_string(f) + "]";
     layout.frames = 1;
 }

@@ -4,6 +4,7 @@
 
 #include <algorithm>
 #include <cmath>
+#include <cstring>
 
 #include "core/error.h"
 #include "readers/nifti_reader.h"
@@ -262,10 +263,22 @@ TEST(NiftiReader, ATwoDimensionalImageIsOneSlice) {
     std::vector<std::uint8_t> v(std::size_t(W * H));
     for (std::size_t i = 0; i < v.size(); ++i)
         v[i] = std::uint8_t(i * 11);
+    s.pixdim[3] = 0; // unused at rank 2
     test::writeFile(dir.file("slice.nii"), test::niftiHeader(s) + encode(v, false));
     auto source = openVolume(dir.file("slice.nii"));
     EXPECT_EQ(source->info().dims, (std::array<std::int64_t, 3>{{W, H, 1}}));
+    EXPECT_EQ(source->info().spacing[2], 1.0);
     EXPECT_EQ(readAll(*source), std::vector<std::uint16_t>(v.begin(), v.end()));
+    // An sform with the slice's column left zero: the normal of the two in-plane columns
+    // (RAS: anterior × superior = right, +x; LPS -x).
+    s.sformCode = 1;
+    const float srow[3][4] = {{0, 0, 0, 0}, {0.5f, 0, 0, 0}, {0, 2, 0, 0}};
+    std::memcpy(s.srow, srow, sizeof srow);
+    test::writeFile(dir.file("flat.nii"), test::niftiHeader(s) + encode(v, false));
+    const VolumeInfo flat = openVolume(dir.file("flat.nii"))->info();
+    EXPECT_EQ(flat.directions[0], (std::array<double, 3>{{0.0, -1.0, 0.0}})); // RAS +y = LPS -y
+    EXPECT_EQ(flat.directions[1], (std::array<double, 3>{{0.0, 0.0, 1.0}}));
+    EXPECT_EQ(flat.directions[2], (std::array<double, 3>{{-1.0, 0.0, 0.0}})); // RAS +x = LPS -x
 }
 
 TEST(NiftiReader, MricronSiblingsMakeALabelAtlas) {

@@ -259,18 +259,48 @@ TEST(NrrdReader, ASeriesAlongTheLastAxisNeedsAFrameAndReadsThatVolume) {
     }
 }
 
-TEST(NrrdReader, SeveralValuesPerVoxelAreRefusedNamingTheirKind) {
+TEST(NrrdReader, SeveralValuesPerVoxelAreRefusedNamingTheirKindOnAnyAxis) {
     test::TempFolder dir;
-    test::writeFile(dir.file("rgb.nrrd"),
-                    "NRRD0004\ntype: uint8\ndimension: 4\nsizes: 3 6 4 5\n"
-                    "kinds: RGB-color domain domain domain\nencoding: raw\n\n" +
-                        std::string(std::size_t(N) * 3, '\0'));
+    const struct {
+        const char* name;
+        const char* fields;
+        const char* refusal;
+    } cases[] = {
+        {"rgb.nrrd", "dimension: 4\nsizes: 3 6 4 5\nkinds: RGB-color domain domain domain\n",
+         "3 values per voxel (kinds: RGB-color)"},
+        {"rgb2d.nrrd", "dimension: 3\nsizes: 4 6 4\nkinds: RGBA-color space space\n",
+         "4 values per voxel (kinds: RGBA-color)"},
+        {"last.nrrd", "dimension: 4\nsizes: 6 4 5 3\nkinds: domain domain domain 3-vector\n",
+         "3 values per voxel (kinds: 3-vector)"},
+    };
+    for (const auto& c : cases) {
+        SCOPED_TRACE(c.name);
+        test::writeFile(dir.file(c.name), std::string("NRRD0004\ntype: uint8\n") + c.fields +
+                                              "encoding: raw\n\n" +
+                                              std::string(std::size_t(N) * 4, '\0'));
+        try {
+            openVolume(dir.file(c.name));
+            ADD_FAILURE() << "opened";
+        } catch (const Error& e) {
+            EXPECT_NE(std::string(e.what()).find(c.refusal), std::string::npos) << e.what();
+        }
+    }
+}
+
+// A frame so far along that its offset would wrap past 2^64 is an error, not a read elsewhere.
+TEST(NrrdReader, AFrameBeyondAnyFileIsRefused) {
+    test::TempFolder dir;
+    test::writeFile(dir.file("wrap.nrrd"), "NRRD0004\ntype: uint16\ndimension: 4\n"
+                                           "sizes: 2 1 1 4611686018427387903\nendian: little\n"
+                                           "encoding: raw\n\n" +
+                                               std::string(4, '\1'));
+    OpenOptions o;
+    o.frame = 4611686018427387902;
     try {
-        openVolume(dir.file("rgb.nrrd"));
-        ADD_FAILURE() << "RGB opened";
+        openVolume(dir.file("wrap.nrrd"), o);
+        ADD_FAILURE() << "opened";
     } catch (const Error& e) {
-        EXPECT_NE(std::string(e.what()).find("3 values per voxel (kinds: RGB-color)"),
-                  std::string::npos)
+        EXPECT_NE(std::string(e.what()).find("lies beyond the end of any file"), std::string::npos)
             << e.what();
     }
 }

@@ -3,6 +3,7 @@
 
 #include <algorithm>
 #include <cmath>
+#include <limits>
 
 #include "core/error.h"
 #include "readers/open_volume.h"
@@ -164,6 +165,42 @@ TEST(RawReader, WideIntegersOfAWiderRangeAreScaledOverIt) {
 
 // The builder takes a mapped type's stored range from the source instead of a pass of its own:
 // it must be the range the voxels have.
+// Near 2^62 a double steps by 1024: the difference to the minimum must be taken before it is
+// rounded to a double, or 65536 distinct values collapse into a hundred.
+TEST(RawReader, WideIntegersFarFromZeroKeepTheirStepsWhenScaled) {
+    std::vector<std::int64_t> v(N);
+    const std::int64_t base = std::int64_t(1) << 62;
+    for (std::int64_t i = 0; i < N; ++i)
+        v[std::size_t(i)] = base + 2 * ((i * 37) % N) * 1000; // spans 2 (N - 1) 1000 > 65535
+    test::TempFolder dir;
+    test::writeFile(dir.file("far.raw"), encode(v, false));
+    auto source = openVolume(dir.file("far.raw"), rawOptions(VoxelType::Int64, ByteOrder::Little));
+    const auto got = readAll(*source);
+    const double span = 2.0 * double(N - 1) * 1000.0;
+    for (std::int64_t i = 0; i < N; ++i)
+        ASSERT_EQ(got[std::size_t(i)],
+                  std::uint16_t(std::lround(double(v[std::size_t(i)] - base) / span * 65535.0)))
+            << i;
+}
+
+TEST(RawReader, RangesNoDoubleStepCanMapAreRefusedSayingSo) {
+    test::TempFolder dir;
+    for (double hi : {5e-324, 1.7976931348623157e308}) {
+        std::vector<double> v(N, 0.0);
+        v[1] = hi;
+        v[2] = -1.7976931348623157e308 * (hi > 1);
+        test::writeFile(dir.file("r.raw"), encode(v, false));
+        try {
+            openVolume(dir.file("r.raw"), rawOptions(VoxelType::Float64, ByteOrder::Little));
+            ADD_FAILURE() << "range up to " << hi << " accepted";
+        } catch (const Error& e) {
+            EXPECT_NE(std::string(e.what()).find("a range that 16-bit steps cannot map"),
+                      std::string::npos)
+                << e.what();
+        }
+    }
+}
+
 TEST(RawReader, AMappedTypeKnowsTheStoredRangeItsVoxelsHave) {
     test::TempFolder dir;
     auto check = [&](const auto& v, VoxelType type, bool known) {
@@ -181,6 +218,10 @@ TEST(RawReader, AMappedTypeKnowsTheStoredRangeItsVoxelsHave) {
     check(sampleValues<double>(7, 7), VoxelType::Float64, true); // constant: 0..0
     check(sampleValues<std::int32_t>(-1000, 3000), VoxelType::Int32, true);
     check(sampleValues<std::uint64_t>(0, 1e12), VoxelType::UInt64, true);
+    std::vector<std::int64_t> far(std::size_t(N), std::int64_t(1) << 62);
+    far[1] += 66047; // scaled: its maximum must still be stored as 65535
+    far[2] += 1000;
+    check(far, VoxelType::Int64, true);
     check(sampleValues<std::int16_t>(-1000, 3000), VoxelType::Int16, false); // needs a pass
 }
 
@@ -198,13 +239,16 @@ TEST(RawReader, LabelsOfEveryWideTypeAreKeptAndOutOfRangeOnesRefused) {
         auto got = readAll(*openVolume(dir.file("l.raw"), o));
         for (std::int64_t i = 0; i < N; ++i)
             ASSERT_EQ(got[std::size_t(i)], std::uint16_t(i % 7 * 9000)) << i;
-        v[11] = T(65536);
+        v[11] = std::is_floating_point_v<T> ? T(65536) : std::numeric_limits<T>::max();
+        const std::string shown = std::is_floating_point_v<T>
+                                      ? std::string("65536")
+                                      : std::to_string(std::numeric_limits<T>::max());
         test::writeFile(dir.file("l.raw"), encode(v, true));
         try {
             readAll(*openVolume(dir.file("l.raw"), o));
-            ADD_FAILURE() << "label 65536 accepted";
+            ADD_FAILURE() << "label " << shown << " accepted";
         } catch (const Error& e) {
-            EXPECT_NE(std::string(e.what()).find("label value 65536 at voxel (4,1,0)"),
+            EXPECT_NE(std::string(e.what()).find("label value " + shown + " at voxel (4,1,0)"),
                       std::string::npos)
                 << e.what();
         }
