@@ -1,7 +1,8 @@
 // `svr-preprocess info DATASET --accuracy --source FILE` on a signed 16-bit label volume whose
 // file does not say it holds labels (built with --kind label): the source is read as the
 // dataset was built from it, so the figures describe the octree, not a 32768 offset; a source
-// given with a different kind is refused with an error that says what to type.
+// given with a different kind is refused with an error that says what to type. Likewise the
+// volume of a series a dataset was built from.
 #include <gtest/gtest.h>
 
 #include <sys/wait.h>
@@ -94,6 +95,54 @@ TEST(AccuracyCommand, SignedLabelFileBuiltAsLabelsMeasuresTheOctree) {
                   &out, &err),
               1);
     EXPECT_NE(err.find("give --kind label"), std::string::npos) << err;
+    fs::remove_all(root);
+}
+
+// A dataset built from one volume of a series records it (build.frame), and --accuracy reads that
+// volume again without being told; another frame, named, measures as far worse.
+TEST(AccuracyCommand, ADatasetOfASeriesFrameIsMeasuredAgainstThatFrame) {
+    ASSERT_TRUE(fs::exists(kTool)) << kTool;
+    const fs::path root = fs::path(::testing::TempDir()) / ("svr_accseries_" + std::to_string(getpid()));
+    fs::remove_all(root);
+    fs::create_directories(root);
+    const int n = 64;
+    const std::string file = (root / "series.nrrd").string();
+    {
+        std::ofstream f(file, std::ios::binary);
+        f << "NRRD0004\ntype: uint8\ndimension: 4\nsizes: " << n << " " << n << " " << n
+          << " 2\nkinds: domain domain domain time\nencoding: raw\n\n";
+        for (int frame = 0; frame < 2; ++frame) // a ball that moves between the frames
+            for (int k = 0; k < n; ++k)
+                for (int j = 0; j < n; ++j)
+                    for (int i = 0; i < n; ++i) {
+                        const double c = frame == 0 ? 20 : 44;
+                        f.put(char(std::hypot(i + 0.5 - c, j + 0.5 - 32, k + 0.5 - 32) < 14 ? 200 : 10));
+                    }
+    }
+    const std::string dataset = (root / "ds").string();
+    std::string out, err;
+    EXPECT_EQ(run({"build", file, "-o", dataset, "--quiet"}, &out, &err), 1);
+    EXPECT_NE(err.find("pick one with --frame N (0..1)"), std::string::npos) << err;
+    ASSERT_EQ(run({"build", file, "-o", dataset, "--frame", "1", "--quiet"}, &out, &err), 0) << err;
+    auto nearestRmse = [&](std::vector<std::string> extra) {
+        std::vector<std::string> args = {"info", dataset, "--accuracy", "--quiet"};
+        args.insert(args.end(), extra.begin(), extra.end());
+        EXPECT_EQ(run(args, &out, &err), 0) << err;
+        const nlohmann::json j = nlohmann::json::parse(out);
+        for (const auto& r : j.at("accuracy"))
+            if (r.at("method") == "nearest") return r.at("rmse").get<double>();
+        ADD_FAILURE() << out;
+        return -1.0;
+    };
+    const double own = nearestRmse({}), other = nearestRmse({"--frame", "0"});
+    EXPECT_LT(own * 4, other) << own << " " << other;
+    // A phantom has no frames: the option is refused, not ignored.
+    EXPECT_EQ(run({"build", "phantom:ct:16x16x16", "-o", (root / "p").string(), "--frame", "1",
+                   "--quiet"},
+                  &out, &err),
+              1);
+    EXPECT_NE(err.find("--frame applies to volume files, not to a phantom"), std::string::npos)
+        << err;
     fs::remove_all(root);
 }
 
