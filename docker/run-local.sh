@@ -57,11 +57,16 @@ stop_all() {
 trap stop_all EXIT
 trap 'exit 0' INT TERM
 
-# A port nothing listens on (bash's /dev/tcp: a refused connection means free).
+# A port nothing listens on (bash's /dev/tcp: a refused connection means free), below the
+# kernel's ephemeral range: a port that some connection holds as its source refuses a connect,
+# so it looks free, but cannot be bound.
 free_port() {
-    local p
+    local p lo=32768 hi
+    read -r lo hi </proc/sys/net/ipv4/ip_local_port_range 2>/dev/null || true
+    local base=10000 span=$((lo - 10000))
+    [ "$span" -ge 1000 ] || { base=$((hi + 1)); span=$((65535 - hi)); }
     for _ in $(seq 1 200); do
-        p=$((20000 + RANDOM % 40000))
+        p=$((base + (RANDOM * 32768 + RANDOM) % span))
         if ! (exec 3<>"/dev/tcp/127.0.0.1/$p") 2>/dev/null; then echo "$p"; return 0; fi
     done
     die "no free port found"
