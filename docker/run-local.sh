@@ -118,16 +118,15 @@ for attempt in 1 2 3 4 5; do
     up=""
     for _ in $(seq 1 50); do
         kill -0 "$nginx_pid" 2>/dev/null || break
+        answer=""
+        (exec 3<>"/dev/tcp/127.0.0.1/$http") 2>/dev/null &&
+            (exec 3<>"/dev/tcp/127.0.0.1/$https") 2>/dev/null && answer=1
+        # The log is read after the probes, so a failure logged while they ran is seen.
         if grep -q 'bind() to' "$work/nginx.log" 2>/dev/null; then
             kill "$nginx_pid" 2>/dev/null || true
             break
         fi
-        if (exec 3<>"/dev/tcp/127.0.0.1/$http") 2>/dev/null &&
-            (exec 3<>"/dev/tcp/127.0.0.1/$https") 2>/dev/null &&
-            ! grep -q 'bind() to' "$work/nginx.log" 2>/dev/null; then
-            up=1
-            break
-        fi
+        if [ -n "$answer" ]; then up=1; break; fi
         sleep 0.1
     done
     if [ -n "$up" ]; then break; fi

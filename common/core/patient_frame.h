@@ -1,5 +1,6 @@
 // The patient's frame for views named by anatomy, shared by the renderer (render/patient_view.h)
-// and the native client (client/viewer/camera_math.h). A dataset's `directions` hold, in row i,
+// and the native client (client/viewer/camera_math.h), and the vector algebra of scanner-frame
+// directions the readers use too. A dataset's `directions` hold, in row i,
 // the scanner-frame (LPS) direction of volume axis i; the sides are Slicer's: A looks at the
 // face with superior up, S down on the head with anterior up.
 #pragma once
@@ -11,6 +12,10 @@ namespace svr {
 
 using Matrix3 = std::array<std::array<double, 3>, 3>;
 using Vector3d = std::array<double, 3>;
+
+inline Vector3d cross(const Vector3d& a, const Vector3d& b) {
+    return {{a[1] * b[2] - a[2] * b[1], a[2] * b[0] - a[0] * b[2], a[0] * b[1] - a[1] * b[0]}};
+}
 
 inline double determinant(const Matrix3& d) {
     return d[0][0] * (d[1][1] * d[2][2] - d[1][2] * d[2][1]) -

@@ -10,6 +10,11 @@ namespace svr {
 
 namespace {
 
+// Pixels [x0, x1) x [y0, y1).
+struct PixelRect {
+    int x0, y0, x1, y1;
+};
+
 // The camera's projection of boxes, corner sums taken per axis: a box's 8 corners cost 18
 // products instead of 72.
 struct BoxProjector {

@@ -27,11 +27,9 @@ struct RenderFrame;
 
 constexpr int kDepthTile = 4; // pixels per side of a depth tile
 
-// Pixels [x0, x1) x [y0, y1).
-struct PixelRect {
-    int x0, y0, x1, y1;
-};
-
+// Per tile, also the leaves that can draw in it (those with a box under it), in the order the
+// tree walk meets them (ray_caster.h, traceLeaves) when every ray of the tile has the same
+// direction signs; where they differ, or an axis is near zero, the rays walk the tree.
 struct DepthBounds {
     int tilesX = 0, tilesY = 0;
     std::vector<float> nearest, farthest; // per tile (x fastest); nearest > farthest: nothing

@@ -7,6 +7,7 @@
 #include <map>
 
 #include "core/error.h"
+#include "core/patient_frame.h"
 #include "readers/file_io.h"
 
 namespace svr {
@@ -96,8 +97,7 @@ bool setDirections(NiftiHeader& h, const double m[3][3]) {
     for (int a = 0; a < 3; ++a) {
         std::array<double, 3> col{{m[0][a], m[1][a], m[2][a]}};
         if (a == 2 && h.dims[2] == 1 && !(length(col) > 0))
-            col = {{m[1][0] * m[2][1] - m[2][0] * m[1][1], m[2][0] * m[0][1] - m[0][0] * m[2][1],
-                    m[0][0] * m[1][1] - m[1][0] * m[0][1]}};
+            col = cross({{m[0][0], m[1][0], m[2][0]}}, {{m[0][1], m[1][1], m[2][1]}});
         double n = length(col);
         if (!(n > 0) || !std::isfinite(n)) return false;
         dirs[a] = {{0.0 - col[0] / n + 0.0, 0.0 - col[1] / n + 0.0, col[2] / n + 0.0}}; // no -0

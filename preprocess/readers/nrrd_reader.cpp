@@ -8,6 +8,7 @@
 #include <vector>
 
 #include "core/error.h"
+#include "core/patient_frame.h"
 #include "readers/file_io.h"
 
 namespace svr {
@@ -404,10 +405,7 @@ void parseGeometry(const Fields& f, NrrdHeader& h, const Parser& p) {
                 h.directions[a][k] = v[k] / norm;
         }
         if (spatial == 2) { // the slice's normal, right-handed
-            const auto& u = h.directions[0];
-            const auto& w = h.directions[1];
-            std::array<double, 3> n{{u[1] * w[2] - u[2] * w[1], u[2] * w[0] - u[0] * w[2],
-                                     u[0] * w[1] - u[1] * w[0]}};
+            const Vector3d n = cross(h.directions[0], h.directions[1]);
             const double norm = std::sqrt(n[0] * n[0] + n[1] * n[1] + n[2] * n[2]);
             if (!(norm > 1e-9)) p.fail("'space directions' of the two axes are parallel");
             for (std::size_t k = 0; k < 3; ++k)
