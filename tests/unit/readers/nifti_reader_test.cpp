@@ -91,28 +91,29 @@ TEST(NiftiReader, UInt16) {
     checkDatatype<std::uint16_t>(512, v, v);
 }
 
+// A float datatype: each value stored at its place in the range [min, max] of 65535 steps.
+template <typename T>
+void checkFloatDatatype(std::int16_t datatype, const std::vector<T>& v) {
+    const double lo = double(*std::min_element(v.begin(), v.end())),
+                 hi = double(*std::max_element(v.begin(), v.end()));
+    std::vector<std::uint16_t> want;
+    for (T x : v)
+        want.push_back(std::uint16_t(std::lround((double(x) - lo) / (hi - lo) * 65535)));
+    checkDatatype<T>(datatype, v, want);
+}
+
 TEST(NiftiReader, Float32) {
     std::vector<float> v(N);
-    std::vector<std::uint16_t> want;
     for (std::int64_t i = 0; i < N; ++i)
         v[std::size_t(i)] = std::sin(float(i)) * 100.0f;
-    const double lo = *std::min_element(v.begin(), v.end()),
-                 hi = *std::max_element(v.begin(), v.end());
-    for (float x : v)
-        want.push_back(std::uint16_t(std::lround((double(x) - lo) / (hi - lo) * 65535)));
-    checkDatatype<float>(16, v, want);
+    checkFloatDatatype<float>(16, v);
 }
 
 TEST(NiftiReader, Float64) {
     std::vector<double> v(N);
-    std::vector<std::uint16_t> want;
     for (std::int64_t i = 0; i < N; ++i)
         v[std::size_t(i)] = std::cos(double(i)) * 1e5;
-    const double lo = *std::min_element(v.begin(), v.end()),
-                 hi = *std::max_element(v.begin(), v.end());
-    for (double x : v)
-        want.push_back(std::uint16_t(std::lround((x - lo) / (hi - lo) * 65535)));
-    checkDatatype<double>(64, v, want);
+    checkFloatDatatype<double>(64, v);
 }
 
 TEST(NiftiReader, Int64ScalarsOfANarrowRangeAreStoredExactly) {
