@@ -88,9 +88,10 @@ VolumeKind parseVolumeKind(const std::string& text) {
 
 void validate(const VolumeInfo& info, const std::string& what) {
     for (int a = 0; a < 3; ++a) {
-        if (info.dims[a] < 1 || info.dims[a] > 65536)
+        if (info.dims[a] < 1 || info.dims[a] > kMaxVolumeSide)
             throw fileError(what, "dimension " + std::to_string(a) + " is " +
-                                      std::to_string(info.dims[a]) + " (must be 1..65536)");
+                                      std::to_string(info.dims[a]) + " (must be 1.." +
+                                      std::to_string(kMaxVolumeSide) + ")");
         if (!std::isfinite(info.spacing[a]) || info.spacing[a] <= 0)
             throw fileError(what, "spacing along axis " + std::to_string(a) +
                                       " must be a positive finite number");

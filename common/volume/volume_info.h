@@ -61,6 +61,10 @@ struct LabelInfo {
 // (readers give it to named labels without a colour table; the renderer to unlisted values).
 std::array<std::uint8_t, 4> labelPaletteColor(std::uint32_t value);
 
+// The most voxels along one axis svr reads (validate below). Header parsers refuse larger sizes
+// as they read them, so products of sizes never overflow before validate runs.
+constexpr std::int64_t kMaxVolumeSide = 65536;
+
 struct VolumeInfo {
     std::array<std::int64_t, 3> dims{{0, 0, 0}};
     std::array<double, 3> spacing{{1.0, 1.0, 1.0}};          // mm per voxel along x, y, z
@@ -82,7 +86,7 @@ struct VolumeInfo {
     std::uint32_t maxStored() const { return storedBits == 8 ? 255u : 65535u; }
 };
 
-// Checks dims and spacing are sane (each dim in [1, 65536], total below 2^40 voxels, spacing
+// Checks dims and spacing are sane (each dim in [1, kMaxVolumeSide], total below 2^40 voxels, spacing
 // finite and positive); throws svr::Error naming `what` otherwise.
 void validate(const VolumeInfo& info, const std::string& what);
 

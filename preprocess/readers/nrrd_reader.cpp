@@ -376,8 +376,13 @@ void parseGeometry(const Fields& f, NrrdHeader& h, const Parser& p) {
         else
             h.frames = size[3];
     }
-    for (std::size_t a = 0; a < 3; ++a)
+    for (std::size_t a = 0; a < 3; ++a) {
         h.dims[a] = a < spatial ? size[first + a] : 1;
+        if (h.dims[a] > kMaxVolumeSide)
+            p.fail("'sizes' gives " + std::to_string(h.dims[a]) + " voxels along axis " +
+                   std::to_string(first + a) + "; svr reads at most " +
+                   std::to_string(kMaxVolumeSide) + " a side");
+    }
     if (f.has("spacings")) {
         std::vector<std::string> sp = words(f.get("spacings"));
         if (std::int64_t(sp.size()) != dimension)

@@ -153,6 +153,10 @@ OpenOptions openOptionsFromArgs(const Args& args) {
     auto dims = parseIntList(args.required("raw-dims"), 3, "--raw-dims");
     for (int a = 0; a < 3; ++a) {
         if (dims[std::size_t(a)] < 1) throw Error("--raw-dims: dimensions must be positive");
+        if (dims[std::size_t(a)] > kMaxVolumeSide)
+            throw Error("--raw-dims: " + std::to_string(dims[std::size_t(a)]) +
+                        " voxels along an axis; svr reads at most " +
+                        std::to_string(kMaxVolumeSide) + " a side");
         o.rawDims[std::size_t(a)] = dims[std::size_t(a)];
     }
     o.rawType = parseVoxelType(args.str("raw-type", "uint8"));

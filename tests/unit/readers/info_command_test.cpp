@@ -92,6 +92,12 @@ TEST(InfoCommand, DirectoriesAndBadOptionsAreErrors) {
     EXPECT_THROW(runInfo({writeCt(dir), "--raw-type", "int16"}),
                  Error); // --raw-type without --raw-dims
     EXPECT_THROW(runInfo({writeCt(dir), "--bogus", "1"}), Error);
+    try { // a side beyond the largest is refused before any size is multiplied
+        runInfo({writeCt(dir), "--raw-dims", "8x6x4000000000000000000"});
+        ADD_FAILURE() << "read";
+    } catch (const Error& e) {
+        EXPECT_NE(std::string(e.what()).find("at most 65536 a side"), std::string::npos) << e.what();
+    }
     EXPECT_THROW(runInfo({}), Error);
 }
 

@@ -287,6 +287,37 @@ TEST(NrrdReader, SeveralValuesPerVoxelAreRefusedNamingTheirKindOnAnyAxis) {
     }
 }
 
+// The header parser refuses a side beyond kMaxVolumeSide as it reads the sizes, so nothing that
+// multiplies them (a voxel count, a frame's bytes) can overflow. The first case is what the
+// fuzzer found (fuzz_nrrd_header: signed overflow in 65536 * 1555555555555555); in the 4-D one
+// the overflowed product used to give a wrong error about the frames.
+TEST(NrrdReader, SizesBeyondTheLargestSideAreRefusedAsTheHeaderIsRead) {
+    const struct {
+        const char* fields;
+        const char* refusal;
+    } cases[] = {
+        {"dimension: 3\nsizes: 65536 1555555555555555 1\n",
+         "'sizes' gives 1555555555555555 voxels along axis 1; svr reads at most 65536 a side"},
+        {"dimension: 4\nsizes: 65536 1555555555555555 1 3\n", "along axis 1"},
+        {"dimension: 4\nsizes: 1 2 3 65537\n", "'sizes' gives 65537 voxels along axis 3"},
+        {"dimension: 2\nsizes: 9223372036854775807 2\n", "along axis 0"},
+    };
+    for (const auto& c : cases) {
+        SCOPED_TRACE(c.fields);
+        try {
+            parseNrrdHeader(std::string("NRRD0004\ntype: uint8\n") + c.fields + "encoding: raw\n\n",
+                            "big.nrrd");
+            ADD_FAILURE() << "parsed";
+        } catch (const Error& e) {
+            EXPECT_NE(std::string(e.what()).find(c.refusal), std::string::npos) << e.what();
+        }
+    }
+    // The largest side itself is read.
+    const NrrdHeader h = parseNrrdHeader(
+        "NRRD0004\ntype: uint8\ndimension: 3\nsizes: 65536 1 2\nencoding: raw\n\n", "side.nrrd");
+    EXPECT_EQ(h.dims[0], 65536);
+}
+
 // A frame so far along that its offset would wrap past 2^64 is an error, not a read elsewhere.
 TEST(NrrdReader, AFrameBeyondAnyFileIsRefused) {
     test::TempFolder dir;
