@@ -250,6 +250,60 @@ describe('svr viewer in headless Chromium', () => {
         });
     });
 
+    for (const [name, volume] of [['oriented', ORIENTED], ['mirrored', MIRRORED]])
+    test(`the #clip box cuts the ${name} phantom's left half away (its bright blob), the link keeps it, Reset restores both blobs`, T, async () => {
+        await withViewer(name, async (page) => {
+            await h.need(page, '#view-A', '#clip-enabled', '#clip-reset', '#clip-name-0', '#clip-min-0', '#clip-max-0');
+            let n = await h.frameCount(page);
+            await page.click('#view-A');
+            await h.waitForFinal(page, n, { allowSame: true, what: 'after #view-A' });
+            const whole = await h.blobs(page, { threshold: 20 });
+            assert.equal(whole.blobs.length, 2, `blobs before clipping: ${JSON.stringify(whole.blobs)}`);
+            // The axis that runs between the patient's right and left, as the panel names it.
+            const names = await page.$$eval('[id^=clip-name-]', (els) => els.map((e) => e.textContent));
+            const axis = names.findIndex((t) => /^(L → R|R → L)$/.test(t));
+            assert.ok(axis >= 0, `no clip axis is named R → L or L → R: ${JSON.stringify(names)}`);
+            const towardsRight = names[axis] === 'L → R'; // then the left half is the low half
+            assert.equal(towardsRight, volume.directions[axis][0] < 0, `axis ${axis} named ${names[axis]}, its LPS direction ${JSON.stringify(volume.directions[axis])}`);
+            n = await h.frameCount(page);
+            await page.$eval(towardsRight ? `#clip-min-${axis}` : `#clip-max-${axis}`, (el) => {
+                el.value = String(Number(el.max) / 2);
+                el.dispatchEvent(new Event('input', { bubbles: true }));
+                el.dispatchEvent(new Event('change', { bubbles: true }));
+            });
+            await h.waitForFinal(page, n, { what: 'after moving a clip face' });
+            assert.equal(await page.isChecked('#clip-enabled'), true, 'moving a face turns the box on');
+            const clipped = await h.blobs(page, { threshold: 20 });
+            assert.equal(clipped.blobs.length, 1, `blobs with the left half clipped: ${JSON.stringify(clipped.blobs)}`);
+            const [M] = clipped.blobs;
+            const medium = whole.blobs.reduce((a, b) => (a.mean < b.mean ? a : b));
+            assert.ok(M.mean < medium.mean + 20, `the blob left is not the medium one: ${JSON.stringify(M)} (medium before ${JSON.stringify(medium)})`);
+            await page.waitForFunction(() => location.hash.includes('clip='), null, { timeout: 5000 });
+            const linked = await page.evaluate(() => JSON.parse(new URLSearchParams(location.hash.slice(1)).get('clip')));
+            const extent = volume.dims.map((d, a) => d * volume.spacing[a]);
+            const face = towardsRight ? linked.min[axis] : linked.max[axis];
+            assert.ok(Math.abs(face - extent[axis] / 2) < 0.01 * extent[axis], `the link's clip ${JSON.stringify(linked)}, extent ${extent}`);
+            // A fresh page on the link: its first view (the hello) carries the box.
+            const { context: c2, page: p2 } = await h.newPage(browser, page.url(), { server });
+            try {
+                await h.withContext(p2, server, async () => {
+                    await h.waitForFinal(p2, 0);
+                    assert.equal(await p2.isChecked('#clip-enabled'), true, 'the linked page\'s #clip-enabled');
+                    const linkedBlobs = await h.blobs(p2, { threshold: 20 });
+                    assert.equal(linkedBlobs.blobs.length, 1, `blobs on the linked page: ${JSON.stringify(linkedBlobs.blobs)}`);
+                });
+            } finally {
+                await c2.close();
+            }
+            n = await h.frameCount(page);
+            await page.click('#clip-reset');
+            await h.waitForFinal(page, n, { what: 'after #clip-reset' });
+            assert.equal((await h.blobs(page, { threshold: 20 })).blobs.length, 2, 'blobs after Reset box');
+            assert.equal(await page.isChecked('#clip-enabled'), false, 'Reset box turns the box off');
+            await page.waitForFunction(() => !location.hash.includes('clip='), null, { timeout: 5000 });
+        });
+    });
+
     // The values the view controls show (null for one the page lacks).
     const controls = (page) => page.evaluate(() => {
         const ids = ['dataset', 'method', 'tf-preset', 'colormap', 'window', 'level', 'tau-interactive', 'tau-still',

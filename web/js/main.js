@@ -1,10 +1,11 @@
 // The viewer: wires the page's parts together. The client owns the view (dataset, camera,
-// transfer function, method, pre-integration, settings); every edit goes to the server as a stream input and into
+// transfer function, clip box, method, pre-integration, settings); every edit goes to the server as a stream input and into
 // the URL, and every (re)connection's hello carries the whole of it.
 
 import { Api, ApiError } from "./api.js";
 import { anatomicalView, copyCamera, isMirrored, length, validCamera } from "./camera.js";
 import { CameraControls } from "./camera_controls.js";
+import { ClipBox } from "./clip_box.js";
 import { FrameView } from "./frame_view.js";
 import { drawOrientationMarker } from "./orientation_marker.js";
 import { readUrlState, writeUrlState } from "./state.js";
@@ -79,6 +80,10 @@ class Viewer {
       onResize: ([width, height]) => this.stream?.send({ type: "viewport", width, height }),
     });
     this.panel = new TransferFunctionPanel($("tf-root"), {
+      onChange: (fields) => this.queueView(fields),
+      onInteraction: (state) => this.interaction(state),
+    });
+    this.clip = new ClipBox($("clip"), {
       onChange: (fields) => this.queueView(fields),
       onInteraction: (state) => this.interaction(state),
     });
@@ -189,6 +194,9 @@ class Viewer {
     $("dataset").value = name;
     this.panel.setDataset(description);
     if (state.tf) this.panel.setState(state.tf);
+    this.clip.setDataset(description);
+    if (state.clip !== undefined && !this.clip.setState(state.clip))
+      this.showMessage("warning", "The link's clip box could not be read; showing the whole volume.", 8000);
     this.camera = validCamera(state.camera) ?? copyCamera(description.defaultView.camera);
     if (METHODS.includes(state.method)) this.method = state.method;
     $("method").value = this.method;
@@ -213,6 +221,7 @@ class Viewer {
       preintegration: this.preintegration,
       lighting: this.lighting ? this.description.defaultView.lighting : UNLIT,
       ...this.panel.viewFields(),
+      ...this.clip.viewFields(),
     };
   }
 
@@ -228,7 +237,8 @@ class Viewer {
 
   urlState() {
     return {
-      dataset: this.dataset, camera: this.camera, tf: this.panel.getState(), method: this.method,
+      dataset: this.dataset, camera: this.camera, tf: this.panel.getState(), clip: this.clip.getState(),
+      method: this.method,
       blend: this.blend, preintegration: this.preintegration, settings: this.settings,
       lighting: this.lighting,
     };

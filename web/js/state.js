@@ -1,9 +1,9 @@
 // The whole view in the URL's fragment, as Neuroglancer keeps its state: dataset, camera,
-// transfer function, method, blend mode, pre-integration, settings and lighting, so a link reopens the same view. The
+// transfer function, clip box, method, blend mode, pre-integration, settings and lighting, so a link reopens the same view. The
 // fragment never reaches the server (no proxy log sees it) and never holds the token.
-//   #dataset=cranium&method=linear&blend=maximum&preintegration=1&camera={...}&tf={...}&settings={...}&lighting=1
+//   #dataset=cranium&method=linear&blend=maximum&preintegration=1&camera={...}&tf={...}&clip={...}&settings={...}&lighting=1
 
-const JSON_KEYS = ["camera", "tf", "settings"];
+const JSON_KEYS = ["camera", "tf", "clip", "settings"];
 const WRITE_DELAY_MS = 250; // history.replaceState is rate-limited by browsers
 
 let writeTimer = 0;
@@ -36,7 +36,9 @@ export function encodeUrlState(state) {
   if (state.method) params.set("method", state.method);
   if (state.blend && state.blend !== "composite") params.set("blend", state.blend);
   if (state.preintegration) params.set("preintegration", "1");
-  for (const key of JSON_KEYS) if (state[key] !== undefined) params.set(key, JSON.stringify(state[key]));
+  // No box is the default: a link without one opens the whole volume.
+  for (const key of JSON_KEYS)
+    if (state[key] !== undefined && state[key] !== null) params.set(key, JSON.stringify(state[key]));
   if (state.lighting !== undefined) params.set("lighting", state.lighting ? "1" : "0");
   return "#" + params.toString();
 }
