@@ -108,6 +108,7 @@ describe('svr viewer in headless Chromium', () => {
             const pointsAttr = await editor.getAttribute('data-points');
             const points = JSON.parse(pointsAttr || '[]');
             assert.ok(points.length >= 3, `#tf-editor data-points: ${pointsAttr}`);
+            await editor.scrollIntoViewIfNeeded(); // the drag is in page coordinates
             const box = await editor.boundingBox();
             const [px, py] = points.slice(1, -1).reduce((best, p) => (p[1] < best[1] ? p : best));
             const ty = box.height - 2;
@@ -250,8 +251,10 @@ describe('svr viewer in headless Chromium', () => {
         });
     });
 
+    // The axes' names in the panel: where each index axis runs in the patient (volumes.mjs).
+    const clipNames = { oriented: ['L → R', 'I → S', 'A → P'], mirrored: ['R → L', 'I → S', 'A → P'] };
     for (const [name, volume] of [['oriented', ORIENTED], ['mirrored', MIRRORED]])
-    test(`the #clip box cuts the ${name} phantom's left half away (its bright blob), the link keeps it, Reset restores both blobs`, T, async () => {
+    test(`the #clip box names the ${name} phantom's axes by patient direction, cuts its left half away (the bright blob), the link keeps it, Reset restores both blobs`, T, async () => {
         await withViewer(name, async (page) => {
             await h.need(page, '#view-A', '#clip-enabled', '#clip-reset', '#clip-name-0', '#clip-min-0', '#clip-max-0');
             let n = await h.frameCount(page);
@@ -261,10 +264,9 @@ describe('svr viewer in headless Chromium', () => {
             assert.equal(whole.blobs.length, 2, `blobs before clipping: ${JSON.stringify(whole.blobs)}`);
             // The axis that runs between the patient's right and left, as the panel names it.
             const names = await page.$$eval('[id^=clip-name-]', (els) => els.map((e) => e.textContent));
+            assert.deepEqual(names, clipNames[name], 'the clip box\'s axis names');
             const axis = names.findIndex((t) => /^(L → R|R → L)$/.test(t));
-            assert.ok(axis >= 0, `no clip axis is named R → L or L → R: ${JSON.stringify(names)}`);
             const towardsRight = names[axis] === 'L → R'; // then the left half is the low half
-            assert.equal(towardsRight, volume.directions[axis][0] < 0, `axis ${axis} named ${names[axis]}, its LPS direction ${JSON.stringify(volume.directions[axis])}`);
             n = await h.frameCount(page);
             await page.$eval(towardsRight ? `#clip-min-${axis}` : `#clip-max-${axis}`, (el) => {
                 el.value = String(Number(el.max) / 2);
@@ -295,6 +297,14 @@ describe('svr viewer in headless Chromium', () => {
             } finally {
                 await c2.close();
             }
+            // A face pushed past the other by the keyboard stops short of it: the box stays a box.
+            n = await h.frameCount(page);
+            await page.focus('#clip-min-2');
+            await page.keyboard.press('End');
+            await h.waitForFinal(page, n, { what: 'after End on a low face' });
+            const [lo, hi, max] = await page.$eval('#clip-min-2', (el) => [Number(el.value), Number(document.querySelector('#clip-max-2').value), Number(el.max)]);
+            assert.ok(lo < hi && hi === max, `faces after End on the low one: ${lo} and ${hi} of ${max}`);
+            await page.waitForFunction(() => { const c = JSON.parse(new URLSearchParams(location.hash.slice(1)).get('clip')); return c && c.min[2] > 0.9 * c.max[2] && c.min[2] < c.max[2]; }, null, { timeout: 5000 });
             n = await h.frameCount(page);
             await page.click('#clip-reset');
             await h.waitForFinal(page, n, { what: 'after #clip-reset' });

@@ -25,6 +25,7 @@ export class ClipBox {
   constructor(root, { onChange = () => {}, onInteraction = () => {} } = {}) {
     this.callbacks = { onChange, onInteraction };
     this.extent = [1, 1, 1];
+    this.held = false; // a face held with the pointer: the interaction is on
     this.enabled = root.querySelector("#clip-enabled");
     this.reset = root.querySelector("#clip-reset");
     this.axes = [0, 1, 2].map((a) => ({
@@ -38,7 +39,11 @@ export class ClipBox {
         input.min = "0";
         input.max = String(STEPS);
         input.step = "1";
-        input.addEventListener("pointerdown", () => this.callbacks.onInteraction("start"));
+        input.addEventListener("pointerdown", (e) => {
+          if (e.button !== 0) return; // a right click moves nothing and may never see its pointerup
+          this.held = true;
+          this.callbacks.onInteraction("start");
+        });
         input.addEventListener("input", () => {
           this.keepApart(axis, input);
           if (!this.enabled.checked) this.enabled.checked = true; // moving a face turns it on
@@ -46,9 +51,14 @@ export class ClipBox {
         });
         // The end on release, moved or not (a click that moved nothing holds no interaction),
         // and on change (keys move a face without a pointer).
-        for (const type of ["pointerup", "pointercancel", "change"])
-          input.addEventListener(type, () => this.callbacks.onInteraction("end"));
+        for (const type of ["pointerup", "pointercancel", "lostpointercapture"])
+          input.addEventListener(type, () => this.release());
+        input.addEventListener("change", () => {
+          this.held = false;
+          this.callbacks.onInteraction("end");
+        });
       }
+    window.addEventListener("blur", () => this.release()); // a release outside the page
     this.enabled.addEventListener("change", () => {
       this.changed();
       this.callbacks.onInteraction("end");
@@ -59,6 +69,18 @@ export class ClipBox {
       this.callbacks.onInteraction("end");
     });
     this.setPositions(null);
+  }
+
+  release() {
+    if (!this.held) return;
+    this.held = false;
+    this.callbacks.onInteraction("end");
+  }
+
+  // A box as the view and a link give it: {min, max}, three finite numbers each, min < max.
+  static isBox(state) {
+    const valid = (v) => Array.isArray(v) && v.length === 3 && v.every(Number.isFinite);
+    return !!state && valid(state.min) && valid(state.max) && state.min.every((v, a) => v < state.max[a]);
   }
 
   // A new dataset: the sliders span its extent, the box is off and whole.
@@ -78,7 +100,8 @@ export class ClipBox {
 
   box() {
     if (!this.enabled.checked) return null;
-    const mm = (input, a) => Math.round(Number(input.value) / STEPS * this.extent[a] * 100) / 100;
+    // Six significant digits: short in a link, and faces MIN_GAP positions apart stay apart.
+    const mm = (input, a) => Number((Number(input.value) / STEPS * this.extent[a]).toPrecision(6));
     return {
       min: this.axes.map((axis, a) => mm(axis.lo, a)),
       max: this.axes.map((axis, a) => mm(axis.hi, a)),
@@ -97,9 +120,7 @@ export class ClipBox {
       this.setPositions(null);
       return true;
     }
-    const valid = (v) => Array.isArray(v) && v.length === 3 && v.every(Number.isFinite);
-    if (!state || !valid(state.min) || !valid(state.max) || state.min.some((v, a) => !(v < state.max[a])))
-      return false;
+    if (!ClipBox.isBox(state)) return false;
     this.setPositions(state);
     return true;
   }
@@ -133,7 +154,8 @@ export class ClipBox {
 
   showValues() {
     this.axes.forEach((axis, a) => {
-      const mm = (input) => (Number(input.value) / STEPS * this.extent[a]).toFixed(0);
+      const digits = this.extent[a] < 10 ? 2 : this.extent[a] < 100 ? 1 : 0;
+      const mm = (input) => (Number(input.value) / STEPS * this.extent[a]).toFixed(digits);
       axis.out.value = `${mm(axis.lo)}–${mm(axis.hi)}`;
     });
   }

@@ -115,6 +115,7 @@ class Viewer {
   async start() {
     const { state, problems } = readUrlState();
     if (state.camera !== undefined && !validCamera(state.camera)) problems.push("camera");
+    if (state.clip !== undefined && state.clip !== null && !ClipBox.isBox(state.clip)) problems.push("clip");
     if (problems.length)
       this.showMessage("warning", `The link's ${problems.join(", ")} could not be read; using defaults for it.`, 8000);
     this.datasets = await this.loadDatasets();
@@ -195,8 +196,7 @@ class Viewer {
     this.panel.setDataset(description);
     if (state.tf) this.panel.setState(state.tf);
     this.clip.setDataset(description);
-    if (state.clip !== undefined && !this.clip.setState(state.clip))
-      this.showMessage("warning", "The link's clip box could not be read; showing the whole volume.", 8000);
+    if (state.clip !== undefined) this.clip.setState(state.clip); // one start() checked
     this.camera = validCamera(state.camera) ?? copyCamera(description.defaultView.camera);
     if (METHODS.includes(state.method)) this.method = state.method;
     $("method").value = this.method;
