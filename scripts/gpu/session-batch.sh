@@ -8,7 +8,7 @@
 #   cmake --preset gpu && cmake --build build-gpu -j2 --target svr-server svr-preprocess \
 #       svr-loadtest cuda_test engine_test session_bench gpu_render_bench jpeg_bench
 #   mkdir -p .gpu && cp build-gpu/bin/{svr-server,svr-preprocess,svr-loadtest,cuda_test,engine_test,session_bench,gpu_render_bench,jpeg_bench} .gpu/
-#   strip .gpu/*; cp scripts/gpu/session-batch.sh .gpu/        (then: bash .gpu/session-batch.sh)
+#   strip .gpu/*; cp scripts/gpu/{session-batch,loadtest-targets}.sh .gpu/   (then: bash .gpu/session-batch.sh)
 B=$(dirname "$0"); W=/tmp/wb; mkdir -p $W/data
 S=$OUT/summary.txt
 nvidia-smi -L | tee $S; date -u >> $S
@@ -24,14 +24,10 @@ t session_bench
 timeout 50 $B/session_bench --backend cuda --dataset $W/data/ct --size 1920x1080 --sessions 1,8,1,8 --frames 150 --views 16 > $OUT/session.txt 2>&1
 timeout 50 $B/session_bench --backend cuda --dataset $W/data/ct --size 800x600 --sessions 1,8,32,1,32 --frames 100 --views 16 >> $OUT/session.txt 2>&1
 t loadtest
-$B/svr-server --data $W/data --listen 127.0.0.1:18090 --backend cuda --rate-limit 0 --max-sessions 128 > $W/server.log 2>&1 &
-sleep 3
-L="$B/svr-loadtest ws://127.0.0.1:18090 --dataset ct"
-timeout 30 $L --sessions 1 --duration 10 --size 1920x1080 --settings '{"qualityInteractive": 80}' --out $W/lt1.json > $OUT/loadtest.txt 2>&1
-timeout 30 $L --sessions 8 --duration 10 --size 800x600 --out $W/lt8.json >> $OUT/loadtest.txt 2>&1
-timeout 30 $L --sessions 32 --duration 10 --size 800x600 --out $W/lt32.json >> $OUT/loadtest.txt 2>&1
+. "$B/loadtest-targets.sh"
+loadtestTargets $B $W 10
 timeout 80 $L --sweep 1,2,4,8,16,32,64 --duration 4 --stagger 50 --size 800x600 --out $OUT/lt-sweep.json >> $OUT/loadtest.txt 2>&1
-kill -TERM %1; wait; tail -3 $W/server.log >> $OUT/loadtest.txt
+loadtestServerStop $W
 t gpu_render_bench
 timeout 60 $B/gpu_render_bench --work $W/g --views 4 --repeats 5 --small-pool-mb 213 > $OUT/gpu_render_bench.txt 2>&1
 t jpeg

@@ -17,13 +17,9 @@ timeout 30 $B/svr-preprocess build phantom:ct:512x512x400 -o $W/data/ct --quiet 
 t session_bench
 timeout 40 $B/session_bench --backend cuda --dataset $W/data/ct --size 800x600 --sessions 1,8,32,1,32 --frames 80 --views 16 > $OUT/session.txt 2>&1
 t loadtest
-$B/svr-server --data $W/data --listen 127.0.0.1:18090 --backend cuda --rate-limit 0 --max-sessions 128 > $W/server.log 2>&1 &
-sleep 3
-L="$B/svr-loadtest ws://127.0.0.1:18090 --dataset ct"
-timeout 20 $L --sessions 1 --duration 8 --size 1920x1080 --settings '{"qualityInteractive": 80}' --out $W/lt1.json > $OUT/loadtest.txt 2>&1
-timeout 20 $L --sessions 8 --duration 8 --size 800x600 --out $W/lt8.json >> $OUT/loadtest.txt 2>&1
-timeout 20 $L --sessions 32 --duration 8 --size 800x600 --out $W/lt32.json >> $OUT/loadtest.txt 2>&1
-kill -TERM %1; wait; tail -3 $W/server.log >> $OUT/loadtest.txt
+. "$(dirname "$0")/loadtest-targets.sh"
+loadtestTargets $B $W 8
+loadtestServerStop $W
 t build cranium
 timeout 30 $B/svr-preprocess build $B/samples/cranium.nhdr -o $W/cranium --quiet >> $S 2>&1
 t svr-bench
