@@ -23,7 +23,8 @@ namespace {
 const char* kInfoHelp =
     "usage: svr-preprocess info FILE|DATASET_DIR [options]\n"
     "Prints the header and statistics of a volume (raw, NRRD, NIfTI-1), or the metadata and\n"
-    "statistics of a built dataset, as JSON.\n"
+    "statistics of a built dataset, as JSON. Of a 4-D series: how many volumes it holds, and\n"
+    "frame 0's statistics unless --frame N says which.\n"
     "  --summary              a few human lines instead of JSON\n"
     "  --accuracy             dataset: RMSE (scalars) or misclassified voxels (labels) of every\n"
     "                         level and method against the original volume, at level-0 centres\n"
@@ -92,6 +93,10 @@ nlohmann::json infoJson(const VoxelLayout& layout, const VolumeInfo& info, const
                       {"p1", m.toReal(percentileStored(stats, voxels, 0.01))},
                       {"p50", m.toReal(percentileStored(stats, voxels, 0.50))},
                       {"p99", m.toReal(percentileStored(stats, voxels, 0.99))}};
+    if (layout.seriesFrames > 1) {
+        j["frames"] = layout.seriesFrames; // a 4-D series: the statistics are this frame's
+        j["frame"] = layout.frame;
+    }
     j["voxels"] = voxels;
     j["voxelMB"] = double(voxels) * (info.storedBits / 8) / 1e6;
     j["sourceMB"] = double(sourceBytes) / 1e6;
@@ -114,6 +119,9 @@ std::string summary(const VoxelLayout& layout, const VolumeInfo& info, const Vol
     s += ", " + layout.format + (layout.encoding == Encoding::Gzip ? " gzip" : "");
     s += ", spacing " + number(info.spacing[0]) + "x" + number(info.spacing[1]) + "x" +
          number(info.spacing[2]) + " mm, " + toString(info.kind);
+    if (layout.seriesFrames > 1)
+        s += ", frame " + std::to_string(layout.frame) + " of a series of " +
+             std::to_string(layout.seriesFrames) + " (--frame N for another)";
     if (info.kind == VolumeKind::Scalar) {
         s += ", range " + number(m.toReal(stats.minStored)) + ".." +
              number(m.toReal(stats.maxStored));
@@ -159,7 +167,8 @@ int infoCommand(int argc, const char* const* argv) {
     if (args.positionals().size() != 1) throw Error("info needs exactly one FILE (see --help)");
     const std::string path = args.positionals()[0];
     if (isDirectory(path)) return datasetInfo(path, args);
-    const OpenOptions options = openOptionsFromArgs(args);
+    OpenOptions options = openOptionsFromArgs(args);
+    if (!options.frame) options.frame = 0; // a 4-D series: its first volume, and how many it holds
     const VoxelLayout layout = probeVolume(path, options);
     VolumeSourcePtr source = openLayout(layout);
     const VolumeStats stats = computeStats(*source, true);

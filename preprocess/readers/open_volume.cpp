@@ -81,6 +81,8 @@ void selectFrame(VoxelLayout& layout, std::optional<std::int64_t> frame) {
                                          std::to_string(layout.dataBytes()) + " bytes a frame)");
     start += skip;
     if (frames > 1) layout.info.name += " [frame " + std::to_string(f) + "]";
+    layout.seriesFrames = frames;
+    layout.frame = f;
     layout.frames = 1;
 }
 

@@ -86,6 +86,36 @@ TEST(InfoCommand, ScalarSummaryShowsRangeAndUnit) {
     EXPECT_NE(out.find("range -1000..1500 HU"), std::string::npos) << out;
 }
 
+// A 4-D series is described, not refused: how many volumes it holds, and the statistics of
+// frame 0 or of the one --frame names.
+TEST(InfoCommand, ASeriesSaysHowManyVolumesItHoldsAndDescribesOne) {
+    test::TempFolder dir;
+    std::string voxels;
+    for (int v = 0; v < 4 * 3 * 2 * 3; ++v)
+        voxels += char(v); // frame f holds 24 f .. 24 f + 23
+    const std::string path = dir.file("series.nrrd");
+    test::writeFile(path, "NRRD0004\ntype: uint8\ndimension: 4\nsizes: 4 3 2 3\n"
+                          "kinds: domain domain domain list\nencoding: raw\n\n" + voxels);
+    const auto first = nlohmann::json::parse(runInfo({path}));
+    EXPECT_EQ(first["frames"], 3);
+    EXPECT_EQ(first["frame"], 0);
+    EXPECT_EQ(first["dims"], nlohmann::json::parse("[4, 3, 2]"));
+    EXPECT_EQ(first["range"]["min"], 0);
+    EXPECT_EQ(first["range"]["max"], 23);
+    const auto last = nlohmann::json::parse(runInfo({path, "--frame", "2"}));
+    EXPECT_EQ(last["frame"], 2);
+    EXPECT_EQ(last["range"]["min"], 48);
+    EXPECT_EQ(last["range"]["max"], 71);
+    const std::string summary = runInfo({path, "--summary"});
+    EXPECT_NE(summary.find("frame 0 of a series of 3 (--frame N for another)"), std::string::npos)
+        << summary;
+    EXPECT_THROW(runInfo({path, "--frame", "3"}), Error); // the frames are 0..2
+    // One volume says nothing of frames.
+    const auto single = nlohmann::json::parse(runInfo({writeCt(dir), "--raw-dims", "8x6x4",
+                                                       "--raw-type", "int16", "--raw-endian", "big"}));
+    EXPECT_FALSE(single.contains("frames"));
+}
+
 TEST(InfoCommand, DirectoriesAndBadOptionsAreErrors) {
     test::TempFolder dir;
     EXPECT_THROW(runInfo({dir.path()}), Error);
