@@ -390,6 +390,26 @@ struct RayCaster {
                                         f.specular));
     }
 
+    // A split voxel's light, worked out when a visible part first needs it: a third of the
+    // split voxels a ray meets it crosses only on their clear side (the air beside a surface),
+    // and they draw nothing.
+    struct PlaneLight {
+        Vec3 normal; // along the plane's normal, world units
+        bool ready = false;
+        LightTerms terms{};
+    };
+
+    // `e`'s colour in the plane's light; none where it is clear (nothing is drawn) and for the
+    // maximum, which draws no light.
+    SVR_HOSTDEV Vec3 lit(const TfEntry& e, Vec3 dir, PlaneLight& light) const {
+        if (f.blend != BlendMode::Composite || !(e.sigma > 0.f)) return Vec3{};
+        if (!light.ready) {
+            light.terms = lightTermsAlong(light.normal, dir, f.lighting, f.specular);
+            light.ready = true;
+        }
+        return shade(e, light.terms);
+    }
+
     // One split voxel over [ta, tb]. The plane { p : dot(nv, p - c) = d } lives in the voxel's
     // own units (side 1, index space of its level), nv pointing from B to F.
     SVR_HOSTDEV void splitVoxel(const SplitVoxel& v, const CutNode& n, const int* cell,
@@ -411,13 +431,7 @@ struct RayCaster {
                           n.cellSize;
         float nd = dot(nv, ray.d) * scale;                       // per mm
         float side0 = dot(nv, ray.at(ta) - centre) * scale - offset; // > 0: on the F side
-        Vec3 cf, cb; // unlit for the maximum, which draws no light
-        LightTerms light{};
-        if (f.blend == BlendMode::Composite) {
-            light = lightTermsAlong(nv * f.invSpacing, dir, f.lighting, f.specular);
-            cf = shade(ef, light);
-            cb = shade(eb, light);
-        }
+        PlaneLight light{nv * f.invSpacing};
         const float vf = float(v.front), vb = float(v.back);
         if (fabsf(nd) < 1e-12f) { // parallel to the plane: the side of the segment's middle
             float mid = dot(nv, ray.at(0.5f * (ta + tb)) - centre) * scale - offset;
@@ -427,19 +441,19 @@ struct RayCaster {
             if (band && fabsf(mid) < halfBand) {
                 const float value = vb + (vf - vb) * (0.5f + 0.5f * mid / halfBand);
                 const TfEntry& e = f.tf.lookup(value);
-                put(acc, shade(e, light), e.sigma, tb - ta, value);
+                put(acc, lit(e, dir, light), e.sigma, tb - ta, value);
                 return;
             }
             if (mid >= 0.f)
-                put(acc, cf, ef.sigma, tb - ta, vf);
+                put(acc, lit(ef, dir, light), ef.sigma, tb - ta, vf);
             else
-                put(acc, cb, eb.sigma, tb - ta, vb);
+                put(acc, lit(eb, dir, light), eb.sigma, tb - ta, vb);
             return;
         }
         bool frontFirst = nd <= 0.f;
         float tPlane = ta - side0 / nd;
-        Vec3 c1 = frontFirst ? cf : cb, c2 = frontFirst ? cb : cf;
-        float s1 = frontFirst ? ef.sigma : eb.sigma, s2 = frontFirst ? eb.sigma : ef.sigma;
+        const TfEntry& e1 = frontFirst ? ef : eb;
+        const TfEntry& e2 = frontFirst ? eb : ef;
         float v1 = frontFirst ? vf : vb, v2 = frontFirst ? vb : vf;
         if (band) {
             // The edge band: [tPlane - h, tPlane + h] along the ray, the value linear from v1 to
@@ -454,19 +468,19 @@ struct RayCaster {
                 const float wa = v1 + k * (r0 - (tPlane - h)), wb = v1 + k * (r1 - (tPlane - h));
                 const TfEntry e = clearSides ? f.tf.average(wa, wb, minf(vf, vb), maxf(vf, vb))
                                              : f.tf.lookup(0.5f * (wa + wb));
-                if (r0 > ta) put(acc, c1, s1, r0 - ta, v1);
-                put(acc, shade(e, light), e.sigma, r1 - r0, 0.5f * (wa + wb));
-                if (tb > r1) put(acc, c2, s2, tb - r1, v2);
+                if (r0 > ta) put(acc, lit(e1, dir, light), e1.sigma, r0 - ta, v1);
+                put(acc, lit(e, dir, light), e.sigma, r1 - r0, 0.5f * (wa + wb));
+                if (tb > r1) put(acc, lit(e2, dir, light), e2.sigma, tb - r1, v2);
                 return;
             }
         }
         if (!(tPlane > ta)) {
-            put(acc, c2, s2, tb - ta, v2);
+            put(acc, lit(e2, dir, light), e2.sigma, tb - ta, v2);
         } else if (!(tPlane < tb)) {
-            put(acc, c1, s1, tb - ta, v1);
+            put(acc, lit(e1, dir, light), e1.sigma, tb - ta, v1);
         } else {
-            put(acc, c1, s1, tPlane - ta, v1);
-            put(acc, c2, s2, tb - tPlane, v2);
+            put(acc, lit(e1, dir, light), e1.sigma, tPlane - ta, v1);
+            put(acc, lit(e2, dir, light), e2.sigma, tb - tPlane, v2);
         }
     }
 
