@@ -113,8 +113,8 @@ export class ClipBox {
     return this.box();
   }
 
-  // A box from a link (mm; clamped to the extent, faces kept apart), or null for none. False
-  // when `state` is neither a box nor null (the caller says the link's clip could not be read).
+  // A box from a link (mm; clamped to the extent, faces kept apart), or null for none. False,
+  // and the box unchanged, when `state` is neither (the viewer's start names it in its warning).
   setState(state) {
     if (state === null) {
       this.setPositions(null);
