@@ -13,6 +13,10 @@ namespace svr {
 using Matrix3 = std::array<std::array<double, 3>, 3>;
 using Vector3d = std::array<double, 3>;
 
+inline double length(const Vector3d& v) {
+    return std::sqrt(v[0] * v[0] + v[1] * v[1] + v[2] * v[2]);
+}
+
 inline Vector3d cross(const Vector3d& a, const Vector3d& b) {
     return {{a[1] * b[2] - a[2] * b[1], a[2] * b[0] - a[0] * b[2], a[0] * b[1] - a[1] * b[0]}};
 }

@@ -93,8 +93,8 @@ nlohmann::json infoJson(const VoxelLayout& layout, const VolumeInfo& info, const
                       {"p1", m.toReal(percentileStored(stats, voxels, 0.01))},
                       {"p50", m.toReal(percentileStored(stats, voxels, 0.50))},
                       {"p99", m.toReal(percentileStored(stats, voxels, 0.99))}};
-    if (layout.seriesFrames > 1) {
-        j["frames"] = layout.seriesFrames; // a 4-D series: the statistics are this frame's
+    if (layout.frames > 1) {
+        j["frames"] = layout.frames; // a 4-D series: the statistics are this frame's
         j["frame"] = layout.frame;
     }
     j["voxels"] = voxels;
@@ -119,9 +119,9 @@ std::string summary(const VoxelLayout& layout, const VolumeInfo& info, const Vol
     s += ", " + layout.format + (layout.encoding == Encoding::Gzip ? " gzip" : "");
     s += ", spacing " + number(info.spacing[0]) + "x" + number(info.spacing[1]) + "x" +
          number(info.spacing[2]) + " mm, " + toString(info.kind);
-    if (layout.seriesFrames > 1)
+    if (layout.frames > 1)
         s += ", frame " + std::to_string(layout.frame) + " of a series of " +
-             std::to_string(layout.seriesFrames) + " (--frame N for another)";
+             std::to_string(layout.frames) + " (--frame N for another)";
     if (info.kind == VolumeKind::Scalar) {
         s += ", range " + number(m.toReal(stats.minStored)) + ".." +
              number(m.toReal(stats.maxStored));

@@ -85,9 +85,6 @@ VoxelType niftiType(int datatype, const std::string& path) {
                               "integers, float32, float64)");
 }
 
-double length(const std::array<double, 3>& v) {
-    return std::sqrt(v[0] * v[0] + v[1] * v[1] + v[2] * v[2]);
-}
 
 // Columns of a RAS matrix become unit directions in LPS; false when a column is degenerate.
 // A single slice (a 2-D image) may leave its third column zero: it is then the right-handed

@@ -402,7 +402,7 @@ void parseGeometry(const Fields& f, NrrdHeader& h, const Parser& p) {
             const std::string& d = dirs[first + a];
             if (d == "none") p.fail("'space directions' is none for a spatial axis");
             std::array<double, 3> v = p.vector3(d, "space directions");
-            double norm = std::sqrt(v[0] * v[0] + v[1] * v[1] + v[2] * v[2]);
+            double norm = length(v);
             if (!(norm > 0) || !std::isfinite(norm))
                 p.fail("'space directions' has a zero or infinite vector");
             h.spacing[a] = norm;
@@ -411,7 +411,7 @@ void parseGeometry(const Fields& f, NrrdHeader& h, const Parser& p) {
         }
         if (spatial == 2) { // the slice's normal, right-handed
             const Vector3d n = cross(h.directions[0], h.directions[1]);
-            const double norm = std::sqrt(n[0] * n[0] + n[1] * n[1] + n[2] * n[2]);
+            const double norm = length(n);
             if (!(norm > 1e-9)) p.fail("'space directions' of the two axes are parallel");
             for (std::size_t k = 0; k < 3; ++k)
                 h.directions[2][k] = n[k] / norm;

@@ -81,9 +81,7 @@ void selectFrame(VoxelLayout& layout, std::optional<std::int64_t> frame) {
                                          std::to_string(layout.dataBytes()) + " bytes a frame)");
     start += skip;
     if (frames > 1) layout.info.name += " [frame " + std::to_string(f) + "]";
-    layout.seriesFrames = frames;
     layout.frame = f;
-    layout.frames = 1;
 }
 
 } // namespace

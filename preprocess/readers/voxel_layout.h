@@ -33,10 +33,8 @@ struct VoxelLayout {
     double fileSlope = 1.0;
     double fileIntercept = 0.0;
     // 3-D volumes the file holds one after another (a 4-D series: NIfTI dim[4..7], an NRRD's
-    // last axis); the layout addresses one of them (probeVolume's OpenOptions::frame).
+    // last axis), and the one the layout addresses (probeVolume's OpenOptions::frame).
     std::int64_t frames = 1;
-    // After probeVolume, which leaves frames at 1: how many the file holds, and which one this is.
-    std::int64_t seriesFrames = 1;
     std::int64_t frame = 0;
     // dims, spacing, origin, directions, kind, labels, name and unit; the source fills in
     // sourceType, sourceOrder, storedBits and the folded mapping.

@@ -163,8 +163,6 @@ TEST(RawReader, WideIntegersOfAWiderRangeAreScaledOverIt) {
                          *std::max_element(v.begin(), v.end()), 1e-3);
 }
 
-// The builder takes a mapped type's stored range from the source instead of a pass of its own:
-// it must be the range the voxels have.
 // Near 2^62 a double steps by 1024: the difference to the minimum must be taken before it is
 // rounded to a double, or 65536 distinct values collapse into a hundred.
 TEST(RawReader, WideIntegersFarFromZeroKeepTheirStepsWhenScaled) {
@@ -201,6 +199,8 @@ TEST(RawReader, RangesNoDoubleStepCanMapAreRefusedSayingSo) {
     }
 }
 
+// The builder takes a mapped type's stored range from the source instead of a pass of its own:
+// it must be the range the voxels have.
 TEST(RawReader, AMappedTypeKnowsTheStoredRangeItsVoxelsHave) {
     test::TempFolder dir;
     auto check = [&](const auto& v, VoxelType type, bool known) {
