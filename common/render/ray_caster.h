@@ -25,9 +25,9 @@
 // Empty space inside a brick: with an occupancy table (macro_cells.h) a leaf is first walked in
 // macro cells of kMacroCell voxels, and only the stretches through occupied cells are drawn,
 // consecutive ones as one stretch. Linear keeps the leaf's own sample grid, so a stretch takes
-// exactly the samples that fall in it; the picture is the one without the table up to the float
-// rounding of where a resumed voxel walk puts its faces (docs/ARCHITECTURE.md, "Empty space on
-// the CPU"). Host only: the CUDA backend passes no table.
+// exactly the samples that fall in it; a resumed voxel walk meets every face where the whole
+// walk does (VoxelDda::nextFace), so the picture is the one without the table (docs/
+// ARCHITECTURE.md, "Empty space on the CPU"). Host only: the CUDA backend passes no table.
 //
 // Output: rgba8 gets the colour composited over the background with straight alpha; rgbaF
 // (optional) gets the premultiplied accumulation before the background, for evaluation.
@@ -96,15 +96,14 @@ struct VoxelDda {
     int lo[3], hi[3]; // cell range of the leaf box in the data grid, hi exclusive
     float t, tEnd;
     float tMax[3];    // t of the next face crossing per axis (kInfinity on zero axes)
-    float tDelta[3];  // t across one voxel per axis
-    Vec3 origin;      // data grid origin, level-0 index space
-    float size;       // data voxel side, level-0 voxels
+    // Face i of axis a is crossed at faceT0[a] + i * faceDt[a] (nextFace).
+    float faceT0[3], faceDt[3];
     bool done;
 
     SVR_HOSTDEV void init(const IndexRay& ray, const CutNode& n, int edge, float t0, float t1,
                           int scale = 1) {
-        origin = n.gridOrigin;
-        size = n.cellSize * float(scale);
+        const Vec3 origin = n.gridOrigin;    // data grid origin, level-0 index space
+        const float size = n.cellSize * float(scale); // data voxel side, level-0 voxels
         t = t0;
         tEnd = t1;
         done = false;
@@ -119,24 +118,28 @@ struct VoxelDda {
             int c = floorToInt((pa - origin[a]) * inv);
             cell[a] = c < lo[a] ? lo[a] : (c >= hi[a] ? hi[a] - 1 : c);
             step[a] = ray.zeroAxis(a) ? 0 : ((ray.signMask >> a) & 1 ? -1 : 1);
-            if (step[a] == 0) {
-                tMax[a] = kInfinity;
-                tDelta[a] = kInfinity;
-            } else {
-                float face = origin[a] + float(cell[a] + (step[a] > 0 ? 1 : 0)) * size;
-                tMax[a] = crossing(ray, a, face);
-                tDelta[a] = fabsf(size * ray.invD[a]);
-            }
+            faceT0[a] = (origin[a] - ray.o[a]) * ray.invD[a];
+            faceDt[a] = size * ray.invD[a];
+            tMax[a] = step[a] == 0 ? kInfinity : nextFace(a);
         }
         if (lo[0] >= hi[0] || lo[1] >= hi[1] || lo[2] >= hi[2]) done = true;
+    }
+
+    // Where the ray leaves the current cell through its face on axis `a`. Every face is
+    // computed from its index, never summed from the previous one, so a walk started part-way
+    // along the ray (after skipped macro cells) meets each face at the very t of the walk from
+    // the leaf's entry; and a walk in cells of 2 voxels meets its faces where the voxel walk
+    // does (faceDt doubles, and a power of two scales a product exactly).
+    SVR_HOSTDEV float nextFace(int a) const {
+        return faceT0[a] + float(cell[a] + (step[a] > 0 ? 1 : 0)) * faceDt[a];
     }
 
     // Next voxel with a non-empty segment; false when the leaf is finished. Arrays are indexed
     // with constants only (branches pick the axis), so on the GPU the walk stays in registers.
     SVR_HOSTDEV bool next(const IndexRay&, int* outCell, float& ta, float& tb) {
         while (!done) {
-            // The nearest face crossing; tMax advances by tDelta (the leaf's own end stays the
-            // exact box crossing, so leaves still meet without gaps or overlaps).
+            // The nearest face crossing (the leaf's own end stays the exact box crossing, so
+            // leaves still meet without gaps or overlaps).
             int axis = tMax[0] < tMax[1] ? (tMax[0] < tMax[2] ? 0 : 2) : (tMax[1] < tMax[2] ? 1 : 2);
             float tn = axis == 0 ? tMax[0] : (axis == 1 ? tMax[1] : tMax[2]);
             if (!(tn < tEnd)) {
@@ -151,15 +154,15 @@ struct VoxelDda {
             t = tb;
             if (axis == 0) {
                 cell[0] += step[0];
-                tMax[0] += tDelta[0];
+                tMax[0] = nextFace(0);
                 done = cell[0] < lo[0] || cell[0] >= hi[0];
             } else if (axis == 1) {
                 cell[1] += step[1];
-                tMax[1] += tDelta[1];
+                tMax[1] = nextFace(1);
                 done = cell[1] < lo[1] || cell[1] >= hi[1];
             } else if (axis == 2) {
                 cell[2] += step[2];
-                tMax[2] += tDelta[2];
+                tMax[2] = nextFace(2);
                 done = cell[2] < lo[2] || cell[2] >= hi[2];
             } else {
                 done = true;

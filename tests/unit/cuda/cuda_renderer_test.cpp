@@ -13,6 +13,7 @@
 #include "builder/octree_builder.h"
 #include "cuda/cuda_renderer.h"
 #include "cuda/device_check.h"
+#include "image/image.h"
 #include "phantoms/phantom.h"
 #include "readers/open_volume.h"
 #include "render/renderer.h"
@@ -64,17 +65,40 @@ std::vector<Dataset>& datasets() {
 struct Agreement {
     std::int64_t pixels = 0, within2 = 0;
     int worst = 0;
+    std::string where; // the worst pixel: its view, position and both colours
 };
 
-void compare(const RenderImage& a, const RenderImage& b, Agreement& out) {
+void compare(const RenderImage& a, const RenderImage& b, Agreement& out, const std::string& view = {}) {
     ASSERT_EQ(a.rgba.size(), b.rgba.size());
     for (std::size_t p = 0; p < a.rgba.size(); p += 4) {
         int d = 0;
         for (int c = 0; c < 4; ++c) d = std::max(d, std::abs(int(a.rgba[p + c]) - int(b.rgba[p + c])));
         out.within2 += d <= 2;
+        if (d > out.worst) {
+            auto rgba = [&](const RenderImage& i) {
+                return std::to_string(i.rgba[p]) + "," + std::to_string(i.rgba[p + 1]) + "," +
+                       std::to_string(i.rgba[p + 2]) + "," + std::to_string(i.rgba[p + 3]);
+            };
+            const std::size_t pixel = p / 4;
+            out.where = view + " pixel (" + std::to_string(pixel % std::size_t(a.width)) + ", " +
+                        std::to_string(pixel / std::size_t(a.width)) + "): cpu " + rgba(a) + ", cuda " + rgba(b);
+        }
         out.worst = std::max(out.worst, d);
         ++out.pixels;
     }
+}
+
+// With SVR_AGREEMENT_IMAGES=DIR, both pictures of every view with a pixel beyond 2/255 are
+// written there as PNG, to find out where and why the backends differ.
+void keepDisagreement(const RenderImage& cpu, const RenderImage& gpu, const std::string& name) {
+    const char* dir = std::getenv("SVR_AGREEMENT_IMAGES");
+    if (!dir) return;
+    Agreement a;
+    compare(cpu, gpu, a);
+    if (a.worst <= 2) return;
+    fs::create_directories(dir);
+    writePng((fs::path(dir) / (name + "-cpu.png")).string(), cpu.rgba.data(), cpu.width, cpu.height);
+    writePng((fs::path(dir) / (name + "-cuda.png")).string(), gpu.rgba.data(), gpu.width, gpu.height);
 }
 
 bool haveGpu() { return cuda::deviceCount() > 0; }
@@ -99,13 +123,17 @@ TEST(CudaRenderer, AgreesWithTheCpuBackend) {
                     RenderResult a = cpu->render(*ds.store, view);
                     RenderResult b = gpu->render(*ds.store, view);
                     ASSERT_TRUE(b.stats.final) << ds.name;
-                    compare(a.image, b.image, agreement);
+                    const std::string name = ds.name + "-" + toString(method) + "-tau" +
+                                             std::to_string(int(tau)) + "-az" + std::to_string(int(azimuth));
+                    compare(a.image, b.image, agreement, name);
+                    keepDisagreement(a.image, b.image, name);
                 }
                 double fraction = double(agreement.within2) / double(agreement.pixels);
                 std::printf("%-8s %-8s %4.0f %10lld %11.4f%% %6d\n", ds.name.c_str(), toString(method), tau,
                             (long long)agreement.pixels, 100.0 * fraction, agreement.worst);
                 EXPECT_GE(fraction, 0.999) << ds.name << " " << toString(method) << " tau " << tau;
-                EXPECT_LE(agreement.worst, 2) << ds.name << " " << toString(method) << " tau " << tau;
+                EXPECT_LE(agreement.worst, 2) << ds.name << " " << toString(method) << " tau " << tau
+                                              << ", worst at " << agreement.where;
             }
         }
     }

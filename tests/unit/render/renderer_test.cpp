@@ -70,11 +70,10 @@ TEST(Renderer, TransferFunctionChangeDoesNotTouchTheDatabase) {
     EXPECT_EQ(p.brickCalls(), calls);
 }
 
-// Skipping changes float rounding only: a walk that resumes after skipped cells computes its
-// next voxel faces afresh, where the unskipped walk has summed them up voxel by voxel (a drift
-// of up to ~1e-3 mm hundreds of mm from the eye). 1e-3 is a quarter of one 8-bit step; a cell
-// wrongly skipped costs a whole voxel's colour, tenths here.
-constexpr float kSkipTolerance = 1e-3f;
+// Skipping changes nothing, to the bit: a voxel walk that resumes after skipped cells meets
+// every face at the t the unskipped walk does (VoxelDda::nextFace). Within a tolerance it would
+// not do: where a ray runs nearly along a split voxel's plane, a drift of 1e-4 in t moves the
+// edge band's value across a transfer-function entry and the pixel by several 1/255.
 
 TEST(Renderer, EmptySpaceSkippingChangesNothing) {
     MemoryProvider p(sphere(48)); // its corner bricks hold only the transparent value
@@ -89,7 +88,7 @@ TEST(Renderer, EmptySpaceSkippingChangesNothing) {
         RenderResult a = r.render(p, v, skip), b = r.render(p, v, noSkip);
         EXPECT_LT(a.stats.cutNodes, b.stats.cutNodes);
         for (std::size_t i = 0; i < a.image.rgbaF.size(); ++i)
-            ASSERT_NEAR(a.image.rgbaF[i], b.image.rgbaF[i], kSkipTolerance) << toString(m);
+            ASSERT_EQ(a.image.rgbaF[i], b.image.rgbaF[i]) << toString(m) << " value " << i;
     }
 }
 
@@ -153,7 +152,7 @@ TEST(Renderer, EmptyCellsAndPixelsChangeNothing) {
                     RenderResult a = r.render(p, v, skip), b = r.render(p, v, noSkip);
                     float alpha = 0.f;
                     for (std::size_t i = 0; i < a.image.rgbaF.size(); ++i) {
-                        ASSERT_NEAR(a.image.rgbaF[i], b.image.rgbaF[i], kSkipTolerance)
+                        ASSERT_EQ(a.image.rgbaF[i], b.image.rgbaF[i])
                             << toString(m) << " tau " << tau << " pixel " << i / 4;
                         alpha += a.image.rgbaF[i] * (i % 4 == 3 ? 1.f : 0.f);
                     }
@@ -189,7 +188,7 @@ TEST(Renderer, SkippingFollowsOpacityChangesInOneContext) {
             ASSERT_EQ(a.image.rgbaF.size(), b.image.rgbaF.size());
             float alpha = 0.f;
             for (std::size_t i = 0; i < a.image.rgbaF.size(); ++i) {
-                ASSERT_NEAR(a.image.rgbaF[i], b.image.rgbaF[i], kSkipTolerance)
+                ASSERT_EQ(a.image.rgbaF[i], b.image.rgbaF[i])
                     << toString(m) << " transfer function " << t << " pixel " << i / 4;
                 alpha += i % 4 == 3 ? a.image.rgbaF[i] : 0.f;
             }

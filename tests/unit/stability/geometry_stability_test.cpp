@@ -146,10 +146,11 @@ TEST(Stability, LightingAtLevelZeroDoesNotDependOnTheBrickEdge) {
     v.transferFunction.opacities = {OpacityPoint{0, 0.f}, OpacityPoint{110, 0.f}, OpacityPoint{130, 0.9f},
                                     OpacityPoint{255, 0.9f}};
     v.transferFunction.colors = {ColorPoint{0, 1, 1, 1}, ColorPoint{255, 1, 1, 1}};
-    auto rendererOwner = makeTestRenderer();
+    // A renderer per brick size: the CUDA backend's pool slots are made for one.
+    auto smallRenderer = makeTestRenderer(), largeRenderer = makeTestRenderer();
     for (Method m : {Method::Split, Method::Nearest}) {
-        const RenderResult a = renderF(*rendererOwner, *small->store, v, m, 0.f);
-        const RenderResult b = renderF(*rendererOwner, *large->store, v, m, 0.f);
+        const RenderResult a = renderF(*smallRenderer, *small->store, v, m, 0.f);
+        const RenderResult b = renderF(*largeRenderer, *large->store, v, m, 0.f);
         ASSERT_TRUE(sane(a) && sane(b));
         ASSERT_GT(coverage(a), 200) << toString(m) << ": the view must see the ball";
         float worst = 0.f;
