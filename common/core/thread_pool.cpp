@@ -2,12 +2,17 @@
 
 #include <algorithm>
 
+#include <pthread.h>
+
 namespace svr {
 
 ThreadPool::ThreadPool(unsigned threads) {
     if (threads == 0) threads = std::max(1u, std::thread::hardware_concurrency());
     for (unsigned i = 1; i < threads; ++i)
-        mWorkers.emplace_back([this] { workerLoop(); });
+        mWorkers.emplace_back([this] {
+            pthread_setname_np(pthread_self(), "svr-pool"); // for top -H and /proc/PID/task
+            workerLoop();
+        });
 }
 
 ThreadPool::~ThreadPool() {

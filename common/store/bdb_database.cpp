@@ -88,6 +88,16 @@ int BdbDatabase::close() {
     return first;
 }
 
+int BdbDatabase::trickle(int percent, int& written) {
+    written = 0;
+    if (!mEnv) return EINVAL;
+    try {
+        return mEnv->memp_trickle(percent, &written);
+    } catch (const DbException& e) {
+        return e.get_errno() != 0 ? e.get_errno() : EINVAL;
+    }
+}
+
 int BdbDatabase::get(const DbKey& key, Bytes& buffer, std::size_t& size) {
     if (!mDb) return EINVAL;
     try {

@@ -44,6 +44,11 @@ public:
     // Flushes and closes; returns the first error. The destructor closes too.
     int close();
 
+    // Writes dirty cache pages out (computing their checksums) until `percent` of the cache is
+    // clean, so that a thread doing this beside a writer leaves the writer's puts the copying
+    // only. Returns a DB code; `written` is the pages it wrote. Safe beside put().
+    int trickle(int percent, int& written);
+
     // Walks every record in key order (from the first key >= `from` when given); `visit`
     // returns false to stop. Returns a DB code. Several walks may run at once in read-only mode.
     template <typename Visit>

@@ -34,6 +34,10 @@ struct WriterOptions {
     // reads every page through its checksum and compares every record with what was written,
     // so this is off by default: it cost 0.9 s of a 7 s build of a 100 MB volume.
     bool structureCheck = false;
+    // A thread that writes Berkeley DB's dirty pages out beside the puts (DatasetWriter), so
+    // that puts from many threads do not wait on each other's page writes.
+    bool trickle = true;
+    unsigned verifyThreads = 2; // cursors reading the file back at commit, each over a key range
 };
 
 class DatasetWriter {
@@ -57,6 +61,8 @@ public:
 
     std::uint64_t bytesWritten() const; // compressed payload bytes so far
     std::uint64_t bricksWritten() const;
+    // Seconds the puts so far spent storing in Berkeley DB, which they do one at a time.
+    double storeSeconds() const;
     const std::string& temporaryDir() const; // where the dataset is being built
 
 private:

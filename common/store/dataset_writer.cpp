@@ -1,7 +1,10 @@
 // DatasetWriter: builds bricks.db in `<dir>.tmp-<pid>`, verifies it, fsyncs it and installs it.
 #include <algorithm>
 #include <atomic>
+#include <chrono>
+#include <condition_variable>
 #include <mutex>
+#include <thread>
 #include <cstring>
 #include <future>
 #include <optional>
@@ -10,6 +13,7 @@
 
 #include <db.h>
 #include <fcntl.h>
+#include <pthread.h>
 #include <unistd.h>
 
 #include "core/hash.h"
@@ -70,10 +74,22 @@ struct DatasetWriter::Impl {
     std::set<int> edges;
     LevelCounts counts[kMethodCount][kMaxLevels];
     std::atomic<std::uint64_t> bytes{0}, bricks{0};
+    double storing = 0.0; // seconds puts held the lock
     bool done = false; // committed, or commit failed
     int writeBack = -1;            // read-only descriptor of bricks.db (startWriteBack)
     std::uint64_t writeBackAt = 0; // bytes put when write-back was last started
     static constexpr std::uint64_t kWriteBackBytes = 16ull << 20;
+    // The trickle thread (startTrickle): writes dirty pages out beside the puts.
+    std::thread trickler;
+    std::mutex trickleMutex;
+    std::condition_variable trickleWake;
+    bool trickleStop = false;
+    bool trickleAsked = false;    // puts have dirtied another kTrickleBytes
+    std::uint64_t trickleAt = 0;  // bytes put when the trickle thread was last asked
+    static constexpr int kCleanPercent = 50;
+    static constexpr std::uint64_t kTrickleBytes = 1ull << 20;
+
+    ~Impl() { stopTrickle(); } // before the database it writes from goes
 
     [[noreturn]] void fail(const std::string& message) const { throw Error(name + ": " + message); }
 
@@ -108,6 +124,50 @@ struct DatasetWriter::Impl {
         }
         // Our own descriptor of the file, only to start its write-back early (below).
         writeBack = ::open((tmp / kDatabaseFile).c_str(), O_RDONLY | O_CLOEXEC);
+        if (options.trickle) startTrickle();
+    }
+
+    // A put that finds the cache full of dirty pages writes one out first, checksum and all,
+    // while holding the writer's lock; with many threads encoding, those puts were the build's
+    // serial part. This thread keeps half the cache clean instead, woken by the puts after each
+    // kTrickleBytes (askTrickle). A failed write stops it: the puts' own writes and the close
+    // then report the error.
+    void startTrickle() {
+        trickler = std::thread([this] {
+            pthread_setname_np(pthread_self(), "svr-trickle");
+            std::unique_lock<std::mutex> lock(trickleMutex);
+            for (;;) {
+                trickleWake.wait(lock, [this] { return trickleStop || trickleAsked; });
+                if (trickleStop) return;
+                trickleAsked = false;
+                lock.unlock();
+                int written = 0;
+                const int rc = db->trickle(kCleanPercent, written);
+                lock.lock();
+                if (rc != 0) return;
+            }
+        });
+    }
+
+    // Called by put() with the writer's lock held.
+    void askTrickle() {
+        if (!trickler.joinable() || bytes - trickleAt < kTrickleBytes) return;
+        trickleAt = bytes;
+        {
+            std::lock_guard<std::mutex> lock(trickleMutex);
+            trickleAsked = true;
+        }
+        trickleWake.notify_one();
+    }
+
+    void stopTrickle() noexcept {
+        if (!trickler.joinable()) return;
+        {
+            std::lock_guard<std::mutex> lock(trickleMutex);
+            trickleStop = true;
+        }
+        trickleWake.notify_all();
+        trickler.join();
     }
 
     // Starts the kernel writing the pages Berkeley DB has written so far (asynchronously):
@@ -132,32 +192,50 @@ struct DatasetWriter::Impl {
         ++counts[int(key.method)][key.level].bricks;
     }
 
-    void put(const Brick& brick) {
-        EncodedBrick e;
+    // What put() stores: the brick encoded, its key, edge and the hash of its record's bytes.
+    struct EncodedRecord {
+        BrickKey key;
+        int edge = 0;
+        EncodedBrick encoded;
+        std::uint64_t hash = 0;
+    };
+
+    // Outside the lock: threads encode and compress in parallel.
+    EncodedRecord encode(const Brick& brick) const {
+        EncodedRecord r;
         try {
-            e = encodeBrick(brick); // outside the lock: threads compress in parallel
+            r.encoded = encodeBrick(brick);
         } catch (const Error& err) {
             fail(err.what());
         }
-        const std::uint64_t packed = brick.key.pack();
-        const RecordPrint print = printOf(e.record.data(), e.record.size());
+        r.key = brick.key;
+        r.edge = brick.edge;
+        r.hash = hashBytes(r.encoded.record.data(), r.encoded.record.size());
+        return r;
+    }
+
+    void put(const EncodedRecord& r) {
+        const Bytes& record = r.encoded.record;
         std::lock_guard<std::mutex> lock(mutex);
+        const auto start = std::chrono::steady_clock::now();
         if (done || !db) fail("putBrick after commit");
-        int rc = db->put(brickDbKey(brick.key), e.record.data(), e.record.size());
-        if (rc == DB_KEYEXIST) fail("brick " + brickName(brick.key) + " written twice");
-        if (rc != 0) fail("cannot write brick " + brickName(brick.key) + ": " + db->describe(rc));
-        nodes.push_back({packed, e.node, print, true});
-        edges.insert(brick.edge);
-        LevelCounts& c = counts[int(brick.key.method)][brick.key.level];
+        int rc = db->put(brickDbKey(r.key), record.data(), record.size());
+        if (rc == DB_KEYEXIST) fail("brick " + brickName(r.key) + " written twice");
+        if (rc != 0) fail("cannot write brick " + brickName(r.key) + ": " + db->describe(rc));
+        nodes.push_back({r.key.pack(), r.encoded.node, RecordPrint{record.size(), r.hash}, true});
+        edges.insert(r.edge);
+        LevelCounts& c = counts[int(r.key.method)][r.key.level];
         ++c.bricks;
-        c.uniform += e.node.uniform() ? 1 : 0;
-        c.bytes += e.record.size();
-        bytes += e.record.size();
+        c.uniform += r.encoded.node.uniform() ? 1 : 0;
+        c.bytes += record.size();
+        bytes += record.size();
         if (bytes - writeBackAt >= kWriteBackBytes) {
             writeBackAt = bytes;
             startWriteBack();
         }
+        askTrickle();
         ++bricks;
+        storing += std::chrono::duration<double>(std::chrono::steady_clock::now() - start).count();
     }
 
     // Node index arrays of every stored (method, level), and the level summaries.
@@ -202,8 +280,8 @@ struct DatasetWriter::Impl {
         int rc = 0;
     };
 
-    // Reads the whole file back (Berkeley DB checks every page's checksum) with two cursors in
-    // parallel, each over half of the keys: every brick record must be byte for byte the record
+    // Reads the whole file back (Berkeley DB checks every page's checksum) with
+    // WriterOptions::verifyThreads cursors in parallel, each over a share of the keys: every brick record must be byte for byte the record
     // written (its length and a hash of all its bytes, taken at put), the node index and
     // metadata must decode to what was written, and nothing may be missing or extra. Decoding
     // every brick again proved nothing more than the byte comparison (the encoder's output is
@@ -224,12 +302,14 @@ struct DatasetWriter::Impl {
             written.emplace(w.key, w.print);
             keys.push_back(w.key);
         }
-        // The split point: the median brick key (brick keys sort before the other records).
-        std::optional<DbKey> middle;
-        if (keys.size() >= 2) {
-            std::nth_element(keys.begin(), keys.begin() + std::ptrdiff_t(keys.size() / 2), keys.end());
-            middle = brickDbKey(BrickKey::unpack(keys[keys.size() / 2]));
-        }
+        // The walks' bounds: brick keys at equal steps (brick keys sort before the other
+        // records, which the last walk reads). At least 64 records a walk.
+        const std::size_t walks = std::max<std::size_t>(
+            1, std::min<std::size_t>(std::max(1u, options.verifyThreads), keys.size() / 64 + 1));
+        std::sort(keys.begin(), keys.end());
+        std::vector<DbKey> bounds;
+        for (std::size_t i = 1; i < walks; ++i)
+            bounds.push_back(brickDbKey(BrickKey::unpack(keys[i * keys.size() / walks])));
         auto walk = [&](const DbKey* from, const DbKey* until) {
             WalkResult r;
             r.rc = check.forEach([&](const std::uint8_t* k, std::size_t ks, const std::uint8_t* v,
@@ -271,22 +351,28 @@ struct DatasetWriter::Impl {
             }, from);
             return r;
         };
-        const DbKey* split = middle ? &*middle : nullptr;
-        auto upper = std::async(std::launch::async, [&] { return split ? walk(split, nullptr) : WalkResult{}; });
-        const WalkResult low = walk(nullptr, split);
-        const WalkResult high = upper.get();
-        for (const WalkResult* r : {&low, &high}) {
-            if (!r->problem.empty()) fail("verification failed: " + r->problem);
-            if (r->rc != 0) fail("verification read failed: " + check.describe(r->rc));
+        auto walkPart = [&](std::size_t i) {
+            return walk(i == 0 ? nullptr : &bounds[i - 1], i + 1 < walks ? &bounds[i] : nullptr);
+        };
+        std::vector<std::future<WalkResult>> others;
+        for (std::size_t i = 1; i < walks; ++i) others.push_back(std::async(std::launch::async, walkPart, i));
+        std::vector<WalkResult> results{walkPart(0)};
+        for (auto& other : others) results.push_back(other.get());
+        std::size_t bricksSeen = 0, nodeRecords = 0;
+        bool metaSeen = false;
+        for (const WalkResult& r : results) {
+            if (!r.problem.empty()) fail("verification failed: " + r.problem);
+            if (r.rc != 0) fail("verification read failed: " + check.describe(r.rc));
+            bricksSeen += r.bricks;
+            nodeRecords += r.nodeRecords;
+            metaSeen = metaSeen || r.metaSeen;
         }
         std::size_t wantNodes = 0;
         for (int mth = 0; mth < kMethodCount; ++mth)
             for (int l = 0; l < g.levelCount; ++l) wantNodes += hasNodeIndex(Method(mth), l) ? 1 : 0;
         // Brick keys are unique in the file and each seen one was written: equal counts mean
         // every brick written is there.
-        const std::size_t bricksSeen = low.bricks + high.bricks;
-        if (!(low.metaSeen || high.metaSeen) || bricksSeen != written.size() ||
-            low.nodeRecords + high.nodeRecords != wantNodes)
+        if (!metaSeen || bricksSeen != written.size() || nodeRecords != wantNodes)
             fail("verification found " + std::to_string(bricksSeen) + " bricks of " +
                  std::to_string(written.size()) + " written");
     }
@@ -317,6 +403,7 @@ struct DatasetWriter::Impl {
         Bytes meta = encodeMetadataRecord(m);
         int rc = db->put(metadataDbKey(), meta.data(), meta.size());
         if (rc != 0) fail("cannot write the metadata: " + db->describe(rc));
+        stopTrickle();
         rc = db->close();
         db.reset();
         closeWriteBack();
@@ -337,6 +424,7 @@ struct DatasetWriter::Impl {
     }
 
     void abandon() noexcept {
+        stopTrickle();
         try {
             if (db) db->close();
         } catch (...) {
@@ -373,7 +461,7 @@ DatasetWriter::~DatasetWriter() {
     if (!mImpl->tmp.empty() && fs::exists(mImpl->tmp, ec)) mImpl->abandon();
 }
 
-void DatasetWriter::putBrick(const Brick& brick) { mImpl->put(brick); }
+void DatasetWriter::putBrick(const Brick& brick) { mImpl->put(mImpl->encode(brick)); }
 void DatasetWriter::putNode(const BrickKey& key, const NodeInfo& node) { mImpl->putNode(key, node); }
 
 void DatasetWriter::commit(DatasetMetadata metadata) {
@@ -387,6 +475,10 @@ void DatasetWriter::commit(DatasetMetadata metadata) {
 
 std::uint64_t DatasetWriter::bytesWritten() const { return mImpl->bytes; }
 std::uint64_t DatasetWriter::bricksWritten() const { return mImpl->bricks; }
+double DatasetWriter::storeSeconds() const {
+    std::lock_guard<std::mutex> lock(mImpl->mutex);
+    return mImpl->storing;
+}
 const std::string& DatasetWriter::temporaryDir() const { return mImpl->tmpName; }
 
 } // namespace svr

@@ -7,6 +7,7 @@
 #include <memory>
 #include <optional>
 
+#include "core/error.h"
 #include "volume/volume_info.h"
 
 namespace svr {
@@ -23,6 +24,15 @@ public:
     virtual void readSlices(std::int64_t z0, std::int64_t count, std::uint16_t* out) = 0;
 
     virtual void rewind() = 0;
+
+    // True for a source that makes its slices rather than reading them (a phantom): then
+    // sliceAt() gives any slice of the volume, from any number of threads at once, and a
+    // consumer may make a slab's slices in parallel instead of calling readSlices.
+    virtual bool slicesAtAnyTime() const { return false; }
+    // Stored values of slice z, as readSlices gives them; only where slicesAtAnyTime().
+    virtual void sliceAt(std::int64_t, std::uint16_t*) const {
+        throw Error("this volume source reads its slices in order only (readSlices)");
+    }
 
     // Bytes the source occupies in its original form (for MB/s and ratios).
     virtual std::uint64_t sourceBytes() const = 0;

@@ -10,6 +10,8 @@
 #include <mutex>
 #include <thread>
 
+#include <pthread.h>
+
 namespace svr {
 
 // Jobs start in the order posted. When `maxPending` are queued, post() runs the oldest on the
@@ -20,7 +22,12 @@ namespace svr {
 // throws from post(). The destructor drops what is queued and joins.
 class JobThread {
 public:
-    explicit JobThread(std::size_t maxPending) : mMaxPending(maxPending), mThread([this] { run(); }) {}
+    // `name` (at most 15 characters) is what top -H and /proc/PID/task/*/comm show.
+    JobThread(std::size_t maxPending, const char* name)
+        : mMaxPending(maxPending), mThread([this, name] {
+              pthread_setname_np(pthread_self(), name);
+              run();
+          }) {}
     ~JobThread() {
         {
             std::lock_guard<std::mutex> lock(mMutex);

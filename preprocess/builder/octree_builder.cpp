@@ -1,14 +1,17 @@
 #include "builder/octree_builder.h"
 
+#include <pthread.h>
 #include <sys/resource.h>
 
 #include <algorithm>
+#include <atomic>
 #include <chrono>
 #include <cmath>
 #include <filesystem>
 #include <future>
 #include <map>
 #include <memory>
+#include <thread>
 #include <vector>
 
 #include "builder/downsample.h"
@@ -81,6 +84,21 @@ public:
     const T* at(std::int64_t z) const { return this->item(z).data(); }
 };
 
+// Seconds since `start`, for BuildTimings.
+double secondsSince(std::chrono::steady_clock::time_point start) {
+    return std::chrono::duration<double>(std::chrono::steady_clock::now() - start).count();
+}
+
+// A sum of seconds that several threads add to.
+class SecondsSum {
+public:
+    void add(double seconds) { mNanos += std::int64_t(seconds * 1e9); }
+    double seconds() const { return double(mNanos.load()) * 1e-9; }
+
+private:
+    std::atomic<std::int64_t> mNanos{0};
+};
+
 std::int64_t clampIndex(std::int64_t v, std::int64_t size) {
     return v < 0 ? 0 : (v >= size ? size - 1 : v);
 }
@@ -151,7 +169,7 @@ public:
              DatasetWriter& writer, ThreadPool& pool)
         : mInfo(info), mGeometry(geometry), mFit(fit), mWriter(writer), mPool(pool),
           mStages(std::size_t(geometry.levelCount)), mStats(std::size_t(geometry.levelCount)),
-          mRows(kPendingRows) {
+          mPipelineThread(std::this_thread::get_id()), mRows(kPendingRows, "svr-rows") {
         for (int level = 0; level < geometry.levelCount; ++level) mStages[std::size_t(level)].level = level;
     }
 
@@ -165,6 +183,14 @@ public:
     }
 
     const std::vector<LevelStats>& stats() const { return mStats; }
+
+    // The pipeline's and the row jobs' parts of `t` (the reader's are buildDataset's).
+    void timings(BuildTimings& t) const {
+        t.childSlices = mChildSlices;
+        t.rowsOnPipeline = mRowsOnPipeline.seconds();
+        t.rowsOnWriter = mRowsOnWriter.seconds();
+        t.stores = mWriter.storeSeconds();
+    }
 
 private:
     struct Stage {
@@ -257,8 +283,15 @@ private:
         return makeRangesOf(level, slice);
     }
 
-    // Slice k of level+1 from level's slices 2k-2 .. 2k+3 (clamped).
+    // Slice k of level+1 from level's slices 2k-2 .. 2k+3 (clamped), then what it completes.
     void produceChildSlice(int level, std::int64_t k) {
+        const auto start = std::chrono::steady_clock::now();
+        makeChildSlice(level, k);
+        mChildSlices += secondsSince(start);
+        process(level + 1);
+    }
+
+    void makeChildSlice(int level, std::int64_t k) {
         Stage& s = mStages[std::size_t(level)];
         const std::int64_t w = dim(level, 0), h = dim(level, 1), d = dim(level, 2);
         const std::int64_t w2 = dim(level + 1, 0), h2 = dim(level + 1, 1);
@@ -378,7 +411,6 @@ private:
         child.linear.put(k, linear);
         child.ranges.put(k, makeRanges(level + 1, split->data()));
         child.received = k + 1;
-        process(level + 1);
     }
 
     // Writes brick row `bz` of `level`: Split and Nearest (linear=false) or Linear (apron 1).
@@ -404,15 +436,25 @@ private:
             }
         }
         mRows.post([this, level, bz, methods, nodesOnly, rows = std::move(rows)] {
+            const auto start = std::chrono::steady_clock::now();
             const std::int64_t bx = mGeometry.bricks[std::size_t(level)][0];
             const std::int64_t by = mGeometry.bricks[std::size_t(level)][1];
-            for (Method method : methods)
-                for (std::int64_t index = 0; index < bx * by; ++index) {
-                    BrickKey key{method, std::uint8_t(level), std::uint32_t(index % bx),
-                                 std::uint32_t(index / bx), std::uint32_t(bz)};
-                    if (nodesOnly) mWriter.putNode(key, linearLevelZeroNode(rows, key));
-                    else mWriter.putBrick(extractBrick(rows, key));
-                }
+            const std::int64_t perMethod = bx * by, count = perMethod * std::int64_t(methods.size());
+            auto keyOf = [&](std::int64_t i) {
+                const std::int64_t index = i % perMethod;
+                return BrickKey{methods[std::size_t(i / perMethod)], std::uint8_t(level),
+                                std::uint32_t(index % bx), std::uint32_t(index / bx), std::uint32_t(bz)};
+            };
+            // The bricks are cut, encoded and stored on the pool, beside the fit of the next
+            // slices, so that one thread's cutting and compressing does not bound the build on
+            // many cores; the stores themselves take turns (DatasetWriter).
+            mPool.parallelFor(count, [&](std::int64_t i) {
+                const BrickKey key = keyOf(i);
+                if (nodesOnly) mWriter.putNode(key, linearLevelZeroNode(rows, key));
+                else mWriter.putBrick(extractBrick(rows, key));
+            }, 1);
+            (std::this_thread::get_id() == mPipelineThread ? mRowsOnPipeline : mRowsOnWriter)
+                .add(secondsSince(start));
         });
     }
 
@@ -496,8 +538,33 @@ private:
     ThreadPool& mPool;
     std::vector<Stage> mStages;
     std::vector<LevelStats> mStats;
+    const std::thread::id mPipelineThread;
+    double mChildSlices = 0.0; // the pipeline thread's only
+    SecondsSum mRowsOnPipeline, mRowsOnWriter;
     JobThread mRows; // last: destroyed (joined) first, while the rest is still alive
 };
+
+// Adds the values of `v` to `histogram` (`bins` entries; larger values count in the last). With
+// 256 bins the counts go to four interleaved tables first: a run of equal values (air, a
+// uniform region) then makes four chains of increments instead of one, each waiting on the last.
+void countValues(const std::uint16_t* v, std::int64_t n, std::uint64_t* histogram, std::size_t bins) {
+    const std::size_t last = bins - 1;
+    if (bins != 256) {
+        for (std::int64_t i = 0; i < n; ++i) ++histogram[std::min<std::size_t>(v[i], last)];
+        return;
+    }
+    std::uint32_t part[4][256] = {};
+    std::int64_t i = 0;
+    for (; i + 4 <= n; i += 4) {
+        ++part[0][std::min<std::size_t>(v[i], last)];
+        ++part[1][std::min<std::size_t>(v[i + 1], last)];
+        ++part[2][std::min<std::size_t>(v[i + 2], last)];
+        ++part[3][std::min<std::size_t>(v[i + 3], last)];
+    }
+    for (; i < n; ++i) ++part[0][std::min<std::size_t>(v[i], last)];
+    for (std::size_t b = 0; b < 256; ++b)
+        histogram[b] += std::uint64_t(part[0][b]) + part[1][b] + part[2][b] + part[3][b];
+}
 
 std::uint64_t peakResidentBytes() {
     struct rusage usage {};
@@ -575,7 +642,9 @@ BuildReport buildDataset(VolumeSource& source, const std::string& outputDir, con
     }
 
     ThreadPool pool(options.threads);
-    DatasetWriter writer(outputDir, options.overwrite);
+    WriterOptions writerOptions;
+    writerOptions.verifyThreads = pool.size();
+    DatasetWriter writer(outputDir, options.overwrite, writerOptions);
     Pipeline pipeline(info, geometry, fit, writer, pool);
 
     // Stream the source in slabs; the next slab is read while the current one is processed.
@@ -591,26 +660,41 @@ BuildReport buildDataset(VolumeSource& source, const std::string& outputDir, con
     // pipeline works on the previous slab. One read is in flight at a time, so the histogram
     // is only ever touched by one thread.
     using Slices = std::vector<std::shared_ptr<Slice<std::uint16_t>>>;
+    double readerBusy = 0.0, readerWait = 0.0; // one read at a time: never touched at once
     auto readSlab = [&](std::int64_t z0) {
+        pthread_setname_np(pthread_self(), "svr-reader");
+        const auto readStart = std::chrono::steady_clock::now();
         const std::int64_t count = std::min(slab, info.dims[2] - z0);
-        Slices slices;
-        for (std::int64_t i = 0; i < count; ++i) {
-            auto slice = std::make_shared<Slice<std::uint16_t>>(std::size_t(sliceVoxels));
-            source.readSlices(z0 + i, 1, slice->data());
-            for (std::uint16_t v : *slice) ++histogram[std::min<std::size_t>(v, histogram.size() - 1)];
-            slices.push_back(std::move(slice));
+        Slices slices(static_cast<std::size_t>(count));
+        for (auto& slice : slices) slice = std::make_shared<Slice<std::uint16_t>>(std::size_t(sliceVoxels));
+        if (source.slicesAtAnyTime()) { // made, not read: on the pool, beside the fit
+            pool.parallelFor(count, [&](std::int64_t i) {
+                source.sliceAt(z0 + i, slices[std::size_t(i)]->data());
+            }, 1);
+        } else {
+            for (std::int64_t i = 0; i < count; ++i) source.readSlices(z0 + i, 1, slices[std::size_t(i)]->data());
         }
+        for (const auto& slice : slices)
+            countValues(slice->data(), sliceVoxels, histogram.data(), histogram.size());
+        readerBusy += secondsSince(readStart);
         return slices;
     };
     std::future<Slices> next = std::async(std::launch::async, readSlab, 0);
     for (std::int64_t z0 = 0; z0 < info.dims[2]; z0 += slab) {
+        const auto waitStart = std::chrono::steady_clock::now();
         Slices slices = next.get();
+        readerWait += secondsSince(waitStart);
         if (z0 + slab < info.dims[2]) next = std::async(std::launch::async, readSlab, z0 + slab);
         const std::int64_t count = std::int64_t(slices.size());
         for (std::int64_t i = 0; i < count; ++i) pipeline.pushSource(z0 + i, std::move(slices[std::size_t(i)]));
         if (bar) bar->add(std::uint64_t(count * sliceVoxels) * std::uint64_t(bytesPerVoxel(info.sourceType)));
     }
+    const auto finishStart = std::chrono::steady_clock::now();
     pipeline.finish(); // every brick row stored
+    report.timings.finish = secondsSince(finishStart);
+    pipeline.timings(report.timings);
+    report.timings.readerBusy = readerBusy;
+    report.timings.readerWait = readerWait;
     if (bar) bar->finish();
 
     DatasetMetadata meta;

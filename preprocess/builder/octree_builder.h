@@ -25,6 +25,20 @@ struct BuildOptions {
     std::optional<std::int64_t> frame; // the volume of a series it was (recorded too)
 };
 
+// Where a build's time went (svr-preprocess build --timings), seconds of wall time per thread.
+// The pipeline thread streams slices through the levels; the row writer thread has each brick
+// row cut, encoded and stored on the pool (beside the fit), and the pipeline runs a row job
+// itself when two are already waiting.
+struct BuildTimings {
+    double readerBusy = 0.0;    // the reader thread: reading slabs and counting the histogram
+    double readerWait = 0.0;    // the pipeline waiting for the next slab
+    double childSlices = 0.0;   // the pipeline making the next levels' slices (the fit), pool included
+    double rowsOnPipeline = 0.0; // the pipeline running row jobs (the queue was full)
+    double rowsOnWriter = 0.0;  // the row writer thread running row jobs
+    double stores = 0.0;        // puts storing records in Berkeley DB, which they do one at a time
+    double finish = 0.0;        // the pipeline waiting for the last rows after the last slice
+};
+
 struct BuildReport {
     double seconds = 0.0;
     double commitSeconds = 0.0;        // verify + fsync + rename, included in seconds
@@ -34,6 +48,7 @@ struct BuildReport {
     std::uint64_t estimatedMemoryBytes = 0;
     std::uint64_t peakMemoryBytes = 0; // peak resident set of the process
     double splitPercent = 0.0;         // split voxels over all voxels of levels >= 1
+    BuildTimings timings;
     DatasetMetadata metadata;
 };
 

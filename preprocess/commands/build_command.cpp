@@ -27,6 +27,7 @@ const char* kBuildHelp =
     "  --threads N           worker threads (default: one per core)\n"
     "  --overwrite           replace an existing dataset (only once the new one is complete)\n"
     "  --quiet               no progress bar\n"
+    "  --timings             also print where the build's time went, per thread\n"
     "Input options (raw files, kind and unit overrides):\n";
 
 // Decimal units (MB = 10^6 bytes), as the MB/s figure is.
@@ -45,14 +46,14 @@ int buildCommand(int argc, const char* const* argv) {
     std::vector<const char*> args(argv, argv + argc);
     for (auto& a : args)
         if (!std::strcmp(a, "-o")) a = "--output";
-    Args parsed(int(args.size()), args.data(), {"overwrite", "quiet", "help"});
+    Args parsed(int(args.size()), args.data(), {"overwrite", "quiet", "timings", "help"});
     if (parsed.flag("help")) {
         std::fputs(kBuildHelp, stdout);
         std::fputs(kOpenOptionsHelp, stdout);
         return 0;
     }
     std::set<std::string> known = {"output", "threshold", "brick", "memory-limit", "threads",
-                                   "overwrite", "quiet", "help"};
+                                   "overwrite", "quiet", "timings", "help"};
     for (const auto& option : inputOptionNames()) known.insert(option);
     parsed.allowOnly(known);
     if (parsed.positionals().size() != 1) throw Error(std::string("expected one INPUT\n") + kBuildHelp);
@@ -97,6 +98,15 @@ int buildCommand(int argc, const char* const* argv) {
                 r.sourceBytes ? double(r.directoryBytes) / double(r.sourceBytes) : 0.0, r.splitPercent,
                 r.seconds, r.seconds > 0 ? mb / r.seconds : 0.0, humanBytes(r.peakMemoryBytes).c_str(),
                 humanBytes(r.estimatedMemoryBytes).c_str(), r.commitSeconds);
+    if (parsed.flag("timings")) {
+        const BuildTimings& t = r.timings;
+        std::printf("timings (s): reader busy %.2f; pipeline waits for it %.2f, makes child slices "
+                    "%.2f, runs row jobs %.2f, waits for the last rows %.2f; row writer runs row jobs "
+                    "%.2f; storing records %.2f; commit %.2f; %u threads\n",
+                    t.readerBusy, t.readerWait, t.childSlices, t.rowsOnPipeline, t.finish,
+                    t.rowsOnWriter, t.stores, r.commitSeconds,
+                    unsigned(r.metadata.build.value("threads", 0)));
+    }
     return 0;
 }
 

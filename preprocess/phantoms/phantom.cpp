@@ -27,6 +27,13 @@ void Phantom::readSlices(std::int64_t z0, std::int64_t count, std::uint16_t* out
     mNextZ = z0 + count;
 }
 
+void Phantom::sliceAt(std::int64_t z, std::uint16_t* out) const {
+    if (z < 0 || z >= mInfo.dims[2])
+        throw Error("phantom:" + mKindName + ": slice " + std::to_string(z) + " is outside the volume's " +
+                    std::to_string(mInfo.dims[2]) + " slices");
+    renderSlice(z, out);
+}
+
 std::uint64_t Phantom::sourceBytes() const {
     return std::uint64_t(mInfo.voxelCount()) * (mInfo.storedBits == 8 ? 1u : 2u);
 }

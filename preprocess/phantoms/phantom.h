@@ -28,6 +28,8 @@ public:
     void readSlices(std::int64_t z0, std::int64_t count, std::uint16_t* out) override;
     void rewind() override { mNextZ = 0; }
     std::uint64_t sourceBytes() const override;
+    bool slicesAtAnyTime() const override { return true; }
+    void sliceAt(std::int64_t z, std::uint16_t* out) const override;
 
     // Stored values of slice z (dims[0] * dims[1] of them, x fastest). Random access and
     // thread-safe (no state is touched), so a caller may render slices in parallel.

@@ -12,6 +12,7 @@
 #include "core/error.h"
 #include "function_source.h"
 #include "store/brick_store.h"
+#include "store/store_format.h"
 
 namespace svr {
 
@@ -161,6 +162,86 @@ TEST(BuildPipeline, ScalarBricksMatchTheDefinitionsAtEveryLevel) {
     EXPECT_EQ(total, std::uint64_t(info.voxelCount()));
     EXPECT_GT(report.splitPercent, 0.0); // the plane and the sphere must split some voxels
     EXPECT_GT(report.databaseBytes, 0u);
+    fs::remove_all(dir);
+}
+
+// The row writer cuts and encodes a brick row's bricks on the pool, in batches, and stores them
+// in key order: the dataset must not depend on how many threads did it. One thread (a batch of
+// 4 bricks) and five (batches of 20, the last one short of a 54-brick row) give the same bricks.
+TEST(BuildPipeline, BricksDoNotDependOnTheThreadCount) {
+    VolumeInfo info = test::smallInfo(70, 45, 37);
+    std::string dirs[2] = {freshDir("threads1"), freshDir("threads5")};
+    std::uint64_t databaseBytes[2] = {};
+    const unsigned threads[2] = {1, 5};
+    for (int i = 0; i < 2; ++i) {
+        test::FunctionSource source(info, sceneValue);
+        BuildOptions options;
+        options.brickEdge = 8;
+        options.showProgress = false;
+        options.threads = threads[i];
+        databaseBytes[i] = buildDataset(source, dirs[i], options).databaseBytes;
+    }
+    EXPECT_EQ(databaseBytes[0], databaseBytes[1]);
+    StoreOptions asWritten;
+    asWritten.shadingNormals = asWritten.nearestApron = false;
+    auto one = BrickStore::open(dirs[0], asWritten), five = BrickStore::open(dirs[1], asWritten);
+    const LevelGeometry& g = one->geometry();
+    ASSERT_EQ(g.levelCount, five->geometry().levelCount);
+    int compared = 0;
+    for (int level = 0; level < g.levelCount; ++level) {
+        const auto& b = g.bricks[std::size_t(level)];
+        for (std::int64_t i = 0; i < b[0] * b[1] * b[2]; ++i)
+            for (Method m : {Method::Split, Method::Nearest, Method::Linear}) {
+                BrickKey key{m, std::uint8_t(level), std::uint32_t(i % b[0]),
+                             std::uint32_t(i / b[0] % b[1]), std::uint32_t(i / (b[0] * b[1]))};
+                const NodeInfo n1 = one->node(key), n5 = five->node(key);
+                ASSERT_TRUE(n1.exists()) << store::brickName(key);
+                ASSERT_EQ(n1.flags, n5.flags) << store::brickName(key);
+                ASSERT_EQ(n1.minValue, n5.minValue) << store::brickName(key);
+                ASSERT_EQ(n1.maxValue, n5.maxValue) << store::brickName(key);
+                BrickPtr a = one->brick(key), c = five->brick(key);
+                ASSERT_EQ(a->uniform, c->uniform) << store::brickName(key);
+                ASSERT_EQ(a->uniformValue, c->uniformValue) << store::brickName(key);
+                ASSERT_EQ(a->values, c->values) << store::brickName(key);
+                ASSERT_EQ(a->split.size(), c->split.size()) << store::brickName(key);
+                for (std::size_t v = 0; v < a->split.size(); ++v) {
+                    ASSERT_EQ(a->split[v].front, c->split[v].front) << store::brickName(key) << " voxel " << v;
+                    ASSERT_EQ(a->split[v].back, c->split[v].back) << store::brickName(key) << " voxel " << v;
+                    ASSERT_EQ(a->split[v].plane, c->split[v].plane) << store::brickName(key) << " voxel " << v;
+                }
+                ++compared;
+            }
+    }
+    EXPECT_EQ(compared, 3 * [&] {
+        int bricks = 0;
+        for (int level = 0; level < g.levelCount; ++level) bricks += int(g.brickCount(level));
+        return bricks;
+    }());
+    for (const std::string& dir : dirs) fs::remove_all(dir);
+}
+
+// --timings: each part is one thread's wall time (the stores take turns, so theirs is one
+// thread's too), so none exceeds the build's; and the parts that every build has are there.
+TEST(BuildPipeline, TimingsArePartsOfTheBuildsWallTime) {
+    VolumeInfo info = test::smallInfo(70, 45, 37);
+    test::FunctionSource source(info, sceneValue);
+    BuildOptions options;
+    options.brickEdge = 8;
+    options.showProgress = false;
+    options.threads = 3;
+    const std::string dir = freshDir("timings");
+    const BuildReport report = buildDataset(source, dir, options);
+    const BuildTimings& t = report.timings;
+    for (double part : {t.readerBusy, t.readerWait, t.childSlices, t.rowsOnPipeline, t.rowsOnWriter,
+                        t.stores, t.finish}) {
+        EXPECT_GE(part, 0.0);
+        EXPECT_LE(part, report.seconds);
+    }
+    EXPECT_GT(t.readerBusy, 0.0);
+    EXPECT_GT(t.childSlices, 0.0);
+    EXPECT_GT(t.rowsOnPipeline + t.rowsOnWriter, 0.0);
+    EXPECT_GT(t.stores, 0.0);
+    EXPECT_LE(t.stores, t.rowsOnPipeline + t.rowsOnWriter); // stores happen inside row jobs
     fs::remove_all(dir);
 }
 
