@@ -134,7 +134,7 @@ void minMaxInto(const std::uint16_t* __restrict a, const std::uint16_t* __restri
 // common case, a window whose values differ by less than the threshold, is decided without
 // gathering the 216 voxels.
 struct RangeSlice {
-    std::vector<std::uint16_t> lo, hi; // (W' x H'), W' = ceil(W / 2)
+    Slice<std::uint16_t> lo, hi; // (W' x H'), W' = ceil(W / 2); written whole by makeRangesOf
 };
 
 template <typename Voxel>
@@ -250,7 +250,9 @@ private:
         auto out = std::make_shared<RangeSlice>();
         out->lo.resize(std::size_t(w2 * h2));
         out->hi.resize(std::size_t(w2 * h2));
-        std::vector<std::uint16_t> rowLo(std::size_t(w2 * h)), rowHi(std::size_t(w2 * h));
+        // Every row of these is written below, so they are not zeroed first (that would be the
+        // pipeline thread's, serially: 8 MB for a 2048^2 slice).
+        Slice<std::uint16_t> rowLo(std::size_t(w2 * h)), rowHi(std::size_t(w2 * h));
         mPool.parallelFor(h, [&](std::int64_t y) {
             const Voxel* row = slice + y * w;
             std::vector<std::uint16_t> pairLo(static_cast<std::size_t>(w2)), pairHi(static_cast<std::size_t>(w2));
