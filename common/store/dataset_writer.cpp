@@ -192,43 +192,28 @@ struct DatasetWriter::Impl {
         ++counts[int(key.method)][key.level].bricks;
     }
 
-    // What put() stores: the brick encoded, its key, edge and the hash of its record's bytes.
-    struct EncodedRecord {
-        BrickKey key;
-        int edge = 0;
-        EncodedBrick encoded;
-        std::uint64_t hash = 0;
-    };
-
-    // Outside the lock: threads encode and compress in parallel.
-    EncodedRecord encode(const Brick& brick) const {
-        EncodedRecord r;
+    void put(const Brick& brick) {
+        EncodedBrick e;
         try {
-            r.encoded = encodeBrick(brick);
+            e = encodeBrick(brick); // outside the lock: threads compress in parallel
         } catch (const Error& err) {
             fail(err.what());
         }
-        r.key = brick.key;
-        r.edge = brick.edge;
-        r.hash = hashBytes(r.encoded.record.data(), r.encoded.record.size());
-        return r;
-    }
-
-    void put(const EncodedRecord& r) {
-        const Bytes& record = r.encoded.record;
+        const std::uint64_t packed = brick.key.pack();
+        const RecordPrint print = printOf(e.record.data(), e.record.size());
         std::lock_guard<std::mutex> lock(mutex);
         const auto start = std::chrono::steady_clock::now();
         if (done || !db) fail("putBrick after commit");
-        int rc = db->put(brickDbKey(r.key), record.data(), record.size());
-        if (rc == DB_KEYEXIST) fail("brick " + brickName(r.key) + " written twice");
-        if (rc != 0) fail("cannot write brick " + brickName(r.key) + ": " + db->describe(rc));
-        nodes.push_back({r.key.pack(), r.encoded.node, RecordPrint{record.size(), r.hash}, true});
-        edges.insert(r.edge);
-        LevelCounts& c = counts[int(r.key.method)][r.key.level];
+        int rc = db->put(brickDbKey(brick.key), e.record.data(), e.record.size());
+        if (rc == DB_KEYEXIST) fail("brick " + brickName(brick.key) + " written twice");
+        if (rc != 0) fail("cannot write brick " + brickName(brick.key) + ": " + db->describe(rc));
+        nodes.push_back({packed, e.node, print, true});
+        edges.insert(brick.edge);
+        LevelCounts& c = counts[int(brick.key.method)][brick.key.level];
         ++c.bricks;
-        c.uniform += r.encoded.node.uniform() ? 1 : 0;
-        c.bytes += record.size();
-        bytes += record.size();
+        c.uniform += e.node.uniform() ? 1 : 0;
+        c.bytes += e.record.size();
+        bytes += e.record.size();
         if (bytes - writeBackAt >= kWriteBackBytes) {
             writeBackAt = bytes;
             startWriteBack();
@@ -281,12 +266,12 @@ struct DatasetWriter::Impl {
     };
 
     // Reads the whole file back (Berkeley DB checks every page's checksum) with
-    // WriterOptions::verifyThreads cursors in parallel, each over a share of the keys: every brick record must be byte for byte the record
-    // written (its length and a hash of all its bytes, taken at put), the node index and
-    // metadata must decode to what was written, and nothing may be missing or extra. Decoding
-    // every brick again proved nothing more than the byte comparison (the encoder's output is
-    // what the readers decode, and decodeBrick is tested on its own) and cost a sixth of the
-    // build.
+    // WriterOptions::verifyThreads cursors in parallel, each over a share of the keys: every
+    // brick record must be byte for byte the record written (its length and a hash of all its
+    // bytes, taken at put), the node index and metadata must decode to what was written, and
+    // nothing may be missing or extra. Decoding every brick again proved nothing more than the
+    // byte comparison (the encoder's output is what the readers decode, and decodeBrick is
+    // tested on its own) and cost a sixth of the build.
     void verify(const DatasetMetadata& m, const std::vector<std::vector<NodeInfo>>& index) {
         std::string why;
         if (options.structureCheck && BdbDatabase::verifyFile(tmp, why) != 0)
@@ -461,7 +446,7 @@ DatasetWriter::~DatasetWriter() {
     if (!mImpl->tmp.empty() && fs::exists(mImpl->tmp, ec)) mImpl->abandon();
 }
 
-void DatasetWriter::putBrick(const Brick& brick) { mImpl->put(mImpl->encode(brick)); }
+void DatasetWriter::putBrick(const Brick& brick) { mImpl->put(brick); }
 void DatasetWriter::putNode(const BrickKey& key, const NodeInfo& node) { mImpl->putNode(key, node); }
 
 void DatasetWriter::commit(DatasetMetadata metadata) {

@@ -20,6 +20,15 @@ namespace {
 
 namespace fs = std::filesystem;
 
+// A build without a progress bar; threads 0: one per core.
+BuildOptions quietBuild(int brickEdge, unsigned threads = 0) {
+    BuildOptions options;
+    options.brickEdge = brickEdge;
+    options.showProgress = false;
+    options.threads = threads;
+    return options;
+}
+
 std::string freshDir(const std::string& name) {
     fs::path p = fs::path(::testing::TempDir()) / ("svr_build_" + name + "_" + std::to_string(::getpid()));
     fs::remove_all(p);
@@ -142,10 +151,7 @@ std::uint16_t sceneValue(std::int64_t x, std::int64_t y, std::int64_t z) {
 TEST(BuildPipeline, ScalarBricksMatchTheDefinitionsAtEveryLevel) {
     VolumeInfo info = test::smallInfo(70, 45, 37);
     test::FunctionSource source(info, sceneValue);
-    BuildOptions options;
-    options.brickEdge = 16;
-    options.showProgress = false;
-    options.threads = 2;
+    const BuildOptions options = quietBuild(16, 2);
     std::string dir = freshDir("scalar");
     BuildReport report = buildDataset(source, dir, options);
     FitParams fit;
@@ -165,9 +171,9 @@ TEST(BuildPipeline, ScalarBricksMatchTheDefinitionsAtEveryLevel) {
     fs::remove_all(dir);
 }
 
-// The row writer cuts and encodes a brick row's bricks on the pool, in batches, and stores them
-// in key order: the dataset must not depend on how many threads did it. One thread (a batch of
-// 4 bricks) and five (batches of 20, the last one short of a 54-brick row) give the same bricks.
+// The row writer has a brick row's bricks cut, encoded and stored on the pool, in whatever order
+// the threads reach them: the dataset must not depend on how many threads did it. One thread
+// and five give the same bricks and nodes.
 TEST(BuildPipeline, BricksDoNotDependOnTheThreadCount) {
     VolumeInfo info = test::smallInfo(70, 45, 37);
     std::string dirs[2] = {freshDir("threads1"), freshDir("threads5")};
@@ -175,11 +181,7 @@ TEST(BuildPipeline, BricksDoNotDependOnTheThreadCount) {
     const unsigned threads[2] = {1, 5};
     for (int i = 0; i < 2; ++i) {
         test::FunctionSource source(info, sceneValue);
-        BuildOptions options;
-        options.brickEdge = 8;
-        options.showProgress = false;
-        options.threads = threads[i];
-        databaseBytes[i] = buildDataset(source, dirs[i], options).databaseBytes;
+        databaseBytes[i] = buildDataset(source, dirs[i], quietBuild(8, threads[i])).databaseBytes;
     }
     EXPECT_EQ(databaseBytes[0], databaseBytes[1]);
     StoreOptions asWritten;
@@ -225,12 +227,8 @@ TEST(BuildPipeline, BricksDoNotDependOnTheThreadCount) {
 TEST(BuildPipeline, TimingsArePartsOfTheBuildsWallTime) {
     VolumeInfo info = test::smallInfo(70, 45, 37);
     test::FunctionSource source(info, sceneValue);
-    BuildOptions options;
-    options.brickEdge = 8;
-    options.showProgress = false;
-    options.threads = 3;
     const std::string dir = freshDir("timings");
-    const BuildReport report = buildDataset(source, dir, options);
+    const BuildReport report = buildDataset(source, dir, quietBuild(8, 3));
     const BuildTimings& t = report.timings;
     for (double part : {t.readerBusy, t.readerWait, t.childSlices, t.rowsOnPipeline, t.rowsOnWriter,
                         t.stores, t.finish}) {
@@ -252,11 +250,8 @@ TEST(BuildPipeline, LabelsAreNeverAveragedInSplitOrNearest) {
         return x + y > 40 ? 3 : 1;
     };
     test::FunctionSource source(info, labels);
-    BuildOptions options;
-    options.brickEdge = 8;
-    options.showProgress = false;
     std::string dir = freshDir("labels");
-    buildDataset(source, dir, options);
+    buildDataset(source, dir, quietBuild(8));
     FitParams fit;
     fit.label = true;
     Reference ref = buildReference(info, labels, makeLevelGeometry(info.dims, 8), fit);

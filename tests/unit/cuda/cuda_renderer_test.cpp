@@ -66,6 +66,15 @@ struct Agreement {
     std::int64_t pixels = 0, within2 = 0;
     int worst = 0;
     std::string where; // the worst pixel: its view, position and both colours
+
+    void add(const Agreement& o) {
+        pixels += o.pixels;
+        within2 += o.within2;
+        if (o.worst > worst) {
+            worst = o.worst;
+            where = o.where;
+        }
+    }
 };
 
 void compare(const RenderImage& a, const RenderImage& b, Agreement& out, const std::string& view = {}) {
@@ -90,12 +99,10 @@ void compare(const RenderImage& a, const RenderImage& b, Agreement& out, const s
 
 // With SVR_AGREEMENT_IMAGES=DIR, both pictures of every view with a pixel beyond 2/255 are
 // written there as PNG, to find out where and why the backends differ.
-void keepDisagreement(const RenderImage& cpu, const RenderImage& gpu, const std::string& name) {
+void keepDisagreement(const RenderImage& cpu, const RenderImage& gpu, const Agreement& a,
+                      const std::string& name) {
     const char* dir = std::getenv("SVR_AGREEMENT_IMAGES");
-    if (!dir) return;
-    Agreement a;
-    compare(cpu, gpu, a);
-    if (a.worst <= 2) return;
+    if (!dir || a.worst <= 2) return;
     fs::create_directories(dir);
     writePng((fs::path(dir) / (name + "-cpu.png")).string(), cpu.rgba.data(), cpu.width, cpu.height);
     writePng((fs::path(dir) / (name + "-cuda.png")).string(), gpu.rgba.data(), gpu.width, gpu.height);
@@ -125,8 +132,10 @@ TEST(CudaRenderer, AgreesWithTheCpuBackend) {
                     ASSERT_TRUE(b.stats.final) << ds.name;
                     const std::string name = ds.name + "-" + toString(method) + "-tau" +
                                              std::to_string(int(tau)) + "-az" + std::to_string(int(azimuth));
-                    compare(a.image, b.image, agreement, name);
-                    keepDisagreement(a.image, b.image, name);
+                    Agreement one;
+                    compare(a.image, b.image, one, name);
+                    keepDisagreement(a.image, b.image, one, name);
+                    agreement.add(one);
                 }
                 double fraction = double(agreement.within2) / double(agreement.pixels);
                 std::printf("%-8s %-8s %4.0f %10lld %11.4f%% %6d\n", ds.name.c_str(), toString(method), tau,
